@@ -1,24 +1,37 @@
-"""The table of element types: type name -> render function.
+"""The table of element types, built from one module per type.
 
-A render function takes ``(element: dict, ctx: FlareContext, canvas: Canvas)``
-and adds the element's linear light into the canvas.
+Each module defines ``render(element: dict, ctx: FlareContext, canvas: Canvas)``,
+which adds the element's linear light into the canvas, and ``COMPONENT``: which
+part of a real flare it models, one of :data:`COMPONENTS` —
+
+* ``source``: the light itself (its clipped core and bloom);
+* ``scattering``: light scattered around the source (glare, streaks, starburst);
+* ``reflective``: light reflected between lens surfaces (ghosts).
+
+Adding a type is one new module and one line in :data:`ELEMENT_MODULES`.
 """
 from lfw.render.elements import (
     caustic, diffraction, ghosts, glow, hoop, image, iris, lens_dirt, lens_ghosts, ring, shimmer, streaks,
 )
 
-ELEMENT_RENDERERS = {
-    "GLOW": glow.render,
-    "STREAKS": streaks.render,
-    "GHOSTS": ghosts.render,
-    "RING": ring.render,
-    "SHIMMER": shimmer.render,
-    "HOOP": hoop.render,
-    "IRIS": iris.render,
-    "CAUSTIC": caustic.render,
-    "IMAGE": image.render,
-    "LENS_DIRT": lens_dirt.render,
+COMPONENTS = ("source", "scattering", "reflective")
+
+ELEMENT_MODULES = {
+    "GLOW": glow,
+    "STREAKS": streaks,
+    "GHOSTS": ghosts,
+    "RING": ring,
+    "SHIMMER": shimmer,
+    "HOOP": hoop,
+    "IRIS": iris,
+    "CAUSTIC": caustic,
+    "IMAGE": image,
+    "LENS_DIRT": lens_dirt,
     # physically based
-    "DIFFRACTION": diffraction.render,
-    "LENS_GHOSTS": lens_ghosts.render,
+    "DIFFRACTION": diffraction,
+    "LENS_GHOSTS": lens_ghosts,
 }
+
+ELEMENT_RENDERERS = {name: module.render for name, module in ELEMENT_MODULES.items()}
+ELEMENT_COMPONENTS = {name: module.COMPONENT for name, module in ELEMENT_MODULES.items()}
+assert set(ELEMENT_COMPONENTS.values()) <= set(COMPONENTS), ELEMENT_COMPONENTS

@@ -12,6 +12,8 @@ repeated ``spectrum_offset`` times.
 """
 from __future__ import annotations
 
+COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
+
 import numpy as np
 
 from lfw.render.context import (

@@ -11,6 +11,8 @@ PSFs are cached by their parameters, so a dataset computes each one once.
 """
 from __future__ import annotations
 
+COMPONENT = "scattering"  # light scattered around the source
+
 import math
 from functools import lru_cache
 

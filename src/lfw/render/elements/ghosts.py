@@ -9,6 +9,8 @@ the global colour by ``use_global_color``.
 """
 from __future__ import annotations
 
+COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
+
 import math
 
 import numpy as np

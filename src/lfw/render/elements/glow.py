@@ -5,6 +5,8 @@ normalised by (scale_x, scale_y) units, rotated by ``rotation``.
 """
 from __future__ import annotations
 
+COMPONENT = "scattering"  # light scattered around the source
+
 import math
 
 import numpy as np

@@ -10,6 +10,8 @@ sweeping across the middle of the frame *(guess on geometry)*.
 """
 from __future__ import annotations
 
+COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
+
 import math
 
 from lfw.render.context import element_center, element_rotation

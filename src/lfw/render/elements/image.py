@@ -11,6 +11,8 @@ the frame centre *(guess)*.
 """
 from __future__ import annotations
 
+COMPONENT = "scattering"  # light scattered around the source
+
 import math
 from functools import lru_cache
 

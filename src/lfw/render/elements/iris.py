@@ -18,6 +18,8 @@ units of the radius ``scale_x`` / ``scale_y`` (circumradius, units):
 """
 from __future__ import annotations
 
+COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
+
 import math
 
 import numpy as np

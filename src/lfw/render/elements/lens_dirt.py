@@ -9,6 +9,8 @@ it), so the global flare scale grows the lit area.
 """
 from __future__ import annotations
 
+COMPONENT = "scattering"  # light scattered around the source
+
 import math
 from functools import lru_cache
 

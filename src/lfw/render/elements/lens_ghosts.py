@@ -12,6 +12,8 @@ map the light's pixel position to the field angle.
 """
 from __future__ import annotations
 
+COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
+
 import math
 
 import numpy as np

@@ -9,6 +9,8 @@ hue curve shaped by ``spectrum_interpolation``.
 """
 from __future__ import annotations
 
+COMPONENT = "scattering"  # light scattered around the source
+
 import math
 
 import numpy as np

@@ -7,6 +7,8 @@ at half brightness. Ray j of a layer reaches ``scale_x * (1 - shimmer_length
 """
 from __future__ import annotations
 
+COMPONENT = "scattering"  # light scattered around the source
+
 import math
 
 import numpy as np

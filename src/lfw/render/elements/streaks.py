@@ -10,6 +10,8 @@ faint haze between rays.
 """
 from __future__ import annotations
 
+COMPONENT = "scattering"  # light scattered around the source
+
 import math
 
 import numpy as np

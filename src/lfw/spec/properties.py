@@ -171,6 +171,13 @@ ELEMENT_TYPES = ELEMENT_TYPES + tuple(PHYSICAL_SPECIAL)
 SPECIAL.update(PHYSICAL_SPECIAL)
 TYPE_DEFAULTS.update(PHYSICAL_DEFAULTS)
 
+# The types that model a real camera's flare (light source, veiling glare, smudge streaks).
+from lfw.spec.real_properties import REAL_DEFAULTS, REAL_SPECIAL  # noqa: E402
+
+ELEMENT_TYPES = ELEMENT_TYPES + tuple(REAL_SPECIAL)
+SPECIAL.update(REAL_SPECIAL)
+TYPE_DEFAULTS.update(REAL_DEFAULTS)
+
 # Labels and add-on properties that the renderer accepts and ignores.
 LABELS = ("name", "ui_name", "type", "flare")
 

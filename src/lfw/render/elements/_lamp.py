@@ -1,0 +1,29 @@
+"""Colour of a lamp from its spectrum (``light_spectrum`` / ``temperature`` properties)."""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+LAMPS = ("white", "d65", "tungsten", "sodium", "led")
+
+
+@lru_cache(maxsize=64)
+def _spectrum_rgb(lamp: str, temperature: float) -> tuple[float, float, float]:
+    from lfw.optics.cie import band_colours, blackbody
+    wl = np.arange(380.0, 781.0, 5.0)
+    spectrum = lamp if temperature <= 0 else (lambda w: blackbody(w, temperature))
+    rgb = band_colours(wl, spectrum).sum(axis=0).astype(np.float64)
+    rgb = np.maximum(rgb, 0.0)
+    return tuple(float(c) for c in rgb / max(float(rgb.max()), 1e-30))
+
+
+def lamp_rgb(el: dict) -> np.ndarray:
+    """Linear RGB of the element's lamp, brightest channel 1 (white balance: equal energy).
+
+    ``temperature`` > 0 (K) gives a blackbody and overrides ``light_spectrum``
+    (quantised to 50 K so datasets share a few cached colours).
+    """
+    lamp = LAMPS[int(el["light_spectrum"]) % len(LAMPS)]
+    temperature = round(float(el["temperature"]) / 50.0) * 50.0
+    return np.asarray(_spectrum_rgb(lamp, temperature), np.float32)

@@ -1,0 +1,74 @@
+"""LIGHT_SOURCE: the clipped image of the lamp or sun itself.
+
+A source is a small disc (radius ``scale_x`` x ``scale_y`` units, its angular
+size) seen through a lens whose spread falls as a power of the distance. In
+linear light the element is
+
+    gain * (core(r) * white + bloom * halo(r) * lamp colour),
+    core(r) = 1 / (1 + r^(2n)),   halo(r) = 1 / (1 + r^n),
+
+with r the distance from the light in disc radii and n = ``light_falloff``.
+The sensor clips at 1, so the saturated radius grows like
+``(gain / saturation)^(1/n)`` (the halo) and, where every channel clips,
+the core turns white while the halo just outside keeps the lamp's colour
+(channels clip one after another). The colour comes from ``color`` and the
+lamp's spectrum (``light_spectrum``, ``temperature``; see ``_lamp``). The
+profile is linear in ``intensity``; the clipping happens when the image is
+encoded.
+"""
+from __future__ import annotations
+
+COMPONENT = "source"  # the light itself
+
+import math
+
+import numpy as np
+
+from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale
+from lfw.render.elements._grid import add_rgb, box_region, offsets_units, rotate
+from lfw.render.elements._lamp import lamp_rgb
+
+TAIL_FLOOR = 1e-6  # the drawn box ends where halo(r) falls below this (then fades smoothly)
+MAX_REACH = 400.0  # ... but at most this many disc radii
+
+
+def reach(falloff: float) -> float:
+    """Radius of the drawn box, in disc radii, for a bloom tail r^-falloff."""
+    n = max(falloff, 0.5)
+    return min(MAX_REACH, max(8.0, TAIL_FLOOR ** (-1.0 / n)))
+
+
+def profiles(r: np.ndarray, falloff: float) -> tuple[np.ndarray, np.ndarray]:
+    """(core, halo) at r disc radii; both 1 at r = 0 and smoothly 0 at ``reach``."""
+    n = np.float32(max(falloff, 0.5))
+    rn = r ** n
+    halo = 1.0 / (1.0 + rn)
+    core = 1.0 / (1.0 + rn * rn)
+    t = np.clip(r / np.float32(reach(falloff)), 0.0, 1.0)
+    window = (1.0 - t * t) ** 2
+    return core * window, halo * window
+
+
+def render(el: dict, ctx, canvas) -> None:
+    visible = gain_and_scale(el, ctx)
+    if visible is None:
+        return
+    gain, sx, sy = visible
+    unit = ctx.frame.unit
+    center = ctx.frame.to_px(*element_center(el, ctx))
+    extent = reach(el["light_falloff"])
+    rotation = element_rotation(el, ctx)
+    c, s = math.cos(rotation), math.sin(rotation)
+    half_w = math.hypot(sx * c, sy * s) * unit * extent
+    half_h = math.hypot(sx * s, sy * c) * unit * extent
+    region = box_region(canvas, 1, center, half_w, half_h)
+    if region.empty:
+        return
+    dx, dy = offsets_units(region, center, unit)
+    u, v = rotate(dx, dy, rotation)
+    r = np.sqrt((u / np.float32(sx)) ** 2 + (v / np.float32(sy)) ** 2)
+    core, halo = profiles(r, el["light_falloff"])
+    colour = element_color(el, ctx) * lamp_rgb(el)
+    add_rgb(region, core, np.full(3, gain, np.float32))
+    if el["bloom"] > 0:
+        add_rgb(region, halo, colour * np.float32(gain * el["bloom"]))

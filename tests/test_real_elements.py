@@ -67,3 +67,120 @@ def test_light_source_fades_smoothly_without_an_edge():
     row = lum[int(LIGHT[1]), int(LIGHT[0]):]
     assert np.all(np.diff(row) <= 1e-7)
     assert encode_srgb8(img).max(axis=2)[int(LIGHT[1]), int(LIGHT[0]) + 60] <= 40
+
+
+# ---- helpers for radial and angular profiles ----------------------------------------------------
+
+def radial_median(lum, light, radii):
+    d = distance_map(lum.shape[1], lum.shape[0], light)
+    return np.array([np.median(lum[(d >= r - 1.5) & (d < r + 1.5)]) for r in radii])
+
+
+def loglog_slope(radii, values):
+    return float(np.polyfit(np.log(radii), np.log(values), 1)[0])
+
+
+def circle_profile(lum, light, radius, samples=1440):
+    """Luminance at ``samples`` directions (radians, y up) on a circle; NaN outside the frame."""
+    theta = np.arange(samples) * (2 * math.pi / samples)
+    x = light[0] + radius * np.cos(theta) - 0.5
+    y = light[1] - radius * np.sin(theta) - 0.5
+    h, w = lum.shape
+    inside = (x >= 0) & (x <= w - 1) & (y >= 0) & (y <= h - 1)
+    out = np.full(samples, np.nan)
+    xi, yi = x[inside], y[inside]
+    x0, y0 = np.floor(xi).astype(int), np.floor(yi).astype(int)
+    x1, y1 = np.minimum(x0 + 1, w - 1), np.minimum(y0 + 1, h - 1)
+    fx, fy = xi - x0, yi - y0
+    out[inside] = (lum[y0, x0] * (1 - fx) * (1 - fy) + lum[y0, x1] * fx * (1 - fy)
+                   + lum[y1, x0] * (1 - fx) * fy + lum[y1, x1] * fx * fy)
+    return theta, out
+
+
+def luminance(img):
+    return img @ np.array([0.2126, 0.7152, 0.0722], np.float32)
+
+
+# ---- VEILING_GLARE ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("n", [2.0, 2.5, 3.0])
+def test_veiling_glare_falls_as_the_configured_power_of_the_distance(n):
+    img = render([{"type": "VEILING_GLARE", "light_falloff": n, "scale_x": 0.1, "scale_y": 0.1,
+                   "chromatic_spread": 0.0}], light=(256.0, 192.0))
+    radii = np.geomspace(48, 180, 8)
+    slope = loglog_slope(radii, radial_median(luminance(img), (256.0, 192.0), radii))
+    assert slope == pytest.approx(-n, abs=0.12)
+
+
+def test_veiling_glare_reaches_the_far_corner_and_has_no_edge():
+    light = (40.0, 40.0)
+    img = render([{"type": "VEILING_GLARE", "intensity": 20.0}], light=light)
+    srgb = encode_srgb8(img)
+    assert img[-1, -1].min() > 0 and srgb[-1, -1].max() >= 1
+    lum = luminance(img)
+    for ray in (lum[40, 40:], lum[40:, 40], np.diagonal(lum[40:, 40:])):
+        assert np.all(np.diff(ray) <= 1e-7), "the tail must fall monotonically"
+        step = ray[41:] / ray[40:-1]  # from 40 px out: (r / (r + 1))^2.5 >= 0.94 for a smooth power law
+        assert step.min() >= 0.9, "no edge: neighbouring pixels never drop by more than the power law allows"
+
+
+def test_veiling_glare_chromatic_spread_widens_the_red_tail():
+    img = render([{"type": "VEILING_GLARE", "chromatic_spread": 0.2}], light=(256.0, 192.0))
+    near, far = img[192, 256 + 30], img[192, 256 + 240]
+    assert far[0] / far[2] > near[0] / near[2] > 1.0
+    flat = render([{"type": "VEILING_GLARE", "chromatic_spread": 0.0}], light=(256.0, 192.0))
+    np.testing.assert_allclose(flat[192, 256 + 240, 0], flat[192, 256 + 240, 2], rtol=1e-4)
+
+
+# ---- SCATTER_STREAK -----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("angle", [0.0, 0.45, 1.3, 2.5])
+def test_scatter_streak_lies_at_the_configured_angle_and_stands_out(angle):
+    light = (256.0, 192.0)
+    img = render([{"type": "SCATTER_STREAK", "rotation": angle},
+                  {"type": "VEILING_GLARE", "intensity": 0.5}], light=light)
+    lum = luminance(img)
+    for radius in (120, 170):
+        theta, values = circle_profile(lum, light, radius)
+        ok = ~np.isnan(values)
+        best = theta[ok][np.argmax(values[ok])]
+        diff = (best - angle) % math.pi
+        assert min(diff, math.pi - diff) < math.radians(1.0)
+        assert np.nanmax(values) >= 4 * np.nanmedian(values)
+
+
+def test_scatter_streak_fades_slowly_as_a_power_and_is_wider_near_the_light():
+    light = (256.0, 192.0)
+    p = 1.2
+    img = render([{"type": "SCATTER_STREAK", "rotation": 0.0, "light_falloff": p, "scale_x": 4.0,
+                   "scale_y": 0.06, "streak_widening": 1.0}], light=light)
+    lum = luminance(img)
+    row = lum[192]
+    dist = np.arange(40, 130)
+    slope = loglog_slope(dist, row[256 + dist])
+    assert slope == pytest.approx(-p, abs=0.25)
+    assert row[256 + 150] > 0.05 * row[256 + 10], "a streak fades slowly"
+
+    def half_width(col):
+        column = lum[:, col]
+        return float((column >= column.max() / 2).sum())
+
+    assert half_width(256 + 8) >= 1.4 * half_width(256 + 150)
+
+
+def test_scatter_streak_spectral_spread_puts_red_and_blue_on_either_side():
+    light = (256.0, 192.0)
+    img = render([{"type": "SCATTER_STREAK", "rotation": 0.0, "scale_y": 0.08, "spectral_spread": 0.6}], light=light)
+    column = img[:, 256 + 100]
+    rows = np.arange(img.shape[0]) + 0.5
+    red = (column[:, 0] * rows).sum() / column[:, 0].sum()
+    blue = (column[:, 2] * rows).sum() / column[:, 2].sum()
+    assert red < 192.0 < blue and blue - red > 3.0
+
+
+def test_scatter_streak_count_and_spread():
+    from lfw.render.elements.scatter_streak import streak_angles
+    el = {"streak_count": 3, "streak_angle_spread": 0.4, "streak_seed": 5}
+    angles = streak_angles(el, 0.7)
+    assert angles[0] == pytest.approx(0.7) and len(set(np.round(angles, 6))) == 3
+    assert np.all(np.abs(angles - 0.7) <= 0.4 + 1e-9)

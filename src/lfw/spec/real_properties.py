@@ -19,9 +19,29 @@ REAL_SPECIAL = {
         "bloom": Prop("float", 1.0, 0.0, 100.0,
                       "brightness of the coloured bloom around the white core (fraction of the core's peak)"),
     },
+    "VEILING_GLARE": {
+        **_LAMP,
+        "chromatic_spread": Prop("float", 0.1, 0.0, 0.9,
+                                 "red tail wider, blue narrower: knee radius x (1 +/- spread)"),
+    },
+    "SCATTER_STREAK": {
+        **_LAMP,
+        "streak_count": Prop("int", 1, 1, 8, "streaks through the light"),
+        "streak_angle_spread": Prop("float", 0.0, 0.0, 3.2,
+                                    "random angle of the 2nd, 3rd.. streak around rotation, radians"),
+        "streak_seed": Prop("int", 0, 0, None, "seed of the streaks' random angles"),
+        "streak_widening": Prop("float", 1.0, 0.0, 20.0, "extra width near the light (1 = twice as wide)"),
+        "spectral_spread": Prop("float", 0.0, 0.0, 2.0,
+                                "red and blue images shifted across the streak, in streak widths"),
+    },
 }
 
-# scale_x / scale_y: radius of the source disc in units; light_falloff: power n of the bloom tail.
+# LIGHT_SOURCE: scale = radius of the source disc (units); light_falloff = power n of the bloom tail.
+# VEILING_GLARE: scale = knee radius r0 (units); light_falloff = power n of the tail (real lenses 2-3).
+# SCATTER_STREAK: scale_x = half length, scale_y = half width far from the light (units);
+#   light_falloff = power of the fade along the streak; rotation = angle of the first streak.
 REAL_DEFAULTS = {
     "LIGHT_SOURCE": {"scale_x": 0.03, "scale_y": 0.03, "intensity": 30.0, "light_falloff": 3.0},
+    "VEILING_GLARE": {"scale_x": 0.2, "scale_y": 0.2, "intensity": 1.0, "light_falloff": 2.5},
+    "SCATTER_STREAK": {"scale_x": 6.0, "scale_y": 0.015, "intensity": 1.0, "light_falloff": 1.0},
 }

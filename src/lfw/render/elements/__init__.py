@@ -11,8 +11,8 @@ part of a real flare it models, one of :data:`COMPONENTS` —
 Adding a type is one new module and one line in :data:`ELEMENT_MODULES`.
 """
 from lfw.render.elements import (
-    caustic, diffraction, ghosts, glow, hoop, image, iris, lens_dirt, lens_ghosts, light_source, ring, shimmer,
-    streaks,
+    caustic, diffraction, ghosts, glow, hoop, image, iris, lens_dirt, lens_ghosts, light_source, ring, scatter_streak,
+    shimmer, streaks, veiling_glare,
 )
 
 COMPONENTS = ("source", "scattering", "reflective")
@@ -33,6 +33,8 @@ ELEMENT_MODULES = {
     "LENS_GHOSTS": lens_ghosts,
     # a real camera's flare
     "LIGHT_SOURCE": light_source,
+    "VEILING_GLARE": veiling_glare,
+    "SCATTER_STREAK": scatter_streak,
 }
 
 ELEMENT_RENDERERS = {name: module.render for name, module in ELEMENT_MODULES.items()}

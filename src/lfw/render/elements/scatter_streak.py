@@ -1,0 +1,104 @@
+"""SCATTER_STREAK: long thin straight streaks through the light, as thrown by
+grease smudges and wipe marks on a phone's cover glass or a windshield.
+
+Each streak runs through the element centre in both directions. Along it
+(distance ``a`` from the light, units) the brightness falls as
+
+    A(a) = 1 / (1 + (a / a0)^p) * taper(a),   a0 = 0.05 * length,
+
+with p = ``light_falloff`` and ``taper`` a smooth fade over the last 30 % of
+the half length ``scale_x``; across it the profile is a Gaussian of
+half width ``scale_y`` x (1 + ``streak_widening`` x exp(-a / (0.1 length))),
+so the streak is slightly wider near the light. ``spectral_spread`` shifts
+the red and blue images to either side of the streak (in streak widths).
+Streak 0 lies at ``rotation``; the others at ``rotation`` + a random angle
+up to ``streak_angle_spread`` (``streak_seed``).
+
+Each streak is drawn into its own straight strip and mapped into the frame
+with one affine warp, so its cost hardly depends on its angle.
+"""
+from __future__ import annotations
+
+COMPONENT = "scattering"  # light scattered around the source
+
+import math
+
+import cv2
+import numpy as np
+
+from lfw.noise import cell_noise
+from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale
+from lfw.render.elements._lamp import lamp_rgb
+
+KNEE = 0.05         # a0 as a fraction of the half length
+TAPER = 0.3         # fraction of the half length over which the end fades
+NEAR = 0.1          # widening decays over this fraction of the half length
+SIGMAS = 4.0        # strip half height, in (widest) streak widths
+MIN_WIDTH_PX = 0.7  # thinner streaks are drawn this wide (no aliasing)
+
+
+def streak_angles(el: dict, rotation: float) -> np.ndarray:
+    """Angles of the streaks, radians counter-clockwise; the first is ``rotation``."""
+    n = int(el["streak_count"])
+    i = np.arange(n)
+    jitter = el["streak_angle_spread"] * cell_noise(int(el["streak_seed"]) * 31 + 7 * i + 1)
+    return rotation + np.where(i == 0, 0.0, jitter)
+
+
+def along(a: np.ndarray, length: float, falloff: float) -> np.ndarray:
+    """Brightness along a streak at distance ``a`` from the light (same unit as ``length``)."""
+    a = np.abs(a)
+    base = 1.0 / (1.0 + (a / (KNEE * length)) ** falloff)
+    t = np.clip((length - a) / (TAPER * length), 0.0, 1.0)
+    return base * t * t * (3 - 2 * t)
+
+
+def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,
+          step_u: float, step_v: float) -> tuple[np.ndarray, float, float]:
+    """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px)."""
+    half_v = SIGMAS * width_px * (1 + widening) * (1 + spread)
+    nu = max(2, int(math.ceil(2 * length_px / step_u)))
+    nv = max(2, int(math.ceil(2 * half_v / step_v)))
+    a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * length_px / nu) - length_px
+    v = (np.arange(nv, dtype=np.float32) + 0.5) * (2 * half_v / nv) - half_v
+    width = width_px * (1 + widening * np.exp(-np.abs(a) / (NEAR * length_px)))
+    amp = along(a, length_px, falloff)
+    out = np.empty((nv, nu, 3), np.float32)
+    for ch, shift in enumerate((spread, 0.0, -spread)):
+        z = (v[:, None] - shift * width[None, :]) / width[None, :]
+        out[..., ch] = amp[None, :] * np.exp(-0.5 * z * z)
+    return out, length_px, half_v
+
+
+def render(el: dict, ctx, canvas) -> None:
+    visible = gain_and_scale(el, ctx)
+    if visible is None:
+        return
+    gain, sx, sy = visible
+    unit = ctx.frame.unit
+    length_px = sx * unit
+    width_px = max(sy * unit, MIN_WIDTH_PX)
+    factor = canvas.level_for(width_px, 2.5)
+    cx, cy = ctx.frame.to_px(*element_center(el, ctx))
+    region = canvas.region(factor, cx - length_px, cy - length_px, cx + length_px, cy + length_px)
+    if region.empty:
+        return
+    rgb = (element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)).astype(np.float32)
+    f = float(factor)
+    step_v = min(f, width_px / 3)
+    image, half_u, half_v = strip(length_px, width_px, float(el["streak_widening"]), float(el["light_falloff"]),
+                                  float(el["spectral_spread"]), step_u=f, step_v=step_v)
+    nv, nu = image.shape[:2]
+    h, w = region.pixels.shape[:2]
+    x0, y0 = float(region.xs[0]), float(region.ys[0])
+    for angle in streak_angles(el, element_rotation(el, ctx)):
+        c, s = math.cos(angle), math.sin(angle)
+        # region sample (j, i) -> pixel (x0 + j f, y0 + i f); a along (c, -s) on screen, v along (-s, -c)
+        px, py = x0 - cx, y0 - cy
+        a_row = np.array([c * f, -s * f, px * c - py * s])
+        v_row = np.array([-s * f, -c * f, -px * s - py * c])
+        m = np.vstack([(a_row + np.array([0, 0, half_u])) * (nu / (2 * half_u)) - np.array([0, 0, 0.5]),
+                       (v_row + np.array([0, 0, half_v])) * (nv / (2 * half_v)) - np.array([0, 0, 0.5])])
+        warped = cv2.warpAffine(image, m, (w, h), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                                borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        region.pixels += warped * rgb

@@ -184,3 +184,13 @@ def test_scatter_streak_count_and_spread():
     angles = streak_angles(el, 0.7)
     assert angles[0] == pytest.approx(0.7) and len(set(np.round(angles, 6))) == 3
     assert np.all(np.abs(angles - 0.7) <= 0.4 + 1e-9)
+
+
+def test_scatter_streak_haze_is_a_soft_wider_glow_around_the_line():
+    light = (256.0, 192.0)
+    base = {"type": "SCATTER_STREAK", "rotation": 0.0, "scale_y": 0.04}
+    plain = luminance(render([base], light=light))[:, 256 + 100]
+    hazy = luminance(render([{**base, "streak_haze": 0.2}], light=light))[:, 256 + 100]
+    assert hazy[192] == pytest.approx(plain[192] * 1.2, rel=0.05)
+    off = 192 + 15  # 7 streak widths away: nothing without haze, a soft glow with it
+    assert plain[off] < 1e-4 * plain[192] and hazy[off] > 0.05 * hazy[192]

@@ -31,6 +31,8 @@ REAL_SPECIAL = {
                                     "random angle of the 2nd, 3rd.. streak around rotation, radians"),
         "streak_seed": Prop("int", 0, 0, None, "seed of the streaks' random angles"),
         "streak_widening": Prop("float", 1.0, 0.0, 20.0, "extra width near the light (1 = twice as wide)"),
+        "streak_haze": Prop("float", 0.0, 0.0, 10.0,
+                            "soft glow around the streak: brightness of a 5x wider profile (fraction)"),
         "spectral_spread": Prop("float", 0.0, 0.0, 2.0,
                                 "red and blue images shifted across the streak, in streak widths"),
     },

@@ -9,7 +9,9 @@ Each streak runs through the element centre in both directions. Along it
 with p = ``light_falloff`` and ``taper`` a smooth fade over the last 30 % of
 the half length ``scale_x``; across it the profile is a Gaussian of
 half width ``scale_y`` x (1 + ``streak_widening`` x exp(-a / (0.1 length))),
-so the streak is slightly wider near the light. ``spectral_spread`` shifts
+so the streak is slightly wider near the light; ``streak_haze`` adds a
+profile HAZE_WIDTH times wider with that fraction of the brightness (the soft
+glow around a real streak). ``spectral_spread`` shifts
 the red and blue images to either side of the streak (in streak widths).
 Streak 0 lies at ``rotation``; the others at ``rotation`` + a random angle
 up to ``streak_angle_spread`` (``streak_seed``).
@@ -35,6 +37,7 @@ TAPER = 0.3         # fraction of the half length over which the end fades
 NEAR = 0.1          # widening decays over this fraction of the half length
 SIGMAS = 4.0        # strip half height, in (widest) streak widths
 MIN_WIDTH_PX = 0.7  # thinner streaks are drawn this wide (no aliasing)
+HAZE_WIDTH = 5.0    # the haze profile is this many times wider than the streak
 
 
 def streak_angles(el: dict, rotation: float) -> np.ndarray:
@@ -54,9 +57,9 @@ def along(a: np.ndarray, length: float, falloff: float) -> np.ndarray:
 
 
 def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,
-          step_u: float, step_v: float) -> tuple[np.ndarray, float, float]:
+          step_u: float, step_v: float, haze: float = 0.0) -> tuple[np.ndarray, float, float]:
     """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px)."""
-    half_v = SIGMAS * width_px * (1 + widening) * (1 + spread)
+    half_v = SIGMAS * width_px * (1 + widening) * (HAZE_WIDTH if haze > 0 else 1 + spread)
     nu = max(2, int(math.ceil(2 * length_px / step_u)))
     nv = max(2, int(math.ceil(2 * half_v / step_v)))
     a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * length_px / nu) - length_px
@@ -67,6 +70,9 @@ def strip(length_px: float, width_px: float, widening: float, falloff: float, sp
     for ch, shift in enumerate((spread, 0.0, -spread)):
         z = (v[:, None] - shift * width[None, :]) / width[None, :]
         out[..., ch] = amp[None, :] * np.exp(-0.5 * z * z)
+    if haze > 0:
+        z = v[:, None] / (HAZE_WIDTH * width[None, :])
+        out += (np.float32(haze) * amp[None, :] * np.exp(-0.5 * z * z))[..., None]
     return out, length_px, half_v
 
 
@@ -87,7 +93,8 @@ def render(el: dict, ctx, canvas) -> None:
     f = float(factor)
     step_v = min(f, width_px / 3)
     image, half_u, half_v = strip(length_px, width_px, float(el["streak_widening"]), float(el["light_falloff"]),
-                                  float(el["spectral_spread"]), step_u=f, step_v=step_v)
+                                  float(el["spectral_spread"]), step_u=f, step_v=step_v,
+                                  haze=float(el["streak_haze"]))
     nv, nu = image.shape[:2]
     h, w = region.pixels.shape[:2]
     x0, y0 = float(region.xs[0]), float(region.ys[0])

@@ -1,0 +1,80 @@
+"""The realistic presets look like a real camera's flare: measured on flare-only renders on black."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from lfw.colorspace import encode_srgb8
+from lfw.render import render_flare
+from lfw.spec import load_spec, sample_spec
+
+REALISTIC = ("smartphone_night", "dslr_zoom_sun", "dashcam_windshield_night", "double_gauss_street")
+W, H = 1024, 768
+LIGHT = (300.0, 250.0)
+LUMA = np.array([0.2126, 0.7152, 0.0722], np.float32)
+SEEDS = range(20)
+
+_YS, _XS = np.mgrid[0:H, 0:W]
+DIST = np.hypot(_XS + 0.5 - LIGHT[0], _YS + 0.5 - LIGHT[1])
+
+
+def render_night(seed, name="smartphone_night", light=LIGHT):
+    return render_flare(sample_spec(load_spec(name), seed), W, H, light)
+
+
+def circle_profile(lum, radius, samples=1440):
+    """Luminance (bilinear) at ``samples`` directions on a circle around LIGHT; only points inside the frame."""
+    theta = np.arange(samples) * (2 * math.pi / samples)
+    x = LIGHT[0] + radius * np.cos(theta) - 0.5
+    y = LIGHT[1] - radius * np.sin(theta) - 0.5
+    inside = (x >= 0) & (x <= W - 1) & (y >= 0) & (y <= H - 1)
+    x, y = x[inside], y[inside]
+    x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
+    x1, y1 = np.minimum(x0 + 1, W - 1), np.minimum(y0 + 1, H - 1)
+    fx, fy = x - x0, y - y0
+    return (lum[y0, x0] * (1 - fx) * (1 - fy) + lum[y0, x1] * fx * (1 - fy)
+            + lum[y1, x0] * (1 - fx) * fy + lum[y1, x1] * fx * fy)
+
+
+@pytest.fixture(scope="module")
+def night_renders():
+    return {seed: render_night(seed) for seed in SEEDS}
+
+
+def test_smartphone_night_core_is_saturated_for_every_seed(night_renders):
+    near = DIST <= 2.0
+    for seed, img in night_renders.items():
+        assert encode_srgb8(img[220:280, 270:330])[near[220:280, 270:330]].min() >= 250, f"seed {seed}"
+
+
+def test_smartphone_night_veiling_glare_is_a_power_law_reaching_the_far_corner(night_renders):
+    radii = np.geomspace(32, 512, 12)
+    rings = [(DIST >= r - 1.5) & (DIST < r + 1.5) for r in radii]
+    for seed, img in night_renders.items():
+        lum = img @ LUMA
+        median = np.array([np.median(lum[ring]) for ring in rings])
+        slope = float(np.polyfit(np.log(radii), np.log(median), 1)[0])
+        assert -3.5 <= slope <= -0.5, f"seed {seed}: log-log slope {slope:.2f}"
+        assert encode_srgb8(img[-1:, -1:])[0, 0].max() >= 2, f"seed {seed}: far corner black"
+
+
+def test_smartphone_night_streak_stands_out_on_circles_around_the_light(night_renders):
+    for seed, img in night_renders.items():
+        lum = img @ LUMA
+        for radius in (300, 450):
+            values = circle_profile(lum, radius)
+            assert values.max() >= 4 * np.median(values), f"seed {seed}, radius {radius}"
+
+
+def test_smartphone_night_ghost_near_the_mirrored_point_in_most_seeds(night_renders):
+    mirrored = (W - LIGHT[0], H - LIGHT[1])
+    ring_radius = math.hypot(mirrored[0] - LIGHT[0], mirrored[1] - LIGHT[1])
+    ring = (DIST >= ring_radius - 2) & (DIST < ring_radius + 2)
+    near_mirror = ring & (np.hypot(_XS + 0.5 - mirrored[0], _YS + 0.5 - mirrored[1]) <= 20)
+    found = 0
+    for img in night_renders.values():
+        lum = img @ LUMA
+        found += lum[near_mirror].mean() > 1.15 * np.median(lum[ring])
+    assert found >= 0.75 * len(night_renders), f"ghost at the mirrored point in only {found} of {len(night_renders)} seeds"

@@ -24,6 +24,7 @@ from lfw.composite import composite
 from lfw.imageio import IMAGE_SUFFIXES, ImageReadError, read_rgb8
 from lfw.origins import random_origin
 from lfw.render import render_flares
+from lfw.render.renderer import light_fade
 from lfw.spec import FlareTemplate, sample_seed, sample_spec
 
 ORIGIN_MODES = ("random", "fixed", "auto")
@@ -165,6 +166,7 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
     record = {"seed": int(seed), "width": int(width), "height": int(height), "lights": len(lights),
               "light_seeds": [int(ls) for ls, _ in lights],
               "origins": [[float(o[0]), float(o[1])] for _, o in lights],
+              "fades": [round(light_fade(spec, width, height, origin), 4) for spec, (_, origin) in zip(specs, lights)],
               "specs": [s.to_json() for s in specs],
               "composite": options.mode if clean is not None else None}
     return Rendered(image=image, clean=clean, flare=flare, record=record)

@@ -40,10 +40,23 @@ def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width
     return canvas.result()
 
 
+def _context(spec: FlareSpec, frame: Frame, light_px) -> FlareContext:
+    g = spec.globals
+    return FlareContext(frame=frame, light_px=(float(light_px[0]), float(light_px[1])),
+                        color=tuple(g["color"][:3]), scale=g["scale"], intensity=g["intensity"])
+
+
+def light_fade(spec: FlareSpec, width: int, height: int, light_px: tuple[float, float]) -> float:
+    """Brightness factor of a flare from its light's place: 1 inside the frame, falling
+    to 0 ``border_distance`` units outside it (the add-on's border fade, ``detect_borders``)."""
+    g = spec.globals
+    ctx = _context(spec, Frame(int(width), int(height)), light_px)
+    return border_fade(ctx, bool(g["detect_borders"]), g["border_distance"])
+
+
 def _render_into(canvas: Canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
     g = spec.globals
-    ctx = FlareContext(frame=frame, light_px=(float(light_px[0]), float(light_px[1])),
-                       color=tuple(g["color"][:3]), scale=g["scale"], intensity=g["intensity"])
+    ctx = _context(spec, frame, light_px)
     fade = border_fade(ctx, bool(g["detect_borders"]), g["border_distance"])
     if fade <= 0:
         return

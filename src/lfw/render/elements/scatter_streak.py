@@ -8,9 +8,9 @@ Each streak runs through the element centre in both directions. Along it
 
 with p = ``light_falloff`` and ``taper`` a smooth fade over the last 30 % of
 the half length ``scale_x``; across it the profile is a Gaussian of
-half width ``scale_y`` x (1 + ``streak_widening`` x exp(-a / (0.1 length))),
+half width ``scale_y`` x (1 + ``streak_widening`` x exp(-a / (0.25 length))),
 so the streak is slightly wider near the light; ``streak_haze`` adds a
-profile HAZE_WIDTH times wider with that fraction of the brightness (the soft
+profile HAZE_WIDTH times the far width with that fraction of the brightness (the soft
 glow around a real streak). ``spectral_spread`` shifts
 the red and blue images to either side of the streak (in streak widths).
 Streak 0 lies at ``rotation``; the others at ``rotation`` + a random angle
@@ -34,7 +34,7 @@ from lfw.render.elements._lamp import lamp_rgb
 
 KNEE = 0.05         # a0 as a fraction of the half length
 TAPER = 0.3         # fraction of the half length over which the end fades
-NEAR = 0.1          # widening decays over this fraction of the half length
+NEAR = 0.25         # widening decays over this fraction of the half length
 SIGMAS = 4.0        # strip half height, in (widest) streak widths
 MIN_WIDTH_PX = 0.7  # thinner streaks are drawn this wide (no aliasing)
 HAZE_WIDTH = 5.0    # the haze profile is this many times wider than the streak
@@ -59,7 +59,7 @@ def along(a: np.ndarray, length: float, falloff: float) -> np.ndarray:
 def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,
           step_u: float, step_v: float, haze: float = 0.0) -> tuple[np.ndarray, float, float]:
     """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px)."""
-    half_v = SIGMAS * width_px * (1 + widening) * (HAZE_WIDTH if haze > 0 else 1 + spread)
+    half_v = SIGMAS * width_px * max((1 + widening) * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0)
     nu = max(2, int(math.ceil(2 * length_px / step_u)))
     nv = max(2, int(math.ceil(2 * half_v / step_v)))
     a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * length_px / nu) - length_px
@@ -71,7 +71,7 @@ def strip(length_px: float, width_px: float, widening: float, falloff: float, sp
         z = (v[:, None] - shift * width[None, :]) / width[None, :]
         out[..., ch] = amp[None, :] * np.exp(-0.5 * z * z)
     if haze > 0:
-        z = v[:, None] / (HAZE_WIDTH * width[None, :])
+        z = v[:, None] / np.float32(HAZE_WIDTH * width_px)  # the haze does not widen near the light
         out += (np.float32(haze) * amp[None, :] * np.exp(-0.5 * z * z))[..., None]
     return out, length_px, half_v
 

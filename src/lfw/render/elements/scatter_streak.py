@@ -67,13 +67,44 @@ def strip(length_px: float, width_px: float, widening: float, falloff: float, sp
     width = width_px * (1 + widening * np.exp(-np.abs(a) / (NEAR * length_px)))
     amp = along(a, length_px, falloff)
     out = np.empty((nv, nu, 3), np.float32)
+    inv_width = (1.0 / width)[None, :]
     for ch, shift in enumerate((spread, 0.0, -spread)):
-        z = (v[:, None] - shift * width[None, :]) / width[None, :]
+        if ch and spread == 0:
+            out[..., ch] = out[..., 0]
+            continue
+        z = (v[:, None] - shift * width[None, :]) * inv_width
         out[..., ch] = amp[None, :] * np.exp(-0.5 * z * z)
     if haze > 0:
         z = v[:, None] / np.float32(HAZE_WIDTH * width_px)  # the haze does not widen near the light
         out += (np.float32(haze) * amp[None, :] * np.exp(-0.5 * z * z))[..., None]
     return out, length_px, half_v
+
+
+def bands(cx: float, cy: float, angle: float, half_u: float, half_v: float, factor: int) -> list[tuple]:
+    """Pixel boxes that cover the streak's strip without overlapping.
+
+    A diagonal streak's own bounding box is most of the frame; cut along its
+    main screen axis into bands (edges on the level's sample grid, so no
+    sample falls in two bands) whose boxes only cover the strip.
+    """
+    c, s = math.cos(angle), math.sin(angle)
+    horizontal = abs(c) >= abs(s)
+    along_c, across_s = (c, s) if horizontal else (s, c)
+    slope = across_s / along_c  # screen offset across per pixel along the main axis
+    thick = half_v / abs(along_c)  # the strip's half thickness measured across the main axis
+    centre_main, centre_cross = (cx, cy) if horizontal else (cy, cx)
+    reach = half_u * abs(along_c) + half_v * abs(across_s)
+    lo = math.floor((centre_main - reach) / factor) * factor
+    hi = math.ceil((centre_main + reach) / factor) * factor
+    step = max(factor, int(math.ceil(max(64.0, 4 * half_v) / factor)) * factor)
+    boxes = []
+    for m0 in range(int(lo), int(hi), step):
+        m1 = min(m0 + step, int(hi))
+        # direction (c, -s) on screen: the cross coordinate moves by -slope per unit along
+        k0, k1 = centre_cross - (m0 - centre_main) * slope, centre_cross - (m1 - centre_main) * slope
+        q0, q1 = min(k0, k1) - thick - factor, max(k0, k1) + thick + factor
+        boxes.append((m0, q0, m1, q1) if horizontal else (q0, m0, q1, m1))
+    return boxes
 
 
 def render(el: dict, ctx, canvas) -> None:
@@ -86,8 +117,7 @@ def render(el: dict, ctx, canvas) -> None:
     width_px = max(sy * unit, MIN_WIDTH_PX)
     factor = canvas.level_for(width_px, 2.5)
     cx, cy = ctx.frame.to_px(*element_center(el, ctx))
-    region = canvas.region(factor, cx - length_px, cy - length_px, cx + length_px, cy + length_px)
-    if region.empty:
+    if canvas.region(factor, cx - length_px, cy - length_px, cx + length_px, cy + length_px).empty:
         return
     rgb = (element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)).astype(np.float32)
     f = float(factor)
@@ -96,16 +126,19 @@ def render(el: dict, ctx, canvas) -> None:
                                   float(el["spectral_spread"]), step_u=f, step_v=step_v,
                                   haze=float(el["streak_haze"]))
     nv, nu = image.shape[:2]
-    h, w = region.pixels.shape[:2]
-    x0, y0 = float(region.xs[0]), float(region.ys[0])
     for angle in streak_angles(el, element_rotation(el, ctx)):
         c, s = math.cos(angle), math.sin(angle)
-        # region sample (j, i) -> pixel (x0 + j f, y0 + i f); a along (c, -s) on screen, v along (-s, -c)
-        px, py = x0 - cx, y0 - cy
-        a_row = np.array([c * f, -s * f, px * c - py * s])
-        v_row = np.array([-s * f, -c * f, -px * s - py * c])
-        m = np.vstack([(a_row + np.array([0, 0, half_u])) * (nu / (2 * half_u)) - np.array([0, 0, 0.5]),
-                       (v_row + np.array([0, 0, half_v])) * (nv / (2 * half_v)) - np.array([0, 0, 0.5])])
-        warped = cv2.warpAffine(image, m, (w, h), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
-                                borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-        region.pixels += warped * rgb
+        for box in bands(cx, cy, angle, half_u, half_v, factor):
+            region = canvas.region(factor, *box)
+            if region.empty:
+                continue
+            h, w = region.pixels.shape[:2]
+            # region sample (j, i) -> pixel (x0 + j f, y0 + i f); a along (c, -s) on screen, v along (-s, -c)
+            px, py = float(region.xs[0]) - cx, float(region.ys[0]) - cy
+            a_row = np.array([c * f, -s * f, px * c - py * s])
+            v_row = np.array([-s * f, -c * f, -px * s - py * c])
+            m = np.vstack([(a_row + np.array([0, 0, half_u])) * (nu / (2 * half_u)) - np.array([0, 0, 0.5]),
+                           (v_row + np.array([0, 0, half_v])) * (nv / (2 * half_v)) - np.array([0, 0, 0.5])])
+            warped = cv2.warpAffine(image, m, (w, h), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                                    borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+            region.pixels += warped * rgb

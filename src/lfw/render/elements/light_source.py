@@ -30,6 +30,8 @@ from lfw.render.elements._lamp import lamp_rgb
 
 TAIL_FLOOR = 1e-6  # the drawn box ends where halo(r) falls below this (then fades smoothly)
 MAX_REACH = 400.0  # ... but at most this many disc radii
+INNER = (4.0, 8.0)  # full resolution inside INNER[1] disc radii; the smooth tail beyond INNER[0]
+                    # goes to a coarse level (a smooth hand-over between the two radii)
 
 
 def reach(falloff: float) -> float:
@@ -49,6 +51,27 @@ def profiles(r: np.ndarray, falloff: float) -> tuple[np.ndarray, np.ndarray]:
     return core * window, halo * window
 
 
+def _inner_weight(r: np.ndarray) -> np.ndarray:
+    """1 inside INNER[0] disc radii, 0 beyond INNER[1], smooth in between."""
+    t = np.clip((np.float32(INNER[1]) - r) / np.float32(INNER[1] - INNER[0]), 0.0, 1.0)
+    return t * t * (3 - 2 * t)
+
+
+def _draw(region, center, unit, sx, sy, rotation, falloff, white, colour, part) -> None:
+    if region.empty:
+        return
+    dx, dy = offsets_units(region, center, unit)
+    u, v = rotate(dx, dy, rotation)
+    r = np.sqrt((u / np.float32(sx)) ** 2 + (v / np.float32(sy)) ** 2)
+    core, halo = profiles(r, falloff)
+    w = _inner_weight(r)
+    if part == "outer":
+        w = 1.0 - w
+    add_rgb(region, core * w, white)
+    if colour is not None:
+        add_rgb(region, halo * w, colour)
+
+
 def render(el: dict, ctx, canvas) -> None:
     visible = gain_and_scale(el, ctx)
     if visible is None:
@@ -59,16 +82,15 @@ def render(el: dict, ctx, canvas) -> None:
     extent = reach(el["light_falloff"])
     rotation = element_rotation(el, ctx)
     c, s = math.cos(rotation), math.sin(rotation)
-    half_w = math.hypot(sx * c, sy * s) * unit * extent
-    half_h = math.hypot(sx * s, sy * c) * unit * extent
-    region = box_region(canvas, 1, center, half_w, half_h)
-    if region.empty:
-        return
-    dx, dy = offsets_units(region, center, unit)
-    u, v = rotate(dx, dy, rotation)
-    r = np.sqrt((u / np.float32(sx)) ** 2 + (v / np.float32(sy)) ** 2)
-    core, halo = profiles(r, el["light_falloff"])
-    colour = element_color(el, ctx) * lamp_rgb(el)
-    add_rgb(region, core, np.full(3, gain, np.float32))
-    if el["bloom"] > 0:
-        add_rgb(region, halo, colour * np.float32(gain * el["bloom"]))
+    half_w = math.hypot(sx * c, sy * s) * unit
+    half_h = math.hypot(sx * s, sy * c) * unit
+    white = np.full(3, gain, np.float32)
+    colour = element_color(el, ctx) * lamp_rgb(el) * np.float32(gain * el["bloom"]) if el["bloom"] > 0 else None
+    args = (center, unit, sx, sy, rotation, el["light_falloff"], white, colour)
+    # the disc and the start of its bloom at full resolution ...
+    inner = box_region(canvas, 1, center, half_w * INNER[1], half_h * INNER[1])
+    _draw(inner, *args, part="inner")
+    # ... the smooth tail (features >= INNER[0] disc radii) on a coarse level
+    factor = canvas.level_for(min(sx, sy) * unit * INNER[0], 8.0)
+    outer = box_region(canvas, factor, center, half_w * extent, half_h * extent)
+    _draw(outer, *args, part="outer")

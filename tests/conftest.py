@@ -41,3 +41,13 @@ def photo_folder(tmp_path):
 def write_json(path: Path, data) -> Path:
     path.write_text(json.dumps(data))
     return path
+
+
+# Hypothesis keeps its cache in the system's temp folder: the suite never writes into the checkout.
+try:
+    import tempfile
+
+    from hypothesis.configuration import set_hypothesis_home_dir
+    set_hypothesis_home_dir(Path(tempfile.gettempdir()) / "lfw-tests-hypothesis")
+except ImportError:  # pragma: no cover - hypothesis is a test dependency
+    pass

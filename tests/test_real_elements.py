@@ -194,3 +194,41 @@ def test_scatter_streak_haze_is_a_soft_wider_glow_around_the_line():
     assert hazy[192] == pytest.approx(plain[192] * 1.2, rel=0.05)
     off = 192 + 15  # 7 streak widths away: nothing without haze, a soft glow with it
     assert plain[off] < 1e-4 * plain[192] and hazy[off] > 0.05 * hazy[192]
+
+
+# ---- any valid values: finite, non-negative light -------------------------------------------------
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+from lfw.spec.properties import element_props  # noqa: E402
+
+REAL_TYPES = ("LIGHT_SOURCE", "VEILING_GLARE", "SCATTER_STREAK")
+_SOFT_CAP = {"intensity": 200.0, "scale_x": 12.0, "scale_y": 2.0, "streak_seed": 10_000}
+
+
+@st.composite
+def real_element(draw):
+    etype = draw(st.sampled_from(REAL_TYPES))
+    el = {"type": etype}
+    common = ("intensity", "scale_x", "scale_y", "light_falloff", "rotation", "position")
+    for name, prop in element_props(etype).items():
+        if name not in common and name in element_props("GLOW"):
+            continue  # the other common properties work as for every element
+        if prop.kind == "float":
+            lo = prop.lo if prop.lo is not None else -10.0
+            hi = min(prop.hi if prop.hi is not None else 10.0, _SOFT_CAP.get(name, 1e9))
+            el[name] = draw(st.floats(lo, hi, allow_nan=False))
+        elif prop.kind in ("int", "enum"):
+            lo = int(prop.lo or 0)
+            hi = int(min(prop.hi if prop.hi is not None else 100, _SOFT_CAP.get(name, 1e9)))
+            el[name] = draw(st.integers(lo, hi))
+    return el
+
+
+@settings(max_examples=40, deadline=None, database=None)
+@given(el=real_element(), x=st.floats(-60, 160), y=st.floats(-60, 120))
+def test_real_elements_render_finite_nonnegative_light_for_any_valid_values(el, x, y):
+    spec = sample_spec(parse_spec({"elements": [el]}, strict=True), 0)
+    img = render_flare(spec, 96, 64, (x, y))
+    assert img.shape == (64, 96, 3) and img.dtype == np.float32
+    assert np.all(np.isfinite(img)) and img.min() >= 0

@@ -6,6 +6,7 @@ from functools import lru_cache
 import numpy as np
 
 LAMPS = ("white", "d65", "tungsten", "sodium", "led")
+MIN_TEMPERATURE_K = 1000.0
 
 
 @lru_cache(maxsize=64)
@@ -22,8 +23,11 @@ def lamp_rgb(el: dict) -> np.ndarray:
     """Linear RGB of the element's lamp, brightest channel 1 (white balance: equal energy).
 
     ``temperature`` > 0 (K) gives a blackbody and overrides ``light_spectrum``
-    (quantised to 50 K so datasets share a few cached colours).
+    (quantised to 50 K so datasets share a few cached colours; at least
+    MIN_TEMPERATURE_K, below which nothing glows visibly).
     """
     lamp = LAMPS[int(el["light_spectrum"]) % len(LAMPS)]
-    temperature = round(float(el["temperature"]) / 50.0) * 50.0
+    temperature = float(el["temperature"])
+    if temperature > 0:
+        temperature = round(max(temperature, MIN_TEMPERATURE_K) / 50.0) * 50.0
     return np.asarray(_spectrum_rgb(lamp, temperature), np.float32)

@@ -30,6 +30,7 @@ from lfw.render.elements._lamp import lamp_rgb
 
 TAIL_FLOOR = 1e-6  # the drawn box ends where halo(r) falls below this (then fades smoothly)
 MAX_REACH = 400.0  # ... but at most this many disc radii
+MIN_RADIUS_PX = 0.05  # smaller discs are drawn this size (a point source still shows)
 INNER = (4.0, 8.0)  # full resolution inside INNER[1] disc radii; the smooth tail beyond INNER[0]
                     # goes to a coarse level (a smooth hand-over between the two radii)
 
@@ -43,9 +44,10 @@ def reach(falloff: float) -> float:
 def profiles(r: np.ndarray, falloff: float) -> tuple[np.ndarray, np.ndarray]:
     """(core, halo) at r disc radii; both 1 at r = 0 and smoothly 0 at ``reach``."""
     n = np.float32(max(falloff, 0.5))
-    rn = r ** n
-    halo = 1.0 / (1.0 + rn)
-    core = 1.0 / (1.0 + rn * rn)
+    with np.errstate(over="ignore"):  # r^n -> inf far out (steep falloffs): the profile is 0 there
+        rn = r ** n
+        halo = 1.0 / (1.0 + rn)
+        core = 1.0 / (1.0 + rn * rn)
     t = np.clip(r / np.float32(reach(falloff)), 0.0, 1.0)
     window = (1.0 - t * t) ** 2
     return core * window, halo * window
@@ -78,6 +80,7 @@ def render(el: dict, ctx, canvas) -> None:
         return
     gain, sx, sy = visible
     unit = ctx.frame.unit
+    sx, sy = max(sx, MIN_RADIUS_PX / unit), max(sy, MIN_RADIUS_PX / unit)
     center = ctx.frame.to_px(*element_center(el, ctx))
     extent = reach(el["light_falloff"])
     rotation = element_rotation(el, ctx)

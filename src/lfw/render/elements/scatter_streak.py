@@ -51,7 +51,8 @@ def streak_angles(el: dict, rotation: float) -> np.ndarray:
 def along(a: np.ndarray, length: float, falloff: float) -> np.ndarray:
     """Brightness along a streak at distance ``a`` from the light (same unit as ``length``)."""
     a = np.abs(a)
-    base = 1.0 / (1.0 + (a / (KNEE * length)) ** falloff)
+    with np.errstate(over="ignore"):  # steep falloffs overflow far out, where the streak is 0
+        base = 1.0 / (1.0 + (a / (KNEE * length)) ** falloff)
     t = np.clip((length - a) / (TAPER * length), 0.0, 1.0)
     return base * t * t * (3 - 2 * t)
 
@@ -114,6 +115,8 @@ def render(el: dict, ctx, canvas) -> None:
     gain, sx, sy = visible
     unit = ctx.frame.unit
     length_px = sx * unit
+    if length_px < 1.0:
+        return  # shorter than a pixel: no streak
     width_px = max(sy * unit, MIN_WIDTH_PX)
     factor = canvas.level_for(width_px, 2.5)
     cx, cy = ctx.frame.to_px(*element_center(el, ctx))

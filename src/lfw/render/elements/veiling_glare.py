@@ -19,10 +19,13 @@ from lfw.render.context import element_center, element_color, element_rotation, 
 from lfw.render.elements._grid import offsets_units, rotate
 from lfw.render.elements._lamp import lamp_rgb
 
+MIN_KNEE_PX = 0.05  # smaller knees are drawn this size
+
 
 def glare_profile(r: np.ndarray, falloff: float) -> np.ndarray:
-    """1 / (1 + r^n) at r knee radii."""
-    return 1.0 / (1.0 + r ** np.float32(falloff))
+    """1 / (1 + r^n) at r knee radii (0 where r^n overflows)."""
+    with np.errstate(over="ignore"):
+        return 1.0 / (1.0 + r ** np.float32(falloff))
 
 
 def render(el: dict, ctx, canvas) -> None:
@@ -31,6 +34,7 @@ def render(el: dict, ctx, canvas) -> None:
         return
     gain, sx, sy = visible
     unit = ctx.frame.unit
+    sx, sy = max(sx, MIN_KNEE_PX / unit), max(sy, MIN_KNEE_PX / unit)
     center = ctx.frame.to_px(*element_center(el, ctx))
     spread = float(el["chromatic_spread"])
     knee_px = min(sx, sy) * unit * (1 - spread)

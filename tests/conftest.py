@@ -1,4 +1,5 @@
 import json
+import os
 from pathlib import Path
 
 import cv2
@@ -41,3 +42,14 @@ def photo_folder(tmp_path):
 def write_json(path: Path, data) -> Path:
     path.write_text(json.dumps(data))
     return path
+
+
+def lfw_env() -> dict:
+    """Environment for a child ``python -m lfw...`` that imports this same lfw, whatever its cwd.
+
+    (A relative ``PYTHONPATH=src`` would otherwise resolve against the child's folder.)
+    """
+    import lfw
+    src = str(Path(lfw.__file__).resolve().parents[1])
+    rest = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([src] + rest)}

@@ -154,7 +154,9 @@ def run_presets(args) -> int:
             raise UsageError("`lfw presets show NAME` needs a preset name")
         path = preset_path(args.name)
         if path is None:
-            raise UsageError(f"no preset named {args.name!r}; presets: {', '.join(preset_names())}")
+            from lfw.suggest import did_you_mean
+            raise UsageError(f"no preset named {args.name!r}{did_you_mean(args.name, preset_names())} "
+                             f"(presets: {', '.join(preset_names())})")
         print(path.read_text(encoding="utf-8"), end="")
         return 0
     names = preset_names()
@@ -175,6 +177,7 @@ def run_convert(args) -> int:
 def run_validate(args) -> int:
     template = load_template(args.lf_params, args.strict)
     kinds = ", ".join(e.type for e in template.elements) or "no elements"
-    print(f"{args.lf_params}: OK ({len(template.elements)} elements: {kinds}; "
+    n = len(template.elements)
+    print(f"{args.lf_params}: OK ({n} element{'s' * (n != 1)}: {kinds}; "
           f"{'has ranges' if template.is_random else 'no ranges'})")
     return 0

@@ -7,15 +7,20 @@ import sys
 from lfw import __version__
 from lfw.cli import commands, gen_cmd, setup_cmd, preview_cmd
 from lfw.cli.common import UsageError
+from lfw.cli.typos import find_typo
 
 DESCRIPTION = """\
 lfw — Lens Flare Wizard: lens-flare training data without Blender.
 
-  lfw gen --source photos/ --output out/        flare every image of a folder
-  lfw gen --source 8 --output out/              8 flare-only images on black
-  lfw render -lf lf_spark.json -o one.png       one image, for previews
-  lfw presets                                   the built-in flare presets
-  lfw preview -lf vintage -n 16 -o sheet.jpg    a contact sheet of a spec's variety
+  lfw gen --source photos/ --output out/             flare every image of a folder
+  lfw gen --source 8 --output flares/                8 flare-only images on black
+  lfw render -lf lf_spark.json -o one.png            one image, for previews
+  lfw presets                                        the built-in flare presets
+  lfw preview -lf vintage_lens -n 16 -o sheet.jpg    a contact sheet of a spec's variety
+  lfw validate -lf my_flare.json                     check a spec, see every problem at once
+  lfw setup -lf my_flare.json                        compose a flare in the browser editor
+
+every command has its own --help.
 """
 
 
@@ -36,6 +41,11 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv:
         parser.print_help(sys.stderr)
+        return 2
+    typo = find_typo(parser, argv)
+    if typo:
+        command, message = typo
+        print(f"lfw{' ' + command if command else ''}: error: {message}", file=sys.stderr)
         return 2
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

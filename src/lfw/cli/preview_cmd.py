@@ -13,7 +13,7 @@ one grid image, each tile labelled with its seed; `lfw render -lf SPEC
 --seed S` draws the same spec again.
 
 examples:
-  lfw preview -lf vintage -n 16 -o sheet.jpg
+  lfw preview -lf vintage_lens -n 16 -o sheet.jpg
   lfw preview -lf my_spec.json -n 12 --cols 4 --ref_image street.jpg -o sheet.png
 """
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import os
+from itertools import islice
 from pathlib import Path
 
 from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
@@ -19,9 +20,7 @@ def load_spec(name_or_path: str | os.PathLike, *, strict: bool = False) -> Flare
     if not path.exists():
         preset = preset_path(str(name_or_path))
         if preset is None:
-            from lfw.presets import preset_names
-            raise SpecError([f"no such file, and not a preset name (presets: {', '.join(preset_names())})"],
-                            str(name_or_path))
+            raise SpecError([_not_found_message(path)], str(name_or_path))
         path = preset
     if path.is_dir():
         raise SpecError(["is a folder, expected a JSON spec file"], str(path))
@@ -30,6 +29,23 @@ def load_spec(name_or_path: str | os.PathLike, *, strict: bool = False) -> Flare
     except (OSError, UnicodeDecodeError) as exc:
         raise SpecError([f"cannot read: {exc}"], str(path)) from None
     return loads_spec(text, source=str(path), base_dir=path.resolve().parent, strict=strict)
+
+
+def _not_found_message(path: Path) -> str:
+    """'no such file' with the closest preset or sibling spec file, and the preset list."""
+    from lfw.presets import preset_names
+    from lfw.suggest import closest
+    names = preset_names()
+    siblings = []
+    try:
+        if path.parent.is_dir():  # a misspelt file name next to real ones (first 1000 looked at)
+            siblings = [str(p) for p in islice(path.parent.glob("*.json"), 1000)]
+    except OSError:
+        pass
+    stem = path.name[:-5] if path.name.endswith(".json") else path.name
+    match = closest(str(path), siblings) or closest(stem, names)
+    hint = f"; did you mean {match}?" if match else ""
+    return f"no such file, and not a preset name{hint} (presets: {', '.join(names)})"
 
 
 def loads_spec(text: str, *, source: str | None = None, base_dir: Path | None = None,

@@ -9,14 +9,16 @@ from typing import Any
 class SpecError(ValueError):
     """A spec is invalid. ``problems`` lists every ``path: message`` found."""
 
-    def __init__(self, problems: list[str], source: str | None = None):
+    def __init__(self, problems: list[str], source: str | None = None, *, warnings=()):
         self.problems = list(problems)
         self.source = source
+        self.warnings = list(warnings)  # what would only have been a warning, shown with the errors
         where = f"{source}: " if source else ""
         if len(self.problems) == 1:
             text = where + self.problems[0]
         else:
             text = where + f"{len(self.problems)} problems:\n  " + "\n  ".join(self.problems)
+        text += "".join(f"\n  warning: {w}" for w in self.warnings)
         super().__init__(text)
 
 

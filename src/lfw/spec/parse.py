@@ -13,6 +13,7 @@ from typing import Any
 from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
 from lfw.spec.properties import ELEMENT_TYPES, GLOBAL, LABELS, Prop, element_props
 from lfw.spec.values import HSV, RGB, Choice, RandInt, Uniform
+from lfw.suggest import closest, did_you_mean
 
 RANGE_KEYS = ("uniform", "randint", "choice", "hsv")
 
@@ -32,7 +33,7 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
     ``strict``).
     """
     problems = _Problems()
-    unknown: list[str] = []
+    unknown: list[tuple] = []  # (path, key, the known keys there)
     legacy = isinstance(data, list)
     if legacy:
         raw_elements, raw_globals = data, {}
@@ -54,7 +55,7 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
             continue
         prop = GLOBAL.get(key)
         if prop is None:
-            unknown.append(key)
+            unknown.append((key, key, GLOBAL))
             continue
         value = parse_value(raw, prop, key, problems, base_dir)
         if value is not None:
@@ -67,16 +68,24 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
         if element is not None:
             elements.append(element)
 
-    if problems:
-        raise SpecError(problems, source)
+    if strict:  # unknown keys are errors, reported with the other problems
+        problems.extend(f"{path}: unknown property{did_you_mean(key, known)} (strict: unknown properties "
+                        "are errors)" for path, key, known in unknown)
+        unknown = []
     warnings = []
     if unknown:
-        text = "unknown properties ignored: " + ", ".join(unknown)
-        if strict:
-            raise SpecError([text + " (--strict)"], source)
-        warnings.append((f"{source}: " if source else "") + text)
+        warnings.append("unknown properties ignored: " + ", ".join(_with_hint(*u) for u in unknown))
+    if problems:
+        raise SpecError(problems, source, warnings=warnings)
+    warnings = [(f"{source}: " if source else "") + w for w in warnings]
     return FlareTemplate(elements=elements, globals=globals_, global_order=global_order,
                          source=source, base_dir=base_dir, legacy=legacy, warnings=warnings)
+
+
+def _with_hint(path: str, key: str, known) -> str:
+    """``path (did you mean NAME?)`` with the closest known key, or ``path`` alone."""
+    match = closest(key, known)
+    return f"{path} (did you mean {match}?)" if match else path
 
 
 def _parse_element(raw, index, problems: _Problems, unknown: list, base_dir):
@@ -88,8 +97,9 @@ def _parse_element(raw, index, problems: _Problems, unknown: list, base_dir):
         problems.add(f"elements[{index}].type", "missing; one of " + ", ".join(ELEMENT_TYPES))
         return None
     if not isinstance(etype, str) or etype.upper() not in ELEMENT_TYPES:
+        hint = did_you_mean(etype, ELEMENT_TYPES) if isinstance(etype, str) else ""
         problems.add(f"elements[{index}].type",
-                     f"unknown element type {etype!r}; expected one of " + ", ".join(ELEMENT_TYPES))
+                     f"unknown element type {etype!r}{hint} (expected one of {', '.join(ELEMENT_TYPES)})")
         return None
     etype = etype.upper()
     props = element_props(etype)
@@ -103,7 +113,7 @@ def _parse_element(raw, index, problems: _Problems, unknown: list, base_dir):
         if prop is None:
             element.extras[key] = value
             if key != "interpolation2":
-                unknown.append(f"elements[{index}] ({etype}).{key}")
+                unknown.append((path, key, props))
             continue
         parsed = parse_value(value, prop, path, problems, base_dir)
         if parsed is not None:

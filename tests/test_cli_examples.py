@@ -1,0 +1,134 @@
+"""Every example in `lfw --help`, in each command's help and in the README's tour runs and exits 0.
+
+The lines are read from the help text and the README themselves, so an example that
+drifts from the code fails here. They run in a folder holding the files they name
+(photos/, photo.jpg, my_flare.json ...); only sizes and counts are made small
+(see ``shrink``) and a Dask scheduler address is replaced by a local cluster.
+"""
+from __future__ import annotations
+
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from lfw.cli.main import build_parser, main
+from lfw.cli.typos import find_typo
+from tests.conftest import write_json, write_photo
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+SIZE_OPTIONS = ("-rx", "--res_x", "--res-x", "-ry", "--res_y", "--res-y")
+
+
+def help_examples() -> dict[str, list[str]]:
+    """``{"lfw --help": [line, ...], "lfw gen --help": [...], ...}``: the `lfw ...` lines of each help."""
+    parser = build_parser()
+    texts = {"lfw --help": parser.format_help()}
+    for action in parser._actions:
+        for name, sub in (getattr(action, "choices", None) or {}).items():
+            if hasattr(sub, "format_help"):
+                texts[f"lfw {name} --help"] = sub.format_help()
+    blocks = {}
+    for title, text in texts.items():
+        lines = [re.split(r"\s{2,}", m.group(1))[0] for m in re.finditer(r"^\s+(lfw [a-z].*)$", text, re.M)]
+        if lines:
+            blocks[title] = lines
+    return blocks
+
+
+def readme_tour() -> list[str]:
+    text = README.read_text(encoding="utf-8")
+    block = re.search(r"^## A short tour\s*```bash\n(.*?)```", text, re.M | re.S)
+    assert block, "README.md has no '## A short tour' bash block"
+    return [line.split(" #")[0].strip() for line in block.group(1).splitlines() if line.startswith("lfw ")]
+
+
+def make_fixtures(folder: Path) -> None:
+    """The files the examples name, small."""
+    photos = folder / "photos"
+    photos.mkdir()
+    for i, name in enumerate(("beach.jpg", "street.png", "room.jpeg")):
+        write_photo(photos / name, 96, 64, i)
+    for name in ("photo.jpg", "street.jpg", "blender.jpg", "flare_on_black.jpg"):
+        write_photo(folder / name, 96, 64, 7)
+    spec = {"format": "lfw-spec/1", "elements": [{"type": "GLOW", "intensity": 1.0},
+                                                 {"type": "STREAKS", "streaks_count": 4}]}
+    for name in ("my_flare.json", "my_spec.json"):
+        write_json(folder / name, spec)
+
+
+def shrink(argv: list[str], scheduler: str | None) -> list[str]:
+    """The same command with small images and counts; unchanged otherwise."""
+    out, i = [], 0
+    while i < len(argv):
+        word = argv[i]
+        value = argv[i + 1] if i + 1 < len(argv) else None
+        if word in SIZE_OPTIONS and value and int(value) > 512:
+            out += [word, str(int(value) // 10)]  # 1280 x 720 -> 128 x 72
+        elif word in ("-s", "--source", "-n", "--count") and value and value.isdigit():
+            out += [word, str(min(int(value), 3))]
+        elif word == "--workers":
+            out += [word, "2"]
+        elif word == "--scheduler":
+            out += [word, scheduler]
+        elif word.startswith("/"):
+            out.append(word.lstrip("/"))  # an absolute output folder: the same under the test folder
+            i += 1
+            continue
+        else:
+            out.append(word)
+            i += 1
+            continue
+        i += 2
+    if out[0] in ("gen", "render") and not any(o in out for o in SIZE_OPTIONS + ("-ri", "--ref_image")):
+        if not (out[0] == "gen" and Path(out[out.index("-s" if "-s" in out else "--source") + 1]).is_dir()):
+            out += ["-rx", "96", "-ry", "54"]  # on black: 96 x 54 instead of the default 1920 x 1080
+    return out
+
+
+def output_of(argv: list[str]) -> str | None:
+    for flag in ("-o", "--output"):
+        if flag in argv:
+            return argv[argv.index(flag) + 1]
+    return None
+
+
+BLOCKS = {**help_examples(), "README.md's tour": readme_tour()}
+
+
+def test_the_help_and_the_tour_have_examples():
+    assert len(BLOCKS["lfw --help"]) >= 5
+    assert len(BLOCKS["lfw gen --help"]) >= 3 and len(BLOCKS["lfw preview --help"]) >= 2
+    assert len(BLOCKS["README.md's tour"]) >= 8
+
+
+@pytest.mark.parametrize("title", sorted(BLOCKS))
+def test_every_example_runs(title, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    make_fixtures(tmp_path)
+    parser = build_parser()
+    for line in BLOCKS[title]:
+        argv = shlex.split(line)[1:]
+        assert find_typo(parser, argv) is None, f"{title}: {line}: {find_typo(parser, argv)}"
+        if argv[0] == "setup":  # a server that runs until stopped: check it parses (the browser test runs it)
+            parser.parse_args(argv)
+            continue
+        scheduler = None
+        if "--scheduler" in argv:
+            distributed = pytest.importorskip("distributed")
+            cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                               protocol="tcp", host="127.0.0.1", scheduler_port=0,
+                                               dashboard_address=None)
+            scheduler = cluster.scheduler_address
+        try:
+            small = shrink(argv, scheduler)
+            code = main(small)
+        finally:
+            if scheduler:
+                cluster.close()
+        err = capsys.readouterr().err
+        assert code == 0, f"{title}: `{line}` (run as `lfw {' '.join(small)}`) exited {code}: {err}"
+        out = output_of(small)
+        if out:
+            assert (tmp_path / out).exists(), f"{title}: `{line}` did not write {out}"

@@ -1,5 +1,7 @@
 import json
 import os
+import shutil
+import subprocess
 from pathlib import Path
 
 import cv2
@@ -8,6 +10,44 @@ import pytest
 
 DATA = Path(__file__).parent / "data"
 PRESETS = Path(__file__).parent.parent / "src" / "lfw" / "presets"
+CHECKOUT = Path(__file__).resolve().parents[1]
+
+
+def _checkout_files() -> dict[str, tuple[int, int]] | None:
+    """(mtime ns, size) of every tracked or untracked-not-ignored file of the checkout; None if not git."""
+    if not shutil.which("git") or not (CHECKOUT / ".git").exists():
+        return None
+    run = subprocess.run(["git", "-C", str(CHECKOUT), "ls-files", "-z", "--cached", "--others",
+                          "--exclude-standard"], capture_output=True, timeout=60)
+    if run.returncode != 0:
+        return None
+    state = {}
+    for name in filter(None, run.stdout.decode("utf-8", "surrogateescape").split("\0")):
+        try:
+            st = (CHECKOUT / name).stat()
+            state[name] = (st.st_mtime_ns, st.st_size)
+        except OSError:
+            state[name] = (-1, -1)
+    return state
+
+
+def pytest_sessionstart(session):
+    session.config._checkout_before = _checkout_files()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """Tests write only under tmp_path: a run that changed or added files in the checkout fails."""
+    before = getattr(session.config, "_checkout_before", None)
+    after = _checkout_files() if before is not None else None
+    if after is None:
+        return
+    changed = sorted(n for n in before.keys() | after.keys() if before.get(n) != after.get(n))
+    if changed:
+        reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+        text = "tests changed files in the checkout (write under tmp_path instead): " + ", ".join(changed[:20])
+        if reporter:
+            reporter.write_line(text, red=True)
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
 
 
 @pytest.fixture

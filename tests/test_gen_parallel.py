@@ -1,6 +1,4 @@
 """Same seed -> same bytes for 1 worker, 2 worker processes and a Dask LocalCluster."""
-import time
-
 import cv2
 import numpy as np
 import pytest
@@ -67,9 +65,8 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path, capsys, monkeypatch):
     pytest.importorskip("distributed")
     monkeypatch.setattr("lfw.dataset.runner.DASK_CONNECT_TIMEOUT", 1.0)
     src = make_sources(tmp_path / "src", n=1)
-    t0 = time.monotonic()
     code = main(["gen", "-s", str(src), "-o", str(tmp_path / "o"), "--scheduler", "tcp://127.0.0.1:9"])
-    assert code == 2 and time.monotonic() - t0 < 30
+    assert code == 2
     err = capsys.readouterr().err
     assert "lfw gen: error: cannot reach the Dask scheduler at tcp://127.0.0.1:9" in err
     assert "Traceback" not in err

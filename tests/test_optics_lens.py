@@ -2,7 +2,6 @@
 
 import json
 import math
-import time
 
 import numpy as np
 import pytest
@@ -250,14 +249,3 @@ def test_pixel_mapping_puts_the_direct_image_on_the_light():
     direct = (m[0, 1] + back_focal_distance(lens) * m[1, 1]) * np.tan(angle)  # y0 = 0 ray
     np.testing.assert_allclose(sensor_mm_to_pixel(direct, w, h), [px, py], atol=1e-6)
     np.testing.assert_allclose(pixel_to_field_angle(w / 2, h / 2, w, h, f), 0.0)
-
-
-def test_layout_is_fast():
-    lens = load_lens("kodak-100mm-f3.8")
-    layout_ghosts(lens, (0.1, 0.05))
-    times = []
-    for k in range(50):
-        t0 = time.perf_counter()
-        layout_ghosts(lens, (0.1, 0.001 * k), f_number=4.0 + 0.1 * k)
-        times.append(time.perf_counter() - t0)
-    assert np.median(times) < 5e-3

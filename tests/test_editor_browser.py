@@ -8,15 +8,14 @@ import subprocess
 import sys
 import time
 import urllib.request
-from pathlib import Path
-
 import pytest
+
+from tests.conftest import lfw_env
 
 CHROMIUM = "/usr/bin/chromium"
 pytestmark = pytest.mark.skipif(not os.path.exists(CHROMIUM),
                                 reason=f"{CHROMIUM} is missing (apt-get install chromium); "
                                        "the browser test needs it")
-SCREENSHOT = Path(__file__).resolve().parents[1] / "docs" / "images" / "editor.png"
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
         "--disable-sync", "--no-first-run"]
 IMAGE_DIGEST = """async () => {
@@ -40,7 +39,7 @@ def server(tmp_path):
     save = tmp_path / "saved.json"
     proc = subprocess.Popen([sys.executable, "-m", "lfw.cli.main", "setup", "--no-browser", "--port", str(port),
                              "--save", str(save), "--res_x", "800", "--res_y", "450", "-lf", "lf_delta"],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, cwd=tmp_path)
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, cwd=tmp_path, env=lfw_env())
     url = f"http://127.0.0.1:{port}/"
     deadline = time.time() + 30
     while True:
@@ -111,8 +110,7 @@ def test_edit_range_sample_save_and_render(server, tmp_path):
         assert json.loads(undone) != redone and redone["elements"][count]["rotation"]["uniform"][1] == 3
 
         page.wait_for_function(IDLE)
-        SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(SCREENSHOT))
+        page.screenshot(path=str(tmp_path / "editor.png"))  # README's picture: python docs/make_images.py editor
 
         page.click("#save-btn")
         page.wait_for_selector("#status.ok")
@@ -124,6 +122,79 @@ def test_edit_range_sample_save_and_render(server, tmp_path):
     assert streaks["type"] == "STREAKS" and streaks["rotation"] == {"uniform": [streaks["rotation"]["uniform"][0], 3.0]}
     out = tmp_path / "render.png"
     r = subprocess.run([sys.executable, "-m", "lfw.cli.main", "render", "-lf", str(save), "-o", str(out),
-                        "--res_x", "320", "--res_y", "180"], capture_output=True, text=True, timeout=120)
+                        "--res_x", "320", "--res_y", "180"], capture_output=True, text=True, timeout=120,
+                       env=lfw_env())
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size > 0
+
+
+LAYOUT_PROBLEMS = """(panel) => {
+  const box = document.querySelector(panel);
+  const p = box.getBoundingClientRect(), right = p.left + box.clientLeft + box.clientWidth;
+  const name = (e) => e.tagName.toLowerCase() + (e.type ? "[" + e.type + "]" : "") + (e.className ? "." + e.className : "")
+    + (e.textContent.trim() ? " '" + e.textContent.trim() + "'" : "");
+  const out = [];
+  for (const row of box.querySelectorAll(".prop")) {
+    const key = row.dataset.prop, label = row.querySelector(":scope > label");
+    if (label.scrollWidth > label.clientWidth) out.push(`${key}: label cut (${label.scrollWidth} > ${label.clientWidth} px)`);
+    for (const num of row.querySelectorAll("input.num")) {
+      if (num.scrollWidth > num.clientWidth) out.push(`${key}: number ${num.value} cut (${num.scrollWidth} > ${num.clientWidth} px)`);
+    }
+    const parts = [label, ...row.querySelectorAll("input, select, button, textarea")]
+      .map((e) => [e, e.getBoundingClientRect()]).filter(([e, r]) => r.width > 0 && r.height > 0);
+    for (const [e, r] of parts) {
+      if (r.left < p.left - 0.5 || r.right > right + 0.5) out.push(`${key}: ${name(e)} outside the panel`);
+    }
+    for (let i = 0; i < parts.length; i++) {
+      for (let j = i + 1; j < parts.length; j++) {
+        const [a, ra] = parts[i], [b, rb] = parts[j];
+        const w = Math.min(ra.right, rb.right) - Math.max(ra.left, rb.left);
+        const h = Math.min(ra.bottom, rb.bottom) - Math.max(ra.top, rb.top);
+        if (w > 0.5 && h > 0.5) out.push(`${key}: ${name(a)} overlaps ${name(b)} (${w.toFixed(1)} x ${h.toFixed(1)} px)`);
+      }
+    }
+  }
+  return out;
+}"""
+
+
+@pytest.mark.parametrize("width", [1400, 1920])
+def test_property_rows_do_not_overlap_or_cut_their_labels(server, tmp_path, width):
+    """Label, sliders, number boxes and buttons of every row stay apart and inside their panel."""
+    sync_api = pytest.importorskip("playwright.sync_api")
+    url, _ = server
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        page = browser.new_page(viewport={"width": width, "height": 1000})
+        page.goto(url)
+        page.wait_for_selector("#preview[data-seq]")
+        page.wait_for_function(IDLE)
+        states = {"fixed RGB colour": lambda: None}
+        colour = '#global-props [data-prop="color"]'
+
+        def hsv_range():  # the hue range has four boxes beside the range button
+            page.select_option(colour + " select", "hsv")
+            page.click(colour + " button.rng")
+        states["HSV colour range"] = hsv_range
+        problems = []
+        for state, action in states.items():
+            action()
+            page.wait_for_function(IDLE)
+            assert page.locator(colour + " input.num").count() == (6 if "range" in state else 3)
+            problems += [f"{state}: global settings: {m}" for m in page.evaluate(LAYOUT_PROBLEMS, "#global-props")]
+        present = set(page.locator("#element-list li small").all_inner_texts())
+        for kind in page.locator("#add-type option").all_inner_texts():  # one of each type, with its labels
+            if kind not in present:
+                page.select_option("#add-type", kind)
+                page.click("#add-btn")
+        page.click('#element-props [data-prop="rotation"] button.rng')  # a float range: -0.3142 .. 0.3142
+        page.wait_for_function(IDLE)
+        assert page.input_value('#element-props [data-prop="rotation"] .slider.min input.num') == "-0.3142"
+        for i in range(page.locator("#element-list li").count()):  # every element's panel
+            page.click(f'#element-list li[data-index="{i}"] .name')
+            kind = page.inner_text("#element-head .badge")
+            problems += [f"{kind} element: {m}" for m in page.evaluate(LAYOUT_PROBLEMS, "#element-props")]
+        assert len({k.upper() for k in page.locator("#element-list li small").all_inner_texts()}) >= 10
+        page.screenshot(path=str(tmp_path / f"layout-{width}.png"))
+        browser.close()
+    assert not problems, "\n".join(problems)

@@ -244,7 +244,7 @@ function sliderNum(prop, value, onInput, cls) {
   });
   const box = el("div", { class: "slider " + (cls || "") }, slider, num);
   box.setValue = (x) => { num.value = fmt(x); slider.value = x; };
-  if (int) {
+  if (int && !cls) { // steppers for a single value; a min/max pair keeps the row narrow (the boxes still step)
     const stepBy = (d) => { const x = (parseFloat(num.value) || 0) + d; num.value = x; slider.value = x; onInput(x); };
     box.prepend(el("button", { class: "step", text: "−", title: "one less", onclick: () => stepBy(-1) }));
     box.append(el("button", { class: "step", text: "+", title: "one more", onclick: () => stepBy(1) }));
@@ -347,8 +347,9 @@ function colorControl(prop, raw, set) {
       sliders.push(s);
       return el("div", { class: "comp" }, tag, s);
     }
-    return el("div", { class: "comp" }, tag,
-      sliderNum(p, c[0], (x) => { c[0] = x; send(); }, "min"), sliderNum(p, c[1], (x) => { c[1] = x; send(); }, "max"));
+    return el("div", { class: "comp" }, tag, el("div", { class: "pair" },
+      el("span", { class: "tag", text: "min" }), sliderNum(p, c[0], (x) => { c[0] = x; send(); }, "min"),
+      el("span", { class: "tag", text: "max" }), sliderNum(p, c[1], (x) => { c[1] = x; send(); }, "max")));
   });
   swatch.addEventListener("input", () => {
     const srgb = hexSrgb(swatch.value);

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from lfw.cli.main import build_parser, main
-from lfw.cli.typos import find_typo
+from lfw.cli.typos import find_typo, subcommands
 from tests.conftest import write_json, write_photo
 
 README = Path(__file__).resolve().parents[1] / "README.md"
@@ -25,10 +25,8 @@ def help_examples() -> dict[str, list[str]]:
     """``{"lfw --help": [line, ...], "lfw gen --help": [...], ...}``: the `lfw ...` lines of each help."""
     parser = build_parser()
     texts = {"lfw --help": parser.format_help()}
-    for action in parser._actions:
-        for name, sub in (getattr(action, "choices", None) or {}).items():
-            if hasattr(sub, "format_help"):
-                texts[f"lfw {name} --help"] = sub.format_help()
+    for name, sub in subcommands(parser).items():
+        texts[f"lfw {name} --help"] = sub.format_help()
     blocks = {}
     for title, text in texts.items():
         lines = [re.split(r"\s{2,}", m.group(1))[0] for m in re.finditer(r"^\s+(lfw [a-z].*)$", text, re.M)]

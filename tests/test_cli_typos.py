@@ -24,6 +24,9 @@ from tests.conftest import lfw_env, write_json
     (["--verison"], "lfw: error: unknown option --verison; did you mean --version?"),
     (["gne", "-s", "3"], "lfw: error: unknown command 'gne'; did you mean gen?"),
     (["gen", "-s", "8", "-o", "x", "--zzzzzz"], "lfw gen: error: unknown option --zzzzzz (see lfw gen --help)"),
+    (["render", "-lf", "default", "-o", "x.png", "--composite", "lineer"],
+     "lfw render: error: argument --composite: invalid choice 'lineer'; did you mean linear?"),
+    (["gen", "-s", "8", "-o", "x", "--format=jepg"], "invalid choice 'jepg'; did you mean jpg? (choose from jpg, png)"),
 ])
 def test_misspelt_options_and_commands_name_the_closest_spelling(args, message, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)

@@ -1,4 +1,4 @@
-"""Misspelt sub-commands and options -> one line with a suggestion, before argparse sees them.
+"""Misspelt sub-commands, options and choices -> one line with a suggestion, before argparse sees them.
 
 argparse alone reports ``lfw gen --sourse 8 -o x`` as "-s/--source is required" and
 ``lfw gen ... --seeed 3`` with the top-level usage; checking the words first names the
@@ -14,7 +14,8 @@ from lfw.suggest import did_you_mean
 _VALUE_LIKE = re.compile(r"^-[\d.]|\s")  # '-5', '-0.5,3' and words with spaces are values, not options
 
 
-def _subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+def subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+    """``{name: sub-parser}`` of ``parser``'s sub-commands (empty if it has none)."""
     # argparse has no public accessor for its actions; _actions is stable since Python 3.2
     for action in parser._actions:
         if isinstance(action, argparse._SubParsersAction):
@@ -35,20 +36,47 @@ def _is_known(word: str, options: list[str]) -> bool:
     return any(o.startswith(word) or word.startswith(o) for o in options if not o.startswith("--"))
 
 
+def _action(parser: argparse.ArgumentParser, name: str):
+    """The action an option word selects (exact or unique ``--`` abbreviation), or None."""
+    for action in parser._actions:
+        if name in action.option_strings:
+            return action
+    if name.startswith("--"):
+        matches = {id(a): a for a in parser._actions for s in a.option_strings if s.startswith(name)}
+        if len(matches) == 1:
+            return next(iter(matches.values()))
+    return None
+
+
+def _bad_choice(action, value: str) -> str | None:
+    choices = [str(c) for c in action.choices or ()]
+    if not choices or value in choices:
+        return None
+    hint = did_you_mean(value, choices, ignore_case=False)
+    return (f"argument {'/'.join(action.option_strings)}: invalid choice {value!r}{hint} "
+            f"(choose from {', '.join(choices)})")
+
+
 def find_typo(parser: argparse.ArgumentParser, argv: list[str]) -> tuple[str | None, str] | None:
-    """``(command, message)`` for the first unknown sub-command or option in ``argv``, else None."""
-    commands = _subcommands(parser)
+    """``(command, message)`` for the first unknown sub-command, option or choice in ``argv``, else None."""
+    commands = subcommands(parser)
     current, command = parser, None
-    for word in argv:
+    for i, word in enumerate(argv):
         if word == "--":
             break
         if word.startswith("-") and len(word) > 1 and not _VALUE_LIKE.search(word):
-            name = word.split("=", 1)[0]
+            name, eq, glued = word.partition("=")
             options = _options(current)
             if not _is_known(name, options):
                 where = f"lfw {command} --help" if command else "lfw --help"
                 hint = did_you_mean(name, options, ignore_case=False) or f" (see {where})"
                 return command, f"unknown option {name}{hint}"
+            action = _action(current, name)
+            value = glued if eq else (argv[i + 1] if i + 1 < len(argv) else None)
+            if action is not None and action.choices and value is not None and not value.startswith("-"):
+                message = _bad_choice(action, value)
+                if message:
+                    return command, message
         elif command is None and commands:
             if word not in commands:
                 hint = did_you_mean(word, commands, ignore_case=False)

@@ -25,7 +25,9 @@ class LensFlare(ImageOnlyTransform):
     lights : K or (min, max) flares per image.
     mode : compositing mode (``linear``: additive light, the default; ``max``, ``screen``, ...).
     origin : ``"random"`` (over the frame enlarged by ``outside_image`` percent) or ``"auto"``
-        (the image's own brightest spots, random where there are none).
+        (the image's own lamps, random where there are none).
+    color : ``"spec"`` (the spec's global colour) or ``"auto"`` (with ``origin="auto"``, a
+        flare on a lamp takes the lamp's halo colour).
     p : probability of applying.
 
     Images: RGB (H, W, 3), uint8 (0..255) or float32 (0..1, sRGB); the result has the
@@ -35,30 +37,31 @@ class LensFlare(ImageOnlyTransform):
     """
 
     def __init__(self, spec=None, lights=1, mode: str = "linear", origin: str = "random",
-                 outside_image: float = 20.0, p: float = 0.5):
+                 outside_image: float = 20.0, color: str = "spec", p: float = 0.5):
         super().__init__(p=p)
         from lfw.composite import MODES
-        from lfw.generate import GenOptions
-        from lfw.generate import load_template_arg
+        from lfw.generate import COLOR_MODES, GenOptions, load_template_arg
 
         if mode not in MODES:
             raise ValueError(f"unknown compositing mode {mode!r}; expected one of {', '.join(MODES)}")
         if origin not in ("random", "auto"):
             raise ValueError(f"origin must be 'random' or 'auto', got {origin!r}")
+        if color not in COLOR_MODES:
+            raise ValueError(f"color must be 'spec' or 'auto', got {color!r}")
         lo, hi = (lights, lights) if isinstance(lights, int) else lights
         self.spec, self.lights, self.mode, self.origin, self.outside_image = spec, lights, mode, origin, outside_image
+        self.color = color
         self.template = load_template_arg(spec)
         self._options = GenOptions(outside_image=outside_image, mode=mode, origin_mode=origin,
-                                   lights=(int(lo), int(hi)))
+                                   lights=(int(lo), int(hi)), color_mode=color)
 
     def get_params(self) -> dict:
         return {"flare_seed": int(self.random_generator.integers(0, 2**63 - 1))}
 
     def apply(self, img: np.ndarray, flare_seed: int = 0, **params) -> np.ndarray:
         from lfw.composite import composite
-        from lfw.generate import plan_lights
+        from lfw.generate import light_spec, plan_light_sources
         from lfw.render import render_flares
-        from lfw.spec import sample_spec
 
         if img.ndim != 3 or img.shape[2] != 3:
             raise ValueError(f"LensFlare needs RGB images (H, W, 3), got shape {img.shape}")
@@ -70,14 +73,14 @@ class LensFlare(ImageOnlyTransform):
         else:
             raise TypeError(f"LensFlare takes uint8 or float32 images, got {img.dtype}")
         probe = u8 if u8 is not None else np.clip(img * 255.0 + 0.5, 0, 255).astype(np.uint8)
-        lights = plan_lights(flare_seed, self._options, w, h, probe)
-        flare = render_flares([(sample_spec(self.template, ls), o) for ls, o in lights], w, h)
+        lights = plan_light_sources(flare_seed, self._options, w, h, probe)
+        flare = render_flares([(light_spec(self.template, ls, lamp, self.color), o) for ls, o, lamp in lights], w, h)
         if u8 is not None:
             return composite(u8, flare, self.mode)
         return _composite_float(img, flare, self.mode)
 
     def get_transform_init_args_names(self) -> tuple[str, ...]:
-        return ("spec", "lights", "mode", "origin", "outside_image")
+        return ("spec", "lights", "mode", "origin", "outside_image", "color")
 
 
 def _composite_float(img: np.ndarray, flare: np.ndarray, mode: str) -> np.ndarray:

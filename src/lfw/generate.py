@@ -27,6 +27,7 @@ from lfw.render import render_flares
 from lfw.spec import FlareTemplate, sample_seed, sample_spec
 
 ORIGIN_MODES = ("random", "fixed", "auto")
+COLOR_MODES = ("spec", "auto")
 
 
 @dataclass
@@ -37,6 +38,8 @@ class GenOptions:
     ``origin``, pixels) or ``auto`` (the source's own bright lights). Lights
     not placed by ``fixed``/``auto`` are random. ``lights``: (min, max) flares
     per image. ``pairs``: write input/gt/flare/mask instead of one image.
+    ``color_mode``: ``spec`` (the spec's global colour) or ``auto`` (a light on
+    a detected lamp takes the lamp's halo colour as its global colour).
     """
 
     output: Path | None = None
@@ -51,6 +54,7 @@ class GenOptions:
     origin_mode: str = "random"
     lights: tuple[int, int] = (1, 1)
     pairs: bool = False
+    color_mode: str = "spec"
 
 
 @dataclass
@@ -135,38 +139,60 @@ def light_seed(seed: int, j: int) -> int:
 def plan_lights(seed: int, options: GenOptions, width: int, height: int,
                 clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float]]]:
     """(light seed, origin px) for each light of a sample, light 0 first."""
-    from lfw.lights import find_lights
+    return [(ls, origin) for ls, origin, _ in plan_light_sources(seed, options, width, height, clean)]
+
+
+def plan_light_sources(seed: int, options: GenOptions, width: int, height: int,
+                       clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float], object]]:
+    """(light seed, origin px, the :class:`~lfw.lamps.Lamp` it sits on or None) per light.
+
+    With ``origin_mode="auto"`` light j goes on the j-th best lamp of ``clean``;
+    lights beyond the lamps found (or with no source) get random origins.
+    """
+    from lfw.lamps import find_lamps
 
     count = light_count(seed, options.lights)
-    placed: list[tuple[float, float]] = []
+    placed: list[tuple[tuple[float, float], object]] = []
     mode = "fixed" if options.origin is not None and options.origin_mode == "random" else options.origin_mode
     if mode == "fixed" and options.origin is not None:
-        placed = [(float(options.origin[0]), float(options.origin[1]))]
+        placed = [((float(options.origin[0]), float(options.origin[1])), None)]
     elif mode == "auto" and clean is not None:
-        placed = find_lights(clean, max_lights=count)
+        placed = [((lamp.x, lamp.y), lamp) for lamp in find_lamps(clean, max_lamps=count)]
     out = []
     for j in range(count):
         ls = light_seed(seed, j)
         if j < len(placed):
-            origin = placed[j]
+            origin, lamp = placed[j]
         else:
             origin = random_origin(np.random.default_rng([ls, 0x0121]), width, height, options.outside_image)
-        out.append((ls, origin))
+            lamp = None
+        out.append((ls, origin, lamp))
     return out
+
+
+def light_spec(template: FlareTemplate, seed: int, lamp, color_mode: str = "spec"):
+    """The concrete spec of one light; with ``color_mode="auto"`` and a lamp, its
+    global colour is the lamp's halo colour (linear RGB, max channel 1)."""
+    spec = sample_spec(template, seed)
+    if color_mode == "auto" and lamp is not None:
+        spec.globals["color"] = tuple(float(c) for c in lamp.color)
+    return spec
 
 
 def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int, height: int,
                   seed: int, options: GenOptions) -> Rendered:
     """Render one sample from an already-loaded source (or None for black)."""
-    lights = plan_lights(seed, options, width, height, clean)
-    specs = [sample_spec(template, ls) for ls, _ in lights]
-    flare = render_flares([(spec, origin) for spec, (_, origin) in zip(specs, lights)], width, height)
+    lights = plan_light_sources(seed, options, width, height, clean)
+    specs = [light_spec(template, ls, lamp, options.color_mode) for ls, _, lamp in lights]
+    flare = render_flares([(spec, origin) for spec, (_, origin, _) in zip(specs, lights)], width, height)
     image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
     record = {"seed": int(seed), "width": int(width), "height": int(height), "lights": len(lights),
-              "light_seeds": [int(ls) for ls, _ in lights],
-              "origins": [[float(o[0]), float(o[1])] for _, o in lights],
+              "light_seeds": [int(ls) for ls, _, _ in lights],
+              "origins": [[float(o[0]), float(o[1])] for _, o, _ in lights],
               "specs": [s.to_json() for s in specs],
               "composite": options.mode if clean is not None else None}
+    if options.origin_mode == "auto":  # the lamp under each light (None: no lamp, random origin)
+        record["lamps"] = [lamp.to_json() if lamp is not None else None for _, _, lamp in lights]
     return Rendered(image=image, clean=clean, flare=flare, record=record)
 
 

@@ -1,54 +1,24 @@
-"""Where the light is: bright light sources in an image, and the light-core mask.
+"""Where the light is: the lamps of an image, and the light-core mask of a flare.
 
 Positions are continuous pixels (column, row), pixel (r, c) having its
 centre at (c + 0.5, r + 0.5), as everywhere in lfw.
 """
 from __future__ import annotations
 
-import cv2
 import numpy as np
 
-from lfw.colorspace import decode_srgb8, luminance
-
-#: Linear-light luminance (0..1) a pixel needs to count as part of a light
-#: source; 0.9 is sRGB code ~243 on all three channels.
-LIGHT_THRESHOLD = 0.9
-#: Blobs larger than this fraction of the frame are a white wall or an
-#: overcast sky, not a light source.
-MAX_AREA_FRACTION = 0.05
+from lfw.colorspace import luminance
+from lfw.lamps import find_lamps
 
 
-def find_lights(image_u8: np.ndarray, max_lights: int = 1, threshold: float = LIGHT_THRESHOLD,
-                min_area: int = 3, max_area_fraction: float = MAX_AREA_FRACTION) -> list[tuple[float, float]]:
-    """Centres of the image's own bright light sources, strongest first.
+def find_lights(image_u8: np.ndarray, max_lights: int = 1) -> list[tuple[float, float]]:
+    """Centres (continuous px) of the image's own lamps, best first; at most ``max_lights``.
 
-    ``image_u8``: 8-bit sRGB RGB (H, W, 3). A light source is an 8-connected
-    blob of pixels whose linear luminance is >= ``threshold``, with at least
-    ``min_area`` pixels and at most ``max_area_fraction`` of the frame. Blobs
-    are ranked by summed luminance (brightness x area); each position is the
-    luminance-weighted centroid in continuous pixels. Returns at most
-    ``max_lights`` positions, possibly none.
+    ``image_u8``: 8-bit sRGB RGB (H, W, 3). Compact, clipped, haloed sources
+    rank above large lit areas, and glints are not lights: see :mod:`lfw.lamps`
+    (whose :func:`~lfw.lamps.find_lamps` also gives each lamp's radius and colour).
     """
-    if max_lights <= 0:
-        return []
-    lum = luminance(decode_srgb8(image_u8)) if image_u8.ndim == 3 else decode_srgb8(image_u8)
-    bright = (lum >= threshold).astype(np.uint8)
-    if not bright.any():
-        return []
-    count, labels = cv2.connectedComponents(bright, connectivity=8)
-    if count <= 1:
-        return []
-    flat = labels.ravel()
-    weights = np.where(bright.ravel() > 0, lum.ravel(), 0.0).astype(np.float64)
-    rows, cols = np.indices(labels.shape)
-    area = np.bincount(flat, minlength=count)
-    total = np.bincount(flat, weights=weights, minlength=count)
-    sx = np.bincount(flat, weights=weights * (cols.ravel() + 0.5), minlength=count)
-    sy = np.bincount(flat, weights=weights * (rows.ravel() + 0.5), minlength=count)
-    max_area = max_area_fraction * labels.size
-    candidates = [k for k in range(1, count) if min_area <= area[k] <= max_area and total[k] > 0]
-    candidates.sort(key=lambda k: (-total[k], k))
-    return [(float(sx[k] / total[k]), float(sy[k] / total[k])) for k in candidates[:max_lights]]
+    return [(lamp.x, lamp.y) for lamp in find_lamps(image_u8, max_lights)]
 
 
 def light_mask(flare_linear: np.ndarray, threshold: float = 1.0) -> np.ndarray:

@@ -54,7 +54,9 @@ class FlareDataset(Dataset):
         DataLoader worker count gives the same tensors.
     lights : K or (min, max) flares per sample. mode : compositing mode (default linear).
     origin : ``"random"`` (over the frame enlarged by ``outside_image`` percent) or ``"auto"``
-        (the source's own bright lights).
+        (the source's own lamps, random where there are none).
+    color : ``"spec"`` (the spec's global colour) or ``"auto"`` (with ``origin="auto"``, a
+        flare on a lamp takes the lamp's halo colour).
 
     ``ds[i]`` is a dict of float32 CHW tensors in 0..1: ``flared`` and ``clean`` (3, H, W,
     sRGB), ``flare`` (3, H, W, the flare layer sRGB-encoded, clipped at 1; as the 16-bit
@@ -63,9 +65,9 @@ class FlareDataset(Dataset):
     """
 
     def __init__(self, images, spec=None, size=256, seed: int = 0, lights=1, mode: str = "linear",
-                 origin: str = "random", outside_image: float = 20.0):
+                 origin: str = "random", outside_image: float = 20.0, color: str = "spec"):
         from lfw.composite import MODES
-        from lfw.generate import GenOptions, list_source_images
+        from lfw.generate import COLOR_MODES, GenOptions, list_source_images
 
         if isinstance(images, bool):
             raise TypeError("images must be a folder, a list of paths or an int")
@@ -90,12 +92,14 @@ class FlareDataset(Dataset):
             raise ValueError(f"unknown compositing mode {mode!r}; expected one of {', '.join(MODES)}")
         if origin not in ("random", "auto"):
             raise ValueError(f"origin must be 'random' or 'auto', got {origin!r}")
+        if color not in COLOR_MODES:
+            raise ValueError(f"color must be 'spec' or 'auto', got {color!r}")
         lo, hi = (lights, lights) if isinstance(lights, int) else lights
         self.template = load_template_arg(spec)
         self.seed = int(seed)
         self._cv2_set = False
         self.options = GenOptions(outside_image=outside_image, seed=self.seed, mode=mode,
-                                  origin_mode=origin, lights=(int(lo), int(hi)))
+                                  origin_mode=origin, lights=(int(lo), int(hi)), color_mode=color)
 
     def __len__(self) -> int:
         return self.count

@@ -28,6 +28,7 @@ examples:
   lfw gen -lf lf_spark.json -s photos -o out
   lfw gen -s 100 -o flares -rx 1280 -ry 720 --seed 7
   lfw gen -s photos -o pairs --pairs --origin auto --lights 1-3 --workers 8
+  lfw gen -lf smartphone -s night_photos -o out --origin auto --color auto
   lfw gen -s photos -o /shared/out --scheduler tcp://10.0.0.5:8786
 """
 
@@ -52,8 +53,12 @@ def register(sub) -> None:
     p.add_argument("--pairs", action="store_true",
                    help="write input/, gt/, flare/ and mask/ with matching names (training pairs)")
     p.add_argument("--origin", default="random", metavar="random|auto|X,Y",
-                   help="light position: random (default, the paper), auto (the image's own bright "
-                        "lights, random where there are none) or X,Y pixels (column,row)")
+                   help="light position: random (default, the paper), auto (the image's own lamps: small, "
+                        "clipped, glowing sources, not lit walls or glints; random where there are none) "
+                        "or X,Y pixels (column,row)")
+    p.add_argument("--color", choices=("spec", "auto"), default="spec",
+                   help="flare colour: spec (default, the spec's global colour) or auto (with --origin auto: "
+                        "each flare on a lamp takes the colour of the lamp's halo)")
     p.add_argument("--lights", default="1", metavar="K|A-B",
                    help="flares per image: K, or a range A-B drawn per image (default 1)")
     p.add_argument("--workers", type=positive_int, default=None,
@@ -102,6 +107,9 @@ def run(args) -> int:
         raise UsageError(f"--quality must be between 1 and 100, got {args.quality}")
     lights = parse_lights(args.lights)
     origin_mode, origin = parse_origin_option(args.origin)
+    if args.color == "auto" and origin_mode != "auto":
+        raise UsageError("--color auto takes each flare's colour from the lamp it sits on; "
+                         f"use it with --origin auto (got --origin {args.origin})")
     template = load_template(args.lf_params, args.strict)
     source, output = Path(args.source), Path(args.output).absolute()
     size = None
@@ -136,7 +144,7 @@ def run(args) -> int:
     options = GenOptions(output=output, res_x=res_x, res_y=res_y,
                          outside_image=args.outside_image, seed=seed, mode=args.composite, fmt=args.format,
                          quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
-                         pairs=args.pairs)
+                         pairs=args.pairs, color_mode=args.color)
 
     def progress(total, initial):
         from tqdm import tqdm

@@ -17,24 +17,29 @@ __all__ = ["GenReport", "RunStopped", "generate", "run_generation"]
 def generate(source, output, spec=None, *, seed: int = 0, size=(1920, 1080), pairs: bool = False,
              workers: int | None = None, scheduler: str | None = None, mode: str = "linear",
              fmt: str = "jpg", quality: int = 95, outside_image: float = 20.0, origin="random",
-             lights=1, progress=None) -> GenReport:
+             lights=1, color="spec", progress=None) -> GenReport:
     """Library form of ``lfw gen``.
 
     ``source``: a folder of images or an int N (N images on black of
     ``size`` = (width, height) px). ``spec``: a path, preset name or
     FlareTemplate (default preset). ``origin``: ``"random"``, ``"auto"`` or
-    (x, y) pixels. ``lights``: K or (min, max) flares per image.
+    (x, y) pixels. ``lights``: K or (min, max) flares per image. ``color``:
+    ``"spec"`` or ``"auto"`` (with ``origin="auto"``: each flare on a lamp
+    takes the lamp's halo colour).
     """
-    from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder
+    from lfw.generate import COLOR_MODES, GenOptions, list_source_images, plan_black, plan_folder
     from lfw.presets import DEFAULT_PRESET
     from lfw.spec import FlareTemplate, load_spec
 
+    if color not in COLOR_MODES:
+        raise ValueError(f"color must be one of {', '.join(COLOR_MODES)}, got {color!r}")
     template = spec if isinstance(spec, FlareTemplate) else load_spec(spec or DEFAULT_PRESET)
     lights = (int(lights), int(lights)) if isinstance(lights, int) else (int(lights[0]), int(lights[1]))
     fixed = None if isinstance(origin, str) else (float(origin[0]), float(origin[1]))
     options = GenOptions(output=Path(output).absolute(), res_x=size[0], res_y=size[1],
                          outside_image=outside_image, seed=seed, mode=mode, fmt=fmt, quality=quality,
-                         origin=fixed, origin_mode="fixed" if fixed else origin, lights=lights, pairs=pairs)
+                         origin=fixed, origin_mode="fixed" if fixed else origin, lights=lights, pairs=pairs,
+                         color_mode=color)
     if isinstance(source, int):
         samples, run_size = plan_black(source, fmt, pairs), tuple(size)
     else:

@@ -24,6 +24,8 @@ def run_fingerprint(template, options, size) -> str:
                 "outside": float(options.outside_image), "origin_mode": options.origin_mode,
                 "origin": list(options.origin) if options.origin is not None else None,
                 "lights": list(options.lights), "pairs": bool(options.pairs)}
+    if getattr(options, "color_mode", "spec") != "spec":  # absent before --color: old runs keep their hash
+        settings["color_mode"] = options.color_mode
     text = json.dumps(settings, sort_keys=True, default=str)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 

@@ -1,0 +1,328 @@
+"""Lamps in a photo: compact, very bright, clipped light sources, and their colour.
+
+``--origin auto`` puts flares on an image's own lights. A lit wall, sunlit
+leaves or a specular glint are bright too, so candidates are scored on what
+makes a lamp a lamp rather than on brightness x area:
+
+* **core**: an 8-connected blob whose brightest channel is near saturation
+  (linear >= ``CORE_LEVEL``), no larger than ``MAX_AREA_FRACTION`` of the frame;
+* **saturation**: the share of clipped channels in the core;
+* **compactness**: core area over the area of its enclosing circle (a round
+  lamp ~1, a ragged leaf or a lit window edge much less);
+* **contrast**: core level over the mean of a far ring around it (3-6 core
+  radii out): a lamp at night is ~100x its surroundings, a lit wall ~2x;
+* **halo**: how much light the ring just outside the core holds, between the
+  far ring (0) and the core (1): glow falls off around a real light.
+
+A tiny core (<= ``GLINT_AREA`` px) with no halo is a specular glint and is
+never a lamp. Detection runs on a copy pooled to at most ``WORK_SIZE`` px on
+the long side (block max for the core, block mean for the rings); positions
+and colours are then measured at full resolution.
+
+Positions are continuous pixels (column, row), pixel (r, c) having its centre
+at (c + 0.5, r + 0.5), as everywhere in lfw. Colours are linear RGB.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from lfw.colorspace import decode_srgb8, luminance, srgb8_to_linear_lut
+
+#: Linear level (brightest channel) a pixel needs to be part of a light's core;
+#: 0.9 is sRGB code ~243.
+CORE_LEVEL = 0.9
+#: A channel at or above this linear level (sRGB code 250) counts as clipped.
+CLIP_LEVEL = 0.955
+#: Blobs larger than this fraction of the frame are a white wall or an
+#: overcast sky, not a light source.
+MAX_AREA_FRACTION = 0.05
+#: Detection works on the image pooled to at most this many px on the long side.
+WORK_SIZE = 1024
+#: Cores of at most this many full-resolution px without a halo are glints.
+GLINT_AREA = 6
+#: Halo level (0 = like the far ring, 1 = like the core) below which a tiny core is a glint.
+GLINT_HALO = 0.08
+#: Halo level that counts as a full halo.
+FULL_HALO = 0.15
+#: Core / far-ring ratio that counts as full contrast.
+FULL_CONTRAST = 10.0
+#: Core radius, as a fraction of the frame diagonal, above which a core is
+#: less and less likely to be a lamp (a lit wall, a window, the sky).
+LAMP_RADIUS = 0.015
+#: Smallest measurable halo colour (linear light above the background).
+MIN_HALO_LIGHT = 0.004
+
+
+@dataclass(frozen=True)
+class Lamp:
+    """One detected light: position (continuous px), core radius (px), score, halo colour.
+
+    ``color`` is the linear RGB of the halo just outside the clipped core
+    (background removed), scaled so its largest channel is 1.
+    """
+
+    x: float
+    y: float
+    radius: float
+    score: float
+    color: tuple[float, float, float]
+
+    def to_json(self) -> dict:
+        return {"x": self.x, "y": self.y, "radius": round(self.radius, 3), "score": round(self.score, 4),
+                "color": list(self.color)}
+
+
+@dataclass
+class _Candidates:
+    """Per-blob features at working resolution (arrays indexed by candidate)."""
+
+    label: np.ndarray
+    cx: np.ndarray      # centroid, working px (continuous)
+    cy: np.ndarray
+    radius: np.ndarray  # enclosing radius, working px
+    area: np.ndarray    # core area, full-resolution px
+    score: np.ndarray
+    glint: np.ndarray
+    pixels: tuple           # full-resolution core pixels: rows, columns, blob label
+    features: dict          # the score's factors, per candidate (for inspection)
+
+
+def find_lamps(image_u8: np.ndarray, max_lamps: int = 1) -> list[Lamp]:
+    """The image's lamps, best first: at most ``max_lamps`` distinct ones, possibly none.
+
+    ``image_u8``: 8-bit sRGB, RGB (H, W, 3) or grey (H, W). Glints and large
+    lit areas are never returned (see the module docstring).
+    """
+    if max_lamps <= 0:
+        return []
+    img = np.asarray(image_u8)
+    if img.ndim == 2:
+        img = np.repeat(img[:, :, None], 3, axis=2)
+    if img.ndim != 3 or img.shape[2] < 3 or img.dtype != np.uint8 or min(img.shape[:2]) == 0:
+        raise ValueError(f"find_lamps needs an 8-bit RGB image (H, W, 3), got {img.dtype} {img.shape}")
+    img = img[:, :, :3]
+    peak8 = np.maximum(np.maximum(img[:, :, 0], img[:, :, 1]), img[:, :, 2])
+    core = peak8 >= _code(CORE_LEVEL)
+    if not core.any():
+        return []
+    factor = max(1, math.ceil(max(core.shape) / WORK_SIZE))
+    cand = _candidates(img, peak8, core, factor)
+    if cand is None:
+        return []
+    order = sorted(range(len(cand.label)), key=lambda i: (-cand.score[i], int(cand.label[i])))
+    chosen: list[int] = []
+    for i in order:
+        if cand.glint[i] or not cand.score[i] > 0:
+            continue
+        if any(math.hypot(cand.cx[i] - cand.cx[j], cand.cy[i] - cand.cy[j])
+               < 2.0 * (cand.radius[i] + cand.radius[j]) + 2.0 for j in chosen):
+            continue  # a piece of a lamp already chosen
+        chosen.append(i)
+        if len(chosen) == max_lamps:
+            break
+    out = []
+    for i in chosen:
+        x, y, r = _refine(img, cand.pixels, int(cand.label[i]))
+        out.append(Lamp(x=x, y=y, radius=r, score=float(cand.score[i]), color=halo_color(img, x, y, r)))
+    return out
+
+
+def _code(level: float) -> int:
+    """Smallest 8-bit sRGB code whose linear value is >= ``level``."""
+    return int(np.searchsorted(srgb8_to_linear_lut(), np.float32(level)))
+
+
+def _block_mean(a: np.ndarray, f: int) -> np.ndarray:
+    """Mean over f x f blocks (float32; edge blocks padded with zeros)."""
+    if f == 1:
+        return a.astype(np.float32, copy=False)
+    h, w = a.shape
+    hh, ww = -(-h // f) * f, -(-w // f) * f
+    a = np.pad(a.astype(np.float32, copy=False), ((0, hh - h), (0, ww - w)))
+    return cv2.resize(a, (ww // f, hh // f), interpolation=cv2.INTER_AREA)
+
+
+def _box_sum(integral: np.ndarray, x0, y0, x1, y1) -> tuple[np.ndarray, np.ndarray]:
+    """(sum, pixel count) over boxes [x0, x1) x [y0, y1) (continuous px, rounded outward,
+    clipped to the frame); vectorised over boxes, ``integral`` from cv2.integral."""
+    h, w = integral.shape[0] - 1, integral.shape[1] - 1
+    x0 = np.clip(np.floor(x0), 0, w).astype(np.int64)
+    x1 = np.clip(np.ceil(x1), 0, w).astype(np.int64)
+    y0 = np.clip(np.floor(y0), 0, h).astype(np.int64)
+    y1 = np.clip(np.ceil(y1), 0, h).astype(np.int64)
+    x1, y1 = np.maximum(x1, x0), np.maximum(y1, y0)
+    s = integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]
+    return s, ((x1 - x0) * (y1 - y0)).astype(np.float64)
+
+
+def _ring_mean(integral, cx, cy, inner, outer) -> np.ndarray:
+    """Mean over the square annulus between half-sizes ``inner`` and ``outer``."""
+    s_out, a_out = _box_sum(integral, cx - outer, cy - outer, cx + outer, cy + outer)
+    s_in, a_in = _box_sum(integral, cx - inner, cy - inner, cx + inner, cy + inner)
+    return (s_out - s_in) / np.maximum(a_out - a_in, 1.0)
+
+
+def _ring_area(integral, cx, cy, inner, outer) -> np.ndarray:
+    """Pixels of the square annulus between half-sizes ``inner`` and ``outer`` inside the frame."""
+    _, a_out = _box_sum(integral, cx - outer, cy - outer, cx + outer, cy + outer)
+    _, a_in = _box_sum(integral, cx - inner, cy - inner, cx + inner, cy + inner)
+    return np.maximum(a_out - a_in, 0.0)
+
+
+def _side_means(integral, cx, cy, inner, outer) -> np.ndarray:
+    """Means of the four bands (left, right, top, bottom) between half-sizes ``inner``
+    and ``outer``: shape (4, n); NaN where a band lies outside the frame."""
+    bands = [(cx - outer, cy - outer, cx - inner, cy + outer), (cx + inner, cy - outer, cx + outer, cy + outer),
+             (cx - outer, cy - outer, cx + outer, cy - inner), (cx - outer, cy + inner, cx + outer, cy + outer)]
+    out = []
+    for x0, y0, x1, y1 in bands:
+        s, a = _box_sum(integral, x0, y0, x1, y1)
+        out.append(np.where(a > 0, s / np.maximum(a, 1.0), np.nan))
+    return np.stack(out)
+
+
+def _candidates(img, peak8, core, factor) -> "_Candidates | None":
+    """Blobs of the pooled core mask with their features and lamp score."""
+    lut = srgb8_to_linear_lut()
+    h, w = core.shape
+    wh, ww = -(-h // factor), -(-w // factor)
+    py, px = np.nonzero(core)                        # full-resolution core pixels
+    block = (py // factor) * ww + px // factor
+    w_core = np.zeros(wh * ww, np.uint8)
+    w_core[block] = 1
+    w_core = w_core.reshape(wh, ww)
+    count, labels, _, _ = cv2.connectedComponentsWithStats(w_core, connectivity=8)
+    if count <= 1:
+        return None
+    n = count
+    plab = labels.ravel()[block]                     # blob of each core pixel
+    area = np.bincount(plab, minlength=n).astype(np.float64)
+    clipped = (img[py, px] >= _code(CLIP_LEVEL)).sum(axis=1) / 3.0
+    sat = np.bincount(plab, weights=clipped, minlength=n) / np.maximum(area, 1.0)
+    level = np.bincount(plab, weights=lut[peak8[py, px]], minlength=n) / np.maximum(area, 1.0)
+    w_mean = _block_mean(cv2.LUT(peak8, lut), factor)
+    ys, xs = np.nonzero(w_core)
+    lab = labels[ys, xs]
+    blocks = np.bincount(lab, minlength=n).astype(np.float64)
+    cx = np.bincount(lab, weights=xs + 0.5, minlength=n) / np.maximum(blocks, 1.0)
+    cy = np.bincount(lab, weights=ys + 0.5, minlength=n) / np.maximum(blocks, 1.0)
+    dist = np.hypot(xs + 0.5 - cx[lab], ys + 0.5 - cy[lab])
+    rmax = np.zeros(n)
+    np.maximum.at(rmax, lab, dist)
+    radius = rmax + 0.5
+    # compactness against the 90th-percentile radius: a thin spur (a streak) does not count
+    r90 = _percentile_by_label(lab, dist, n, 0.9)
+    compact = np.clip(blocks / (np.pi * (r90 + 0.25) ** 2), 0.0, 1.0)
+    integral = cv2.integral(w_mean.astype(np.float64))
+    edges = [radius * (2.0 ** k) + 2.0 * (2.0 ** k - 1.0) for k in range(5)]  # r, 2r+2, 4r+6, ...
+    rings = np.stack([_ring_mean(integral, cx, cy, edges[k], edges[k + 1]) for k in range(4)])
+    ring_px = np.stack([_ring_area(integral, cx, cy, edges[k], edges[k + 1]) for k in range(4)])
+    rings = np.where(ring_px > 0, rings, np.nan)
+    background = np.nanmin(np.where(np.isnan(rings), np.inf, rings), axis=0)
+    background = np.where(np.isfinite(background), background, 0.0)
+    # a halo surrounds the core on every side (a neighbouring leaf lights one side only)
+    # and falls off outward (a lit wall around a glint does not)
+    sides = _side_means(integral, cx, cy, edges[0], edges[1])
+    near = np.nanmin(np.where(np.isnan(sides), np.inf, sides), axis=0)
+    outer = np.where(np.isnan(rings[1]), background, rings[1])
+    near = np.where(np.isfinite(near), near, outer)
+    halo = np.clip((near - outer) / np.maximum(level - outer, 1e-3), 0.0, 1.0)
+    local = _contrast(level, rings[1])
+    wide = _contrast(level, background)
+    contrast = np.sqrt(np.where(np.isnan(local), wide, local) * wide)
+    # light of the core plus the glow above the background, full-resolution px x level
+    # (running minimum outward: only glow that falls off counts, not a lit wall further out)
+    falling = np.minimum.accumulate(np.where(np.isnan(rings), np.inf, rings), axis=0)
+    glow = np.where(np.isfinite(falling), np.clip(falling - background, 0.0, None), 0.0)
+    flux = area + np.sum(glow * ring_px, axis=0) * factor * factor
+    lampness = (contrast * compact * (0.5 + 0.5 * sat) * (0.2 + 0.8 * np.clip(halo / FULL_HALO, 0.0, 1.0))
+                * _size_penalty((r90 + 0.5) * factor, math.hypot(h, w)))
+    score = lampness * flux ** 0.25
+    keep = np.arange(1, n)
+    max_blocks = MAX_AREA_FRACTION * w_core.size
+    keep = keep[(blocks[keep] <= max_blocks) & (area[keep] > 0)]
+    if keep.size == 0:
+        return None
+    glint = (area <= GLINT_AREA) & (halo < GLINT_HALO)
+    c = _Candidates(label=keep, cx=cx[keep], cy=cy[keep], radius=radius[keep], area=area[keep],
+                    score=score[keep], glint=glint[keep], pixels=(py, px, plab),
+                    features={"saturation": sat[keep], "compactness": compact[keep], "halo": halo[keep],
+                              "contrast": contrast[keep], "flux": flux[keep], "lampness": lampness[keep],
+                              "near": near[keep], "rings": rings[:, keep].T, "background": background[keep], "level": level[keep]})
+    return c
+
+
+def _size_penalty(radius_px, diagonal) -> np.ndarray:
+    """1 for cores up to ``LAMP_RADIUS`` of the frame diagonal, then falling as 1 / radius."""
+    limit = max(2.0, LAMP_RADIUS * diagonal)
+    return np.minimum(1.0, limit / np.maximum(radius_px, 1e-6))
+
+
+def _contrast(level, around) -> np.ndarray:
+    """0.02..1: log of core level over its surroundings, 1 at ``FULL_CONTRAST``."""
+    with np.errstate(invalid="ignore"):
+        return np.clip(np.log(np.maximum(level, 1e-6) / (around + 2e-3)) / math.log(FULL_CONTRAST), 0.02, 1.0)
+
+
+def _percentile_by_label(lab, values, n, q) -> np.ndarray:
+    """Per-label ``q`` quantile (nearest rank) of ``values``; 0 for empty labels."""
+    order = np.lexsort((values, lab))
+    counts = np.bincount(lab, minlength=n)
+    starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    out = np.zeros(n)
+    have = counts > 0
+    pick = starts[have] + np.floor(q * (counts[have] - 1)).astype(np.int64)
+    out[have] = values[order][pick]
+    return out
+
+
+def _refine(img, pixels, label) -> tuple[float, float, float]:
+    """Full-resolution centroid (luminance-weighted, continuous px) and enclosing radius (px)
+    of the core pixels of blob ``label``."""
+    py, px, plab = pixels
+    mine = plab == label
+    ys, xs = py[mine], px[mine]
+    wgt = luminance(decode_srgb8(img[ys, xs][None])[0]).astype(np.float64) + 1e-6
+    x = float(np.sum(wgt * (xs + 0.5)) / wgt.sum())
+    y = float(np.sum(wgt * (ys + 0.5)) / wgt.sum())
+    r = float(np.max(np.hypot(xs + 0.5 - x, ys + 0.5 - y))) + 0.5
+    return x, y, r
+
+
+def halo_color(image_u8: np.ndarray, x: float, y: float, radius: float) -> tuple[float, float, float]:
+    """Linear RGB of the light around a core at (x, y) of ``radius`` px, max channel 1.
+
+    The median of the unclipped pixels from ``r + 1`` to ``3 r + 6`` px from the centre the core,
+    less the median of a background ring (``4 r + 4`` to ``6 r + 8`` px), so
+    a lamp in front of a green tree is not green. With no measurable halo
+    (a hard-edged clipped disc) the core's own colour (white when it clipped).
+    """
+    h, w = image_u8.shape[:2]
+    outer = 6.0 * radius + 8.0
+    x0, x1 = max(0, int(x - outer)), min(w, int(math.ceil(x + outer)) + 1)
+    y0, y1 = max(0, int(y - outer)), min(h, int(math.ceil(y + outer)) + 1)
+    patch = decode_srgb8(np.ascontiguousarray(image_u8[y0:y1, x0:x1, :3])).reshape(-1, 3)
+    yy, xx = np.mgrid[y0:y1, x0:x1]
+    d = np.hypot(xx + 0.5 - x, yy + 0.5 - y).ravel()
+    unclipped = patch.max(axis=1) < CLIP_LEVEL
+    halo = unclipped & (d >= radius + 1.0) & (d <= 3.0 * radius + 6.0)
+    ring = (d >= 4.0 * radius + 4.0) & (d <= outer)
+    coreish = d <= radius
+    rgb = None
+    if halo.sum() >= 3:
+        light = np.median(patch[halo], axis=0)
+        if ring.any():
+            light = light - np.median(patch[ring], axis=0)
+        light = np.clip(light, 0.0, None)
+        if light.max() >= MIN_HALO_LIGHT:
+            rgb = light
+    if rgb is None:
+        rgb = patch[coreish].mean(axis=0) if coreish.any() else np.ones(3)
+    top = float(np.max(rgb))
+    if not top > 0:
+        return (1.0, 1.0, 1.0)
+    return tuple(round(float(c) / top, 4) for c in rgb)

@@ -53,6 +53,8 @@ FULL_CONTRAST = 10.0
 #: Core radius, as a fraction of the frame diagonal, above which a core is
 #: less and less likely to be a lamp (a lit wall, a window, the sky).
 LAMP_RADIUS = 0.015
+#: ... but never less than this many px (small frames).
+MIN_LAMP_RADIUS = 5.0
 #: Smallest measurable halo colour (linear light above the background).
 MIN_HALO_LIGHT = 0.004
 
@@ -241,7 +243,7 @@ def _candidates(img, peak8, core, factor) -> "_Candidates | None":
     flux = area + np.sum(glow * ring_px, axis=0) * factor * factor
     lampness = (contrast * compact * (0.5 + 0.5 * sat) * (0.2 + 0.8 * np.clip(halo / FULL_HALO, 0.0, 1.0))
                 * _size_penalty((r90 + 0.5) * factor, math.hypot(h, w)))
-    score = lampness * flux ** 0.25
+    score = lampness * np.log2(1.0 + flux) * np.sqrt(np.log2(2.0 + area))
     keep = np.arange(1, n)
     max_blocks = MAX_AREA_FRACTION * w_core.size
     keep = keep[(blocks[keep] <= max_blocks) & (area[keep] > 0)]
@@ -251,15 +253,15 @@ def _candidates(img, peak8, core, factor) -> "_Candidates | None":
     c = _Candidates(label=keep, cx=cx[keep], cy=cy[keep], radius=radius[keep], area=area[keep],
                     score=score[keep], glint=glint[keep], pixels=(py, px, plab),
                     features={"saturation": sat[keep], "compactness": compact[keep], "halo": halo[keep],
-                              "contrast": contrast[keep], "flux": flux[keep], "lampness": lampness[keep],
+                              "contrast": contrast[keep], "flux": flux[keep], "lampness": lampness[keep], "r90": r90[keep],
                               "near": near[keep], "rings": rings[:, keep].T, "background": background[keep], "level": level[keep]})
     return c
 
 
 def _size_penalty(radius_px, diagonal) -> np.ndarray:
-    """1 for cores up to ``LAMP_RADIUS`` of the frame diagonal, then falling as 1 / radius."""
-    limit = max(2.0, LAMP_RADIUS * diagonal)
-    return np.minimum(1.0, limit / np.maximum(radius_px, 1e-6))
+    """1 for cores up to ``LAMP_RADIUS`` of the frame diagonal, then falling as 1 / radius**2."""
+    limit = max(MIN_LAMP_RADIUS, LAMP_RADIUS * diagonal)
+    return np.minimum(1.0, limit / np.maximum(radius_px, 1e-6)) ** 2
 
 
 def _contrast(level, around) -> np.ndarray:

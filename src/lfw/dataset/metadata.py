@@ -4,7 +4,9 @@ Each line has ``file_name`` (the flared image, relative to the folder, as
 Hugging Face ``imagefolder`` expects), ``source``, ``seed``, ``origins``
 ([x, y] pixels, column then row, one per light), ``specs`` (the full
 concrete spec of each light), ``composite``, ``lfw_version`` and the run
-settings. Lines are appended after the sample's files are in place, each
+settings; with ``--origin auto`` also ``lamps`` (per light the detected lamp
+under it, ``x``/``y``/``radius``/``score``/``color``, or null for a random
+origin). Lines are appended after the sample's files are in place, each
 flushed and fsynced, so a killed run leaves at most one partial last line.
 """
 from __future__ import annotations

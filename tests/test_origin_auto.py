@@ -107,7 +107,8 @@ def test_lamp_beats_sunlit_leaves():
     add_lamp(lin, 200.5, 150.5, 3)
     img = u8(lin)
     n_clipped, _, stats, _ = cv2.connectedComponentsWithStats((img.min(axis=2) >= 250).astype(np.uint8))
-    assert n_clipped > 10 and stats[1:, cv2.CC_STAT_AREA].max() > 60  # clipped leaves bigger than the lamp core
+    # many clipped leaves, some far bigger than the lamp core (brightness x area would pick one)
+    assert n_clipped > 10 and stats[1:, cv2.CC_STAT_AREA].max() > 60
     lamps = find_lamps(img, 1)
     assert np.hypot(lamps[0].x - 200.5, lamps[0].y - 150.5) < 1.0
 
@@ -224,7 +225,8 @@ def test_full_size_photo_is_searched_at_reduced_size_but_located_exactly():
     lin = np.full((big_h, big_w, 3), 0.003, np.float32)
     yy, xx = np.mgrid[1000:1100, 1600:1700]
     d = np.hypot(xx + 0.5 - 1650.5, yy + 0.5 - 1050.5)
-    lin[1000:1100, 1600:1700] += (0.8 * (1 + (np.maximum(d - 4, 0) / 4.2) ** 2) ** -1.2)[..., None] * np.array(LED)
+    glow = 0.8 * (1 + (np.maximum(d - 4, 0) / 4.2) ** 2) ** -1.2
+    lin[1000:1100, 1600:1700] += glow[..., None] * np.array(LED, np.float32)
     lin[1000:1100, 1600:1700][d <= 4] = 4.0
     rng = np.random.default_rng(5)
     for _ in range(40):  # glints: one full-res pixel each
@@ -257,3 +259,24 @@ def test_origin_lands_on_the_lamp(x, y, r, color, clutter, kind):
     found = find_lights(u8(lin), 1)
     assert found, "no lamp found"
     assert np.hypot(found[0][0] - x, found[0][1] - y) <= 1.5, (found, (x, y))
+
+
+def test_library_transforms_take_color_auto(tmp_path):
+    A = pytest.importorskip("albumentations")
+    from lfw.albumentations import LensFlare
+
+    lin = night()
+    add_lamp(lin, 90.5, 70.5, 3, SODIUM)
+    src = u8(lin)
+    outs = {}
+    for color in ("spec", "auto"):
+        t = A.Compose([LensFlare(spec="lf_basic", origin="auto", color=color, p=1.0)], seed=2)
+        outs[color] = srgb_to_linear(t(image=src)["image"] / 255.0) - srgb_to_linear(src / 255.0)
+    ratio = {c: o[..., 0].sum() / max(o[..., 2].sum(), 1e-6) for c, o in outs.items()}
+    assert ratio["auto"] > 2 * ratio["spec"]  # the added light turned orange
+    with pytest.raises(ValueError, match="color"):
+        LensFlare(color="sodium")
+    with pytest.raises(ValueError, match="color"):
+        from lfw.dataset import generate
+        generate(2, tmp_path / "out", color="blue")
+    assert not (tmp_path / "out").exists()

@@ -2,22 +2,28 @@
 
 ``--origin auto`` puts flares on an image's own lights. A lit wall, sunlit
 leaves or a specular glint are bright too, so candidates are scored on what
-makes a lamp a lamp rather than on brightness x area:
+makes a lamp a lamp rather than on brightness x area. A candidate is an
+8-connected blob whose brightest channel is near saturation (linear >=
+``CORE_LEVEL``), no larger than ``MAX_AREA_FRACTION`` of the frame; around
+it lie square rings at r..2r+2, ..4r+6, ..8r+14, ..16r+30 px (r: core radius).
 
-* **core**: an 8-connected blob whose brightest channel is near saturation
-  (linear >= ``CORE_LEVEL``), no larger than ``MAX_AREA_FRACTION`` of the frame;
 * **saturation**: the share of clipped channels in the core;
-* **compactness**: core area over the area of its enclosing circle (a round
-  lamp ~1, a ragged leaf or a lit window edge much less);
-* **contrast**: core level over the mean of a far ring around it (3-6 core
-  radii out): a lamp at night is ~100x its surroundings, a lit wall ~2x;
-* **halo**: how much light the ring just outside the core holds, between the
-  far ring (0) and the core (1): glow falls off around a real light.
+* **compactness**: core area over the circle of its 90th-percentile radius
+  (a round lamp ~1, a ragged leaf much less; a thin streak does not count);
+* **contrast**: core level over the second ring and over the darkest ring
+  (geometric mean): a lamp at night is ~100x its surroundings, a lit wall ~2x;
+* **halo**: how much brighter the first ring is than the second, relative to
+  the core, on its darkest side (glow surrounds a lamp on every side; a
+  neighbouring leaf lights one side, a lit panel around a glint none);
+* **size**: cores beyond ``LAMP_RADIUS`` of the frame diagonal are less and
+  less likely to be lamps (a window, a lit wall);
+* **light**: core area plus the glow above the background, falling outward.
 
-A tiny core (<= ``GLINT_AREA`` px) with no halo is a specular glint and is
-never a lamp. Detection runs on a copy pooled to at most ``WORK_SIZE`` px on
-the long side (block max for the core, block mean for the rings); positions
-and colours are then measured at full resolution.
+Score = product of the first five (each 0..1) x log2(1 + light) x
+sqrt(log2(2 + area)). A tiny core (<= ``GLINT_AREA`` px) with no halo is a
+specular glint and is never a lamp. The search runs on the image pooled to
+at most ``WORK_SIZE`` px on the long side (a block is core if any of its
+pixels is); positions and colours are measured at full resolution.
 
 Positions are continuous pixels (column, row), pixel (r, c) having its centre
 at (c + 0.5, r + 0.5), as everywhere in lfw. Colours are linear RGB.
@@ -178,8 +184,10 @@ def _ring_area(integral, cx, cy, inner, outer) -> np.ndarray:
 def _side_means(integral, cx, cy, inner, outer) -> np.ndarray:
     """Means of the four bands (left, right, top, bottom) between half-sizes ``inner``
     and ``outer``: shape (4, n); NaN where a band lies outside the frame."""
-    bands = [(cx - outer, cy - outer, cx - inner, cy + outer), (cx + inner, cy - outer, cx + outer, cy + outer),
-             (cx - outer, cy - outer, cx + outer, cy - inner), (cx - outer, cy + inner, cx + outer, cy + outer)]
+    bands = [(cx - outer, cy - outer, cx - inner, cy + outer),   # left
+             (cx + inner, cy - outer, cx + outer, cy + outer),   # right
+             (cx - outer, cy - outer, cx + outer, cy - inner),   # top
+             (cx - outer, cy + inner, cx + outer, cy + outer)]   # bottom
     out = []
     for x0, y0, x1, y1 in bands:
         s, a = _box_sum(integral, x0, y0, x1, y1)
@@ -197,7 +205,7 @@ def _candidates(img, peak8, core, factor) -> "_Candidates | None":
     w_core = np.zeros(wh * ww, np.uint8)
     w_core[block] = 1
     w_core = w_core.reshape(wh, ww)
-    count, labels, _, _ = cv2.connectedComponentsWithStats(w_core, connectivity=8)
+    count, labels = cv2.connectedComponents(w_core, connectivity=8)
     if count <= 1:
         return None
     n = count
@@ -220,7 +228,7 @@ def _candidates(img, peak8, core, factor) -> "_Candidates | None":
     r90 = _percentile_by_label(lab, dist, n, 0.9)
     compact = np.clip(blocks / (np.pi * (r90 + 0.25) ** 2), 0.0, 1.0)
     integral = cv2.integral(w_mean.astype(np.float64))
-    edges = [radius * (2.0 ** k) + 2.0 * (2.0 ** k - 1.0) for k in range(5)]  # r, 2r+2, 4r+6, ...
+    edges = [radius * (2.0 ** k) + 2.0 * (2.0 ** k - 1.0) for k in range(5)]  # r, 2r+2, 4r+6, 8r+14, 16r+30
     rings = np.stack([_ring_mean(integral, cx, cy, edges[k], edges[k + 1]) for k in range(4)])
     ring_px = np.stack([_ring_area(integral, cx, cy, edges[k], edges[k + 1]) for k in range(4)])
     rings = np.where(ring_px > 0, rings, np.nan)
@@ -253,8 +261,9 @@ def _candidates(img, peak8, core, factor) -> "_Candidates | None":
     c = _Candidates(label=keep, cx=cx[keep], cy=cy[keep], radius=radius[keep], area=area[keep],
                     score=score[keep], glint=glint[keep], pixels=(py, px, plab),
                     features={"saturation": sat[keep], "compactness": compact[keep], "halo": halo[keep],
-                              "contrast": contrast[keep], "flux": flux[keep], "lampness": lampness[keep], "r90": r90[keep],
-                              "near": near[keep], "rings": rings[:, keep].T, "background": background[keep], "level": level[keep]})
+                              "contrast": contrast[keep], "light": flux[keep], "lampness": lampness[keep],
+                              "r90": r90[keep], "rings": rings[:, keep].T, "background": background[keep],
+                              "level": level[keep]})
     return c
 
 
@@ -298,7 +307,7 @@ def _refine(img, pixels, label) -> tuple[float, float, float]:
 def halo_color(image_u8: np.ndarray, x: float, y: float, radius: float) -> tuple[float, float, float]:
     """Linear RGB of the light around a core at (x, y) of ``radius`` px, max channel 1.
 
-    The median of the unclipped pixels from ``r + 1`` to ``3 r + 6`` px from the centre the core,
+    The median of the unclipped pixels ``r + 1`` to ``3 r + 6`` px from the centre,
     less the median of a background ring (``4 r + 4`` to ``6 r + 8`` px), so
     a lamp in front of a green tree is not green. With no measurable halo
     (a hard-edged clipped disc) the core's own colour (white when it clipped).

@@ -126,6 +126,23 @@ def test_glints_are_not_lamps():
     assert find_lamps(u8(lin), 5) == []
 
 
+def test_glints_on_spacecraft_panels_are_not_lamps():
+    """Black space, grey solar panels, the sun's glints on them: dots and thin lines along edges."""
+    rng = np.random.default_rng(6)
+    lin = np.zeros((H, W, 3), np.float32)
+    for x0, y0 in ((20, 30), (140, 30), (20, 110), (140, 110)):
+        lin[y0:y0 + 60, x0:x0 + 100] = np.array([0.12, 0.14, 0.25], np.float32)
+        lin[y0:y0 + 60:12, x0:x0 + 100] = 0.05  # cell gaps
+    add_glints(lin, rng, 30)
+    lin[30, 25:60] = 3.0            # glare along a panel's top edge
+    lin[112:114, 150:170] = 3.0     # and a two-pixel line
+    lin[60:90, 20] = 3.0
+    assert find_lamps(u8(lin), 5) == []
+    add_lamp(lin, 128.5, 100.5, 3)  # the sun itself, between the panels
+    lamps = find_lamps(u8(lin), 5)
+    assert len(lamps) == 1 and np.hypot(lamps[0].x - 128.5, lamps[0].y - 100.5) < 1.0
+
+
 def test_glints_only_fall_back_to_the_random_origin(tmp_path):
     src = tmp_path / "src"
     src.mkdir()

@@ -20,8 +20,9 @@ it lie square rings at r..2r+2, ..4r+6, ..8r+14, ..16r+30 px (r: core radius).
 * **light**: core area plus the glow above the background, falling outward.
 
 Score = product of the first five (each 0..1) x log2(1 + light) x
-sqrt(log2(2 + area)). A tiny core (<= ``GLINT_AREA`` px) with no halo is a
-specular glint and is never a lamp. The search runs on the image pooled to
+sqrt(log2(2 + area)). A core with no halo that is tiny (<= ``GLINT_AREA``
+px) or thin (compactness < ``GLINT_COMPACTNESS``) is a specular glint and is
+never a lamp. The search runs on the image pooled to
 at most ``WORK_SIZE`` px on the long side (a block is core if any of its
 pixels is); positions and colours are measured at full resolution.
 
@@ -52,6 +53,9 @@ WORK_SIZE = 1024
 GLINT_AREA = 6
 #: Halo level (0 = like the far ring, 1 = like the core) below which a tiny core is a glint.
 GLINT_HALO = 0.08
+#: A core with no halo and a compactness below this (a thin line of glare along
+#: a panel edge or a wire) is a glint too, whatever its size.
+GLINT_COMPACTNESS = 0.4
 #: Halo level that counts as a full halo.
 FULL_HALO = 0.15
 #: Core / far-ring ratio that counts as full contrast.
@@ -257,7 +261,7 @@ def _candidates(img, peak8, core, factor) -> "_Candidates | None":
     keep = keep[(blocks[keep] <= max_blocks) & (area[keep] > 0)]
     if keep.size == 0:
         return None
-    glint = (area <= GLINT_AREA) & (halo < GLINT_HALO)
+    glint = (halo < GLINT_HALO) & ((area <= GLINT_AREA) | (compact < GLINT_COMPACTNESS))
     c = _Candidates(label=keep, cx=cx[keep], cy=cy[keep], radius=radius[keep], area=area[keep],
                     score=score[keep], glint=glint[keep], pixels=(py, px, plab),
                     features={"saturation": sat[keep], "compactness": compact[keep], "halo": halo[keep],

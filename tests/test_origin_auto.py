@@ -297,3 +297,21 @@ def test_library_transforms_take_color_auto(tmp_path):
         from lfw.dataset import generate
         generate(2, tmp_path / "out", color="blue")
     assert not (tmp_path / "out").exists()
+
+
+def test_resuming_with_another_color_mode_renders_again(tmp_path):
+    src = tmp_path / "src"
+    src.mkdir()
+    lin = night()
+    add_lamp(lin, 90.5, 70.5, 3, SODIUM)
+    write_image(src / "sodium.png", u8(lin))
+    out = tmp_path / "out"
+    args = ["gen", "-lf", "lf_basic", "-s", str(src), "-o", str(out), "--origin", "auto", "--format", "png",
+            "--seed", "9", "--workers", "1"]
+    assert main(args) == 0
+    first = json.loads((out / "metadata.jsonl").read_text())
+    assert main(args + ["--color", "auto"]) == 0  # same folder, other colour: not "already present"
+    lines = (out / "metadata.jsonl").read_text().splitlines()
+    assert len(lines) == 1
+    second = json.loads(lines[0])
+    assert second["run"] != first["run"] and second["specs"][0]["color"] == second["lamps"][0]["color"]

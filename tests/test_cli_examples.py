@@ -2,7 +2,7 @@
 
 The lines are read from the help text and the README themselves, so an example that
 drifts from the code fails here. They run in a folder holding the files they name
-(photos/, photo.jpg, my_flare.json ...); only sizes and counts are made small
+(photos/, night_photos/, photo.jpg, my_flare.json ...); only sizes and counts are made small
 (see ``shrink``) and a Dask scheduler address is replaced by a local cluster.
 """
 from __future__ import annotations
@@ -11,6 +11,8 @@ import re
 import shlex
 from pathlib import Path
 
+import cv2
+import numpy as np
 import pytest
 
 from lfw.cli.main import build_parser, main
@@ -48,6 +50,11 @@ def make_fixtures(folder: Path) -> None:
     photos.mkdir()
     for i, name in enumerate(("beach.jpg", "street.png", "room.jpeg")):
         write_photo(photos / name, 96, 64, i)
+    night = folder / "night_photos"
+    night.mkdir()
+    lamp = np.full((64, 96, 3), 12, np.uint8)
+    cv2.circle(lamp, (70, 18), 3, (255, 255, 255), -1)  # a street lamp for --origin auto
+    cv2.imwrite(str(night / "lamp.png"), cv2.GaussianBlur(lamp, (0, 0), 1.5))
     for name in ("photo.jpg", "street.jpg", "blender.jpg", "flare_on_black.jpg"):
         write_photo(folder / name, 96, 64, 7)
     spec = {"format": "lfw-spec/1", "elements": [{"type": "GLOW", "intensity": 1.0},

@@ -75,8 +75,11 @@ def test_misspelt_preset_names(args, message, capsys, tmp_path, monkeypatch):
 
 def test_misspelt_spec_file_next_to_the_real_one(capsys, tmp_path):
     write_json(tmp_path / "my_flare.json", [{"type": "GLOW"}])
+    write_json(tmp_path / "abc.json", [{"type": "GLOW"}])
     assert main(["validate", "-lf", str(tmp_path / "my_flaer.json")]) == 2
     assert f"did you mean {tmp_path / 'my_flare.json'}?" in capsys.readouterr().err
+    assert main(["validate", "-lf", str(tmp_path / "xyz.json")]) == 2  # nothing alike: no guess
+    assert "did you mean" not in capsys.readouterr().err
 
 
 def test_misspelt_element_type_and_property_names():

@@ -39,11 +39,12 @@ def _not_found_message(path: Path) -> str:
     siblings = []
     try:
         if path.parent.is_dir():  # a misspelt file name next to real ones (first 1000 looked at)
-            siblings = [str(p) for p in islice(path.parent.glob("*.json"), 1000)]
+            siblings = [p.stem for p in islice(path.parent.glob("*.json"), 1000)]
     except OSError:
         pass
     stem = path.name[:-5] if path.name.endswith(".json") else path.name
-    match = closest(str(path), siblings) or closest(stem, names)
+    sibling = closest(stem, siblings)
+    match = str(path.parent / f"{sibling}.json") if sibling else closest(stem, names)
     hint = f"; did you mean {match}?" if match else ""
     return f"no such file, and not a preset name{hint} (presets: {', '.join(names)})"
 

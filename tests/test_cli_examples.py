@@ -1,4 +1,5 @@
-"""Every example in `lfw --help`, in each command's help and in the README's tour runs and exits 0.
+"""Every example in `lfw --help`, in each command's help and in the README (its tour and its
+indented command lines) runs and exits 0.
 
 The lines are read from the help text and the README themselves, so an example that
 drifts from the code fails here. They run in a folder holding the files they name
@@ -17,6 +18,8 @@ import pytest
 
 from lfw.cli.main import build_parser, main
 from lfw.cli.typos import find_typo, subcommands
+from lfw.imageio import read_rgb8
+from lfw.spec import load_spec
 from tests.conftest import write_json, write_photo
 
 README = Path(__file__).resolve().parents[1] / "README.md"
@@ -42,6 +45,12 @@ def readme_tour() -> list[str]:
     block = re.search(r"^## A short tour\s*```bash\n(.*?)```", text, re.M | re.S)
     assert block, "README.md has no '## A short tour' bash block"
     return [line.split(" #")[0].strip() for line in block.group(1).splitlines() if line.startswith("lfw ")]
+
+
+def readme_indented_examples() -> list[str]:
+    """The README's other examples: indented code lines ``    lfw ...`` (lines eliding with ``...`` excepted)."""
+    lines = re.findall(r"^ {4}(lfw [a-z].*)$", README.read_text(encoding="utf-8"), re.M)
+    return [line.split(" #")[0].strip() for line in lines if "..." not in line]
 
 
 def make_fixtures(folder: Path) -> None:
@@ -99,13 +108,13 @@ def output_of(argv: list[str]) -> str | None:
     return None
 
 
-BLOCKS = {**help_examples(), "README.md's tour": readme_tour()}
+BLOCKS = {**help_examples(), "README.md's tour": readme_tour(), "README.md's other examples": readme_indented_examples()}
 
 
 def test_the_help_and_the_tour_have_examples():
     assert len(BLOCKS["lfw --help"]) >= 5
     assert len(BLOCKS["lfw gen --help"]) >= 3 and len(BLOCKS["lfw preview --help"]) >= 2
-    assert len(BLOCKS["README.md's tour"]) >= 8
+    assert len(BLOCKS["README.md's tour"]) >= 8 and len(BLOCKS["README.md's other examples"]) >= 3
 
 
 @pytest.mark.parametrize("title", sorted(BLOCKS))
@@ -116,8 +125,11 @@ def test_every_example_runs(title, tmp_path, monkeypatch, capsys):
     for line in BLOCKS[title]:
         argv = shlex.split(line)[1:]
         assert find_typo(parser, argv) is None, f"{title}: {line}: {find_typo(parser, argv)}"
-        if argv[0] == "setup":  # a server that runs until stopped: check it parses (the browser test runs it)
-            parser.parse_args(argv)
+        if argv[0] == "setup":  # a server that runs until stopped (the browser test runs it): its inputs load
+            args = parser.parse_args(argv)
+            load_spec(args.lf_params or "default")
+            if args.ref_image:
+                read_rgb8(args.ref_image)
             continue
         scheduler = None
         if "--scheduler" in argv:

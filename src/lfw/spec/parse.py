@@ -29,8 +29,9 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
 
     ``data`` is either the paper's legacy list of element dicts or an object
     with global settings and ``elements``. Raises :class:`SpecError` listing
-    every problem; unknown properties become one warning (an error if
-    ``strict``).
+    every problem (unknown properties, only ignored, ride along as its
+    ``warnings``); unknown properties become one warning naming the closest
+    known ones, or each an error if ``strict``.
     """
     problems = _Problems()
     unknown: list[tuple] = []  # (path, key, the known keys there)

@@ -63,9 +63,9 @@ def test_pairs_on_black_have_black_gt(tmp_path):
     assert main(["gen", "-s", "2", "-o", str(out), "--pairs", "-rx", str(W), "-ry", str(H), "--seed", "1", "--origin", "48,32",
                  "--workers", "1"]) == 0
     for name in ("lf_0000", "lf_0001"):
-        gt = read_any(out / "gt" / f"{name}.jpg")
+        gt = read_any(out / "gt" / f"{name}.png")
         assert gt.shape == (H, W, 3) and gt.max() == 0
-        assert read_any(out / "input" / f"{name}.jpg").max() > 0
+        assert read_any(out / "input" / f"{name}.png").max() > 0
         assert read_any(out / "flare" / f"{name}.png").dtype == np.uint16
 
 

@@ -66,7 +66,7 @@ def test_kill_9_then_resume(tmp_path):
     assert f"{len(before)} already present" in rerun.stderr
     after = complete_records(log)
     assert log.read_text().count("\n") == N
-    assert sorted(r["file_name"] for r in after) == [f"input/k{i:02d}.jpg" for i in range(N)]
+    assert sorted(r["file_name"] for r in after) == [f"input/k{i:02d}.png" for i in range(N)]
     assert not list(out.rglob("*.tmp"))
     for rec in after:
         assert all(p.is_file() for p in record_files(out, rec))
@@ -124,22 +124,22 @@ def test_full_disk_stops_cleanly_and_keeps_what_was_written(tmp_path, capsys, mo
     import lfw.dataset.outputs as outputs
     src = make_sources(tmp_path / "src", n=6, size=(32, 48))
     out = tmp_path / "out"
-    real = outputs.write_image
+    real = outputs.atomic_write_bytes
     calls = {"n": 0}
 
-    def failing(path, rgb, quality=95):
+    def failing(path, data):
         calls["n"] += 1
         if calls["n"] > 3:
             raise OSError(errno.ENOSPC, "No space left on device")
-        real(path, rgb, quality)
+        real(path, data)
 
-    monkeypatch.setattr(outputs, "write_image", failing)
+    monkeypatch.setattr(outputs, "atomic_write_bytes", failing)
     args = ["gen", "-s", str(src), "-o", str(out), "--seed", "3", "--workers", "1"]
     assert main(args) == 2
     err = capsys.readouterr().err
     assert "No space left on device" in err and "stopped after writing 3 images" in err
     assert "Traceback" not in err
     assert len(complete_records(out / "metadata.jsonl")) == 3
-    monkeypatch.setattr(outputs, "write_image", real)
+    monkeypatch.setattr(outputs, "atomic_write_bytes", real)
     assert main(args) == 0
     assert "wrote 3 images" in capsys.readouterr().err

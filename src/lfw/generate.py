@@ -22,11 +22,12 @@ import numpy as np
 from lfw.colorspace import encode_srgb8
 from lfw.composite import composite
 from lfw.imageio import IMAGE_SUFFIXES, ImageReadError, read_rgb8
-from lfw.origins import random_origin
-from lfw.render import render_flares
+from lfw.origins import centre_origin, random_origin
+from lfw.render import render_flares, render_flares_layers, sum_layers
 from lfw.spec import FlareTemplate, sample_seed, sample_spec
 
-ORIGIN_MODES = ("random", "fixed", "auto")
+ORIGIN_MODES = ("random", "fixed", "auto", "centre")
+LAYOUTS = ("paper", "pairs", "flare7k")
 
 
 @dataclass
@@ -34,9 +35,14 @@ class GenOptions:
     """Settings shared by every sample of a run (picklable; sent to workers).
 
     ``origin_mode``: ``random`` (the paper), ``fixed`` (light 0 at
-    ``origin``, pixels) or ``auto`` (the source's own bright lights). Lights
-    not placed by ``fixed``/``auto`` are random. ``lights``: (min, max) flares
-    per image. ``pairs``: write input/gt/flare/mask instead of one image.
+    ``origin``, pixels), ``auto`` (the source's own bright lights) or
+    ``centre`` (light 0 near the frame centre, the flare7k default). Lights
+    not placed by ``fixed``/``auto``/``centre`` are random. ``lights``: (min, max) flares
+    per image. ``layout``: ``paper`` (one image per sample), ``pairs``
+    (input/gt/flare/mask; ``pairs=True`` is the same) or ``flare7k`` (a
+    Flare7K++ flare library). With pairs: ``hdr`` adds flare_hdr/ (OpenEXR),
+    ``components`` adds light/, scatter/ and reflect/, ``gt_light`` keeps the
+    light source in gt/.
     """
 
     output: Path | None = None
@@ -51,6 +57,22 @@ class GenOptions:
     origin_mode: str = "random"
     lights: tuple[int, int] = (1, 1)
     pairs: bool = False
+    layout: str = "paper"
+    hdr: bool = False
+    components: bool = False
+    gt_light: bool = False
+
+    def __post_init__(self):
+        if self.layout not in LAYOUTS:
+            raise ValueError(f"layout must be one of {', '.join(LAYOUTS)}, got {self.layout!r}")
+        if self.pairs and self.layout == "paper":
+            self.layout = "pairs"
+        self.pairs = self.layout == "pairs"
+
+    @property
+    def layered(self) -> bool:
+        """True when a sample needs its flare split by component (one layered render)."""
+        return self.components or self.gt_light or self.layout == "flare7k"
 
 
 @dataclass
@@ -80,14 +102,29 @@ class SampleResult:
 
 @dataclass
 class Rendered:
-    """One sample's arrays: ``image`` flared (flare-only on black) uint8 RGB,
-    ``clean`` the source uint8 RGB (None on black), ``flare`` the linear
-    float32 flare layer, ``record`` the sample's parameters."""
+    """One sample's arrays: ``image`` flared (flare-only on black) uint8 RGB
+    (None for the flare7k layout, which writes no flared image), ``clean`` the
+    source uint8 RGB (None on black), ``flare`` the linear float32 flare layer,
+    ``record`` the sample's parameters; ``layers`` the flare by component
+    (``source``, ``scattering``, ``reflective``; None unless ``options.layered``)
+    and ``gt`` the target: ``clean``, or with ``gt_light`` clean + light source."""
 
-    image: np.ndarray
+    image: np.ndarray | None
     clean: np.ndarray | None
     flare: np.ndarray
     record: dict
+    layers: dict | None = None
+    gt: np.ndarray | None = None
+
+
+def render_sample_flare(flares, width: int, height: int, layered: bool = False):
+    """-> (flare, layers): the flare of (spec, origin) pairs; with ``layered`` also its
+    components, the flare then being their sum (``lfw render --from-metadata``
+    uses this too, so a logged sample re-renders bit for bit)."""
+    if not layered:
+        return render_flares(flares, width, height), None
+    layers = render_flares_layers(flares, width, height)
+    return sum_layers(layers), layers
 
 
 def list_source_images(folder: Path) -> list[Path]:
@@ -149,6 +186,8 @@ def plan_lights(seed: int, options: GenOptions, width: int, height: int,
         ls = light_seed(seed, j)
         if j < len(placed):
             origin = placed[j]
+        elif j == 0 and mode == "centre":
+            origin = centre_origin(np.random.default_rng([ls, 0x0121]), width, height)
         else:
             origin = random_origin(np.random.default_rng([ls, 0x0121]), width, height, options.outside_image)
         out.append((ls, origin))
@@ -160,14 +199,24 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
     """Render one sample from an already-loaded source (or None for black)."""
     lights = plan_lights(seed, options, width, height, clean)
     specs = [sample_spec(template, ls) for ls, _ in lights]
-    flare = render_flares([(spec, origin) for spec, (_, origin) in zip(specs, lights)], width, height)
-    image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
+    flare, layers = render_sample_flare([(spec, origin) for spec, (_, origin) in zip(specs, lights)],
+                                        width, height, options.layered)
+    if options.layout == "flare7k":
+        image = None
+    else:
+        image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
+    gt = clean
+    if options.gt_light:
+        base = clean if clean is not None else np.zeros((height, width, 3), np.uint8)
+        gt = composite(base, layers["source"], options.mode)
     record = {"seed": int(seed), "width": int(width), "height": int(height), "lights": len(lights),
               "light_seeds": [int(ls) for ls, _ in lights],
               "origins": [[float(o[0]), float(o[1])] for _, o in lights],
               "specs": [s.to_json() for s in specs],
               "composite": options.mode if clean is not None else None}
-    return Rendered(image=image, clean=clean, flare=flare, record=record)
+    if layers is not None:
+        record["layered"] = True
+    return Rendered(image=image, clean=clean, flare=flare, record=record, layers=layers, gt=gt)
 
 
 def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> Rendered:
@@ -189,22 +238,22 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     gives ``error="write"`` (files already in place are whole: writes are atomic).
     """
     from lfw import __version__
-    from lfw.dataset.outputs import sample_files, write_sample
+    from lfw.dataset.outputs import encode_sample, sample_files, write_sample
 
     try:
         rendered = render_sample(template, sample, options, size)
     except ImageReadError as exc:
         return SampleResult(sample, False, str(exc), error="unreadable")
-    files = sample_files(sample, options.pairs)
+    files = sample_files(sample, options)
     try:
-        write_sample(Path(options.output), files, rendered, options)
+        write_sample(Path(options.output), encode_sample(files, rendered, options))
     except OSError as exc:
         where = Path(options.output) / files["input"]
         return SampleResult(sample, False, f"cannot write {where}: {exc.strerror or exc}", error="write")
     record = {"file_name": files["input"]}
-    for role in ("gt", "flare", "mask"):
-        if role in files:
-            record[f"{role}_file_name"] = files[role]
+    for role, rel in files.items():
+        if role != "input":
+            record[f"{role}_file_name"] = rel
     record.update({"index": sample.index,
                    "source": os.path.abspath(sample.source) if sample.source is not None else None})
     record.update(rendered.record)
@@ -212,6 +261,10 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
                    "lfw_version": __version__})
     if options.pairs:
         record["flare_encoding"] = "srgb16"
+    if options.layout != "paper":
+        record["layout"] = options.layout
+    if options.gt_light:
+        record["gt_light"] = True
     return SampleResult(sample, True, record=record)
 
 

@@ -15,6 +15,22 @@ def random_origin(rng: np.random.Generator, width: int, height: int, outside_per
     return float(rng.uniform(-mx, width + mx)), float(rng.uniform(-my, height + my))
 
 
+#: ``centre`` origins lie within this fraction of the frame size of its centre
+CENTRE_JITTER = 0.1
+
+
+def centre_origin(rng: np.random.Generator, width: int, height: int,
+                  jitter: float = CENTRE_JITTER) -> tuple[float, float]:
+    """Light position (continuous px) uniform within ``jitter`` x the frame size of its centre.
+
+    Flare7K++-style flare libraries keep the light near the centre (the loader
+    crops around it); a light exactly at the optical centre would stack every
+    ghost on it, so it moves a little.
+    """
+    return (float(width / 2.0 + rng.uniform(-jitter, jitter) * width),
+            float(height / 2.0 + rng.uniform(-jitter, jitter) * height))
+
+
 def parse_origin(text: str) -> tuple[float, float]:
     """``"X,Y"`` (pixels, column then row) -> (x, y); ValueError with a clear message."""
     parts = text.replace(" ", "").split(",")

@@ -84,8 +84,8 @@ def _render_from_metadata(args) -> int:
     from lfw.colorspace import encode_srgb8
     from lfw.composite import composite
     from lfw.dataset.metadata import find_record
+    from lfw.generate import render_sample_flare
     from lfw.imageio import read_rgb8, write_image
-    from lfw.render import render_flares
     from lfw.spec import concrete_from_json
 
     if args.index is None:
@@ -102,7 +102,7 @@ def _render_from_metadata(args) -> int:
         raise UsageError(str(exc.args[0])) from None
     except (TypeError, ValueError, IndexError):
         raise UsageError(f"{args.from_metadata}: the line of sample {args.index} is not an lfw gen record") from None
-    flare = render_flares(list(zip(specs, origins)), w, h)
+    flare, _ = render_sample_flare(list(zip(specs, origins)), w, h, bool(rec.get("layered")))
     if rec.get("source"):
         clean = read_rgb8(rec["source"])
         if clean.shape[:2] != (h, w):

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from lfw.cli.common import UsageError, add_size_options, add_spec_option, info, load_template, positive_int, warn
 from lfw.composite import MODES
+from lfw.generate import LAYOUTS
 from lfw.presets import DEFAULT_PRESET
 
 HELP = """\
@@ -21,13 +22,20 @@ OUTPUT/metadata.jsonl (seed, light positions, the full sampled spec); a run
 stopped at any point and started again with the same arguments writes only
 what is missing.
 
---pairs writes input/ (flared), gt/ (clean), flare/ (flare layer, 16-bit sRGB
-PNG) and mask/ (light core, 8-bit PNG) with matching names.
+--pairs writes input/ (flared, PNG), gt/ (the source exactly, PNG), flare/
+(flare layer, 16-bit sRGB PNG: read it with cv2.IMREAD_UNCHANGED) and mask/
+(light core, 8-bit PNG) with matching names; --hdr adds flare_hdr/ (OpenEXR,
+linear, unclipped), --components adds light/, scatter/ and reflect/, and
+--gt-light keeps the light source in gt/. --layout flare7k writes a Flare7K++
+flare library (Scattering_Flare/Compound_Flare, Scattering_Flare/Light_Source,
+Reflective_Flare; 1440x1440, light near the centre unless -rx/-ry/--origin).
 
 examples:
   lfw gen -lf lf_spark.json -s photos -o out
   lfw gen -s 100 -o flares -rx 1280 -ry 720 --seed 7
   lfw gen -s photos -o pairs --pairs --origin auto --lights 1-3 --workers 8
+  lfw gen -s photos -o pairs --pairs --hdr --components --gt-light
+  lfw gen -s 1000 -o Flare7K_lfw --layout flare7k --seed 1
   lfw gen -s photos -o /shared/out --scheduler tcp://10.0.0.5:8786
 """
 
@@ -40,6 +48,7 @@ def register(sub) -> None:
                    help="folder of source images, or an integer N (N flare-only images on black)")
     p.add_argument("-o", "--output", required=True, help="output folder (created if missing)")
     add_size_options(p)
+    p.set_defaults(res_x=None, res_y=None)  # 1920 x 1080, or 1440 x 1440 for --layout flare7k
     p.add_argument("-oi", "--outside_image", "--outside-image", dest="outside_image", type=float, default=20.0,
                    help="how far the light may go outside the frame, percent of the image size (default 20)")
     p.add_argument("--seed", type=int, default=None,
@@ -47,13 +56,29 @@ def register(sub) -> None:
                         "seed logged in OUTPUT when resuming)")
     p.add_argument("--composite", choices=MODES, default="linear",
                    help="compositing mode for folder runs (default linear: additive light in linear sRGB)")
-    p.add_argument("--format", choices=("jpg", "png"), default="jpg", help="output format (default jpg)")
+    p.add_argument("--format", choices=("jpg", "png"), default=None,
+                   help="format of the flared images (default jpg; png with --pairs and --layout flare7k)")
     p.add_argument("--quality", type=int, default=95, help="JPEG quality 1-100 (default 95)")
     p.add_argument("--pairs", action="store_true",
-                   help="write input/, gt/, flare/ and mask/ with matching names (training pairs)")
-    p.add_argument("--origin", default="random", metavar="random|auto|X,Y",
+                   help="write input/, gt/, flare/ and mask/ with matching names (training pairs; "
+                        "same as --layout pairs)")
+    p.add_argument("--layout", choices=LAYOUTS, default=None,
+                   help="paper (default: one flared image per source), pairs (as --pairs) or flare7k "
+                        "(a Flare7K++ flare library on black: Scattering_Flare/Compound_Flare, "
+                        "Scattering_Flare/Light_Source, Reflective_Flare; 1440x1440 unless -rx/-ry)")
+    p.add_argument("--hdr", action="store_true",
+                   help="with --pairs: also flare_hdr/<stem>.exr, the flare in linear light, unclipped "
+                        "(float32 RGB OpenEXR)")
+    p.add_argument("--components", action="store_true",
+                   help="with --pairs: also light/, scatter/ and reflect/, the flare's light-source, "
+                        "scattering and reflective layers (encoded as flare/)")
+    p.add_argument("--gt-light", "--gt_light", dest="gt_light", action="store_true",
+                   help="with --pairs: gt/ keeps the light source (source + light layer), the "
+                        "Flare7K++ convention")
+    p.add_argument("--origin", default=None, metavar="random|auto|centre|X,Y",
                    help="light position: random (default, the paper), auto (the image's own bright "
-                        "lights, random where there are none) or X,Y pixels (column,row)")
+                        "lights, random where there are none), centre (within 10%% of the frame size "
+                        "of the centre; the default for --layout flare7k) or X,Y pixels (column,row)")
     p.add_argument("--lights", default="1", metavar="K|A-B",
                    help="flares per image: K, or a range A-B drawn per image (default 1)")
     p.add_argument("--workers", type=positive_int, default=None,
@@ -78,15 +103,32 @@ def parse_lights(text: str) -> tuple[int, int]:
     return lo, hi
 
 
+def resolve_layout(args) -> tuple[str, str]:
+    """-> (layout, format of the flared images) from --layout/--pairs/--format/--hdr/..."""
+    layout = args.layout or ("pairs" if args.pairs else "paper")
+    if args.pairs and layout != "pairs":
+        raise UsageError(f"--pairs is --layout pairs; it cannot be combined with --layout {layout}")
+    extras = [flag for flag, on in (("--hdr", args.hdr), ("--components", args.components),
+                                    ("--gt-light", args.gt_light)) if on]
+    if extras and layout != "pairs":
+        raise UsageError(f"{', '.join(extras)} add{'s' * (len(extras) == 1)} files to training pairs: "
+                         f"use {'it' if len(extras) == 1 else 'them'} with --pairs")
+    if layout == "flare7k":
+        if args.format == "jpg":
+            raise UsageError("--layout flare7k writes PNG files (as Flare7K++); drop --format jpg")
+        return layout, "png"
+    return layout, args.format or ("png" if layout == "pairs" else "jpg")
+
+
 def parse_origin_option(text: str):
-    """``random`` | ``auto`` | ``X,Y`` -> (mode, (x, y) or None)."""
+    """``random`` | ``auto`` | ``centre`` | ``X,Y`` -> (mode, (x, y) or None)."""
     from lfw.origins import parse_origin
-    if text in ("random", "auto"):
-        return text, None
+    if text in ("random", "auto", "centre", "center"):
+        return text.replace("center", "centre"), None
     try:
         return "fixed", parse_origin(text)
     except ValueError as exc:
-        raise UsageError(f"--origin must be random, auto or X,Y: {exc}") from None
+        raise UsageError(f"--origin must be random, auto, centre or X,Y: {exc}") from None
 
 
 def run(args) -> int:
@@ -101,9 +143,15 @@ def run(args) -> int:
     if not 1 <= args.quality <= 100:
         raise UsageError(f"--quality must be between 1 and 100, got {args.quality}")
     lights = parse_lights(args.lights)
-    origin_mode, origin = parse_origin_option(args.origin)
+    layout, fmt = resolve_layout(args)
     template = load_template(args.lf_params, args.strict)
     source, output = Path(args.source), Path(args.output).absolute()
+    if layout == "flare7k" and source.is_dir():
+        raise UsageError("--layout flare7k makes a flare library on black: give -s N (a number of "
+                         f"flares), not the folder {source}")
+    default_size = (1440, 1440) if layout == "flare7k" else (1920, 1080)
+    args.res_x = args.res_x or default_size[0]
+    args.res_y = args.res_y or default_size[1]
     size = None
     if source.is_dir():
         if same_folder(source, output):
@@ -112,7 +160,7 @@ def run(args) -> int:
         images = [p.absolute() for p in list_source_images(source)]
         if not images:
             raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
-        samples = plan_folder(images, args.format, args.pairs)
+        samples = plan_folder(images, fmt, layout == "pairs")
     else:
         try:
             count = int(args.source)
@@ -120,11 +168,12 @@ def run(args) -> int:
             raise UsageError(f"--source {args.source!r} is neither a folder nor a number of images") from None
         if count <= 0:
             raise UsageError(f"--source must be a positive number of images, got {count}")
-        samples = plan_black(count, args.format, args.pairs)
+        samples = plan_black(count, fmt, layout == "pairs")
         size = (args.res_x, args.res_y)
         if args.ref_image:
             ref = read_rgb8(args.ref_image)
             size = (ref.shape[1], ref.shape[0])
+    origin_mode, origin = parse_origin_option(args.origin or ("centre" if layout == "flare7k" else "random"))
     seed = args.seed
     if seed is None:
         seed = previous_root_seed(output) if output.is_dir() else None
@@ -134,9 +183,9 @@ def run(args) -> int:
             seed = secrets.randbits(32)
     res_x, res_y = size or (args.res_x, args.res_y)
     options = GenOptions(output=output, res_x=res_x, res_y=res_y,
-                         outside_image=args.outside_image, seed=seed, mode=args.composite, fmt=args.format,
+                         outside_image=args.outside_image, seed=seed, mode=args.composite, fmt=fmt,
                          quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
-                         pairs=args.pairs)
+                         layout=layout, hdr=args.hdr, components=args.components, gt_light=args.gt_light)
 
     def progress(total, initial):
         from tqdm import tqdm

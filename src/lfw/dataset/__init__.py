@@ -16,14 +16,18 @@ __all__ = ["GenReport", "RunStopped", "generate", "run_generation"]
 
 def generate(source, output, spec=None, *, seed: int = 0, size=(1920, 1080), pairs: bool = False,
              workers: int | None = None, scheduler: str | None = None, mode: str = "linear",
-             fmt: str = "jpg", quality: int = 95, outside_image: float = 20.0, origin="random",
-             lights=1, progress=None) -> GenReport:
+             fmt: str | None = None, quality: int = 95, outside_image: float = 20.0, origin="random",
+             lights=1, progress=None, layout: str | None = None, hdr: bool = False,
+             components: bool = False, gt_light: bool = False) -> GenReport:
     """Library form of ``lfw gen``.
 
     ``source``: a folder of images or an int N (N images on black of
     ``size`` = (width, height) px). ``spec``: a path, preset name or
     FlareTemplate (default preset). ``origin``: ``"random"``, ``"auto"`` or
-    (x, y) pixels. ``lights``: K or (min, max) flares per image.
+    (x, y) pixels. ``lights``: K or (min, max) flares per image. ``layout``:
+    ``"paper"``, ``"pairs"`` (= ``pairs=True``) or ``"flare7k"``; ``hdr``,
+    ``components``, ``gt_light`` add to pairs as the CLI flags do. ``fmt``:
+    ``"jpg"`` or ``"png"`` (default png for pairs and flare7k, else jpg).
     """
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder
     from lfw.presets import DEFAULT_PRESET
@@ -31,10 +35,14 @@ def generate(source, output, spec=None, *, seed: int = 0, size=(1920, 1080), pai
 
     template = spec if isinstance(spec, FlareTemplate) else load_spec(spec or DEFAULT_PRESET)
     lights = (int(lights), int(lights)) if isinstance(lights, int) else (int(lights[0]), int(lights[1]))
+    layout = layout or ("pairs" if pairs else "paper")
+    fmt = "png" if layout == "flare7k" else fmt or ("png" if layout == "pairs" else "jpg")
     fixed = None if isinstance(origin, str) else (float(origin[0]), float(origin[1]))
     options = GenOptions(output=Path(output).absolute(), res_x=size[0], res_y=size[1],
                          outside_image=outside_image, seed=seed, mode=mode, fmt=fmt, quality=quality,
-                         origin=fixed, origin_mode="fixed" if fixed else origin, lights=lights, pairs=pairs)
+                         origin=fixed, origin_mode="fixed" if fixed else origin, lights=lights,
+                         layout=layout, hdr=hdr, components=components, gt_light=gt_light)
+    pairs = options.pairs
     if isinstance(source, int):
         samples, run_size = plan_black(source, fmt, pairs), tuple(size)
     else:

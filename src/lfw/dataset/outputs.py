@@ -1,4 +1,4 @@
-"""Output layout: which files a sample writes, writing them, checking they exist.
+"""Output layout: which files a sample writes, encoding them, writing them, checking they exist.
 
 Paper layout (default): one image per sample, ``<stem>_lf.<fmt>`` or
 ``lf_0000.<fmt>``, in the output folder.
@@ -6,13 +6,30 @@ Paper layout (default): one image per sample, ``<stem>_lf.<fmt>`` or
 Paired layout (``--pairs``), one file per folder with the same stem:
 
 * ``input/<stem>.<fmt>`` the flared image (8-bit sRGB; flare-only on black);
-* ``gt/<stem>.<fmt>``    the clean source at the same size (black on black);
+  PNG unless ``--format jpg``;
+* ``gt/<stem>.png``      the clean source exactly as decoded (lossless PNG at
+  the same size; black on black); with ``--gt-light`` the source plus the
+  light-source layer, composited as ``input``;
 * ``flare/<stem>.png``   the flare layer alone, **16-bit sRGB-encoded** PNG:
   ``linear_to_srgb(clip(flare, 0, 1)) * 65535``. For ``--composite linear``,
   ``input == encode_srgb8(decode_srgb8(gt) + srgb_to_linear(flare / 65535))``
   up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
 * ``mask/<stem>.png``    8-bit single-channel light-core mask, 255 where the
-  flare alone saturates (linear luminance >= 1), else 0.
+  flare alone saturates (linear luminance >= 1), else 0;
+* ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
+  float32 RGB OpenEXR;
+* ``light/``, ``scatter/``, ``reflect/`` ``<stem>.png`` (``--components``)
+  the ``source``, ``scattering`` and ``reflective`` components, encoded as
+  ``flare/``; where none is clipped their linear sum is the flare.
+
+Flare7K++ layout (``--layout flare7k``), 8-bit sRGB PNGs on black:
+``Scattering_Flare/Compound_Flare/<name>`` (source + scattering),
+``Scattering_Flare/Light_Source/<name>`` (source alone) and
+``Reflective_Flare/<name>`` (reflective); compound + reflective, in linear
+light, is the whole flare.
+
+A sample's files are a list of (path relative to the output folder, encoded
+bytes) made by :func:`encode_sample` and written by :func:`write_sample`.
 """
 from __future__ import annotations
 
@@ -20,43 +37,75 @@ from pathlib import Path
 
 import numpy as np
 
-from lfw.colorspace import encode_srgb16
-from lfw.imageio import write_image
+from lfw.colorspace import encode_srgb8, encode_srgb16
+from lfw.imageio import atomic_write_bytes, encode_image
 
 PAIR_FOLDERS = ("input", "gt", "flare", "mask")
+HDR_FOLDER = "flare_hdr"
+#: ``--components`` folder -> renderer component
+COMPONENT_FOLDERS = {"light": "source", "scatter": "scattering", "reflect": "reflective"}
+#: Flare7K++ flare-library role -> folder
+FLARE7K_FOLDERS = {"input": "Scattering_Flare/Compound_Flare", "light": "Scattering_Flare/Light_Source",
+                   "reflect": "Reflective_Flare"}
+#: every folder any layout writes (where killed writes may have left temp files)
+ALL_FOLDERS = PAIR_FOLDERS + (HDR_FOLDER,) + tuple(COMPONENT_FOLDERS) + tuple(FLARE7K_FOLDERS.values())
 
 
-def sample_files(sample, pairs: bool) -> dict[str, str]:
-    """Role -> path relative to the output folder (always has ``input``)."""
-    if not pairs:
+def sample_files(sample, options) -> dict[str, str]:
+    """Role -> path relative to the output folder (always has ``input``, the flared image)."""
+    if options.layout == "flare7k":
+        return {role: f"{folder}/{sample.out_name}" for role, folder in FLARE7K_FOLDERS.items()}
+    if options.layout != "pairs":
         return {"input": sample.out_name}
     stem = Path(sample.out_name).stem
-    return {"input": f"input/{sample.out_name}", "gt": f"gt/{sample.out_name}",
-            "flare": f"flare/{stem}.png", "mask": f"mask/{stem}.png"}
+    files = {"input": f"input/{sample.out_name}", "gt": f"gt/{stem}.png",
+             "flare": f"flare/{stem}.png", "mask": f"mask/{stem}.png"}
+    if options.hdr:
+        files["flare_hdr"] = f"{HDR_FOLDER}/{stem}.exr"
+    if options.components:
+        files.update({folder: f"{folder}/{stem}.png" for folder in COMPONENT_FOLDERS})
+    return files
 
 
-def make_folders(output: Path, pairs: bool) -> None:
-    """Create the output folder (and the pair folders); OSError if impossible."""
+def make_folders(output: Path, files: dict[str, str]) -> None:
+    """Create the output folder and the folders of ``files``; OSError if impossible."""
     output.mkdir(parents=True, exist_ok=True)
-    if pairs:
-        for name in PAIR_FOLDERS:
-            (output / name).mkdir(exist_ok=True)
+    for rel in files.values():
+        (output / rel).parent.mkdir(parents=True, exist_ok=True)
 
 
-def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:
-    """Write a sample's files atomically; the flared ``input`` file goes last."""
+def encode_sample(files: dict[str, str], rendered, options) -> list[tuple[str, bytes]]:
+    """Every file of a sample as (relative path, bytes), each layer encoded once; ``input`` last."""
+    from lfw.exr import encode_exr
     from lfw.lights import light_mask
 
+    if options.layout == "flare7k":
+        layers = rendered.layers
+        arrays = {"input": encode_srgb8(layers["source"] + layers["scattering"]),
+                  "light": encode_srgb8(layers["source"]), "reflect": encode_srgb8(layers["reflective"])}
+        return [(files[r], encode_image(arrays[r], ".png")) for r in ("light", "reflect", "input")]
+    out = []
     if "gt" in files:
-        clean = rendered.clean if rendered.clean is not None else np.zeros_like(rendered.image)
-        write_image(output / files["gt"], clean, options.quality)
-        write_image(output / files["flare"], encode_srgb16(rendered.flare))
-        write_image(output / files["mask"], light_mask(rendered.flare))
-    write_image(output / files["input"], rendered.image, options.quality)
+        gt = rendered.gt if rendered.gt is not None else np.zeros_like(rendered.image)
+        out.append((files["gt"], encode_image(gt, ".png")))
+        out.append((files["flare"], encode_image(encode_srgb16(rendered.flare), ".png")))
+        out.append((files["mask"], encode_image(light_mask(rendered.flare), ".png")))
+    if "flare_hdr" in files:
+        out.append((files["flare_hdr"], encode_exr(rendered.flare)))
+    for folder, component in COMPONENT_FOLDERS.items():
+        if folder in files:
+            out.append((files[folder], encode_image(encode_srgb16(rendered.layers[component]), ".png")))
+    out.append((files["input"], encode_image(rendered.image, Path(files["input"]).suffix, options.quality)))
+    return out
+
+
+def write_sample(output: Path, encoded: list[tuple[str, bytes]]) -> None:
+    """Write a sample's encoded files, each atomically, in list order (the flared ``input`` last)."""
+    for rel, data in encoded:
+        atomic_write_bytes(output / rel, data)
 
 
 def files_present(output: Path, record: dict) -> bool:
-    """True when every file a log record names exists (all four with pairs)."""
-    names = [record.get("file_name")] + [record[k] for k in ("gt_file_name", "flare_file_name",
-                                                            "mask_file_name") if k in record]
+    """True when every file a log record names (``file_name``, ``*_file_name``) exists."""
+    names = [record.get("file_name")] + [v for k, v in record.items() if k.endswith("_file_name")]
     return all(isinstance(n, str) and (output / n).is_file() for n in names)

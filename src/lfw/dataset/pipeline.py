@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lfw.dataset.metadata import LOG_NAME, MetadataLog, read_log, write_log
-from lfw.dataset.outputs import make_folders
+from lfw.dataset.outputs import make_folders, sample_files
 from lfw.dataset.resume import prepare_resume, run_fingerprint
 from lfw.dataset.runner import run_samples
 
@@ -48,9 +48,12 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     :class:`RunStopped` after closing the log (everything logged is whole).
     """
     output = Path(options.output)
-    make_folders(output, options.pairs)
+    if samples:
+        make_folders(output, sample_files(samples[0], options))
+    else:
+        output.mkdir(parents=True, exist_ok=True)
     fingerprint = run_fingerprint(template, options, size)
-    todo, kept = prepare_resume(output, samples, options.pairs, fingerprint)
+    todo, kept = prepare_resume(output, samples, options, fingerprint)
     report = GenReport(output=output, seed=options.seed, total=len(samples),
                        kept=len(samples) - len(todo))
     bar = progress(len(samples), report.kept) if progress else None

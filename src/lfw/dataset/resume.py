@@ -12,7 +12,7 @@ import json
 from pathlib import Path
 
 from lfw.dataset.metadata import LOG_NAME, read_log, write_log
-from lfw.dataset.outputs import PAIR_FOLDERS, files_present, sample_files
+from lfw.dataset.outputs import ALL_FOLDERS, files_present, sample_files
 
 
 def run_fingerprint(template, options, size) -> str:
@@ -24,6 +24,13 @@ def run_fingerprint(template, options, size) -> str:
                 "outside": float(options.outside_image), "origin_mode": options.origin_mode,
                 "origin": list(options.origin) if options.origin is not None else None,
                 "lights": list(options.lights), "pairs": bool(options.pairs)}
+    # settings added later count only when used, so earlier runs keep their fingerprint
+    if options.pairs:
+        settings["gt_format"] = "png"  # gt/ was JPEG before it became an exact copy of the source
+    for name, default in (("layout", "pairs" if options.pairs else "paper"), ("hdr", False),
+                          ("components", False), ("gt_light", False)):
+        if getattr(options, name) != default:
+            settings[name] = getattr(options, name)
     text = json.dumps(settings, sort_keys=True, default=str)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 
@@ -31,7 +38,7 @@ def run_fingerprint(template, options, size) -> str:
 def clean_temp_files(output: Path) -> int:
     """Remove ``.*.tmp`` files (killed atomic writes) from the output folders."""
     removed = 0
-    for folder in [output] + [output / n for n in PAIR_FOLDERS]:
+    for folder in [output] + [output / n for n in ALL_FOLDERS]:
         if not folder.is_dir():
             continue
         for p in folder.glob(".*.tmp"):
@@ -52,13 +59,13 @@ def previous_root_seed(output: Path) -> int | None:
     return None
 
 
-def prepare_resume(output: Path, samples: list, pairs: bool, fingerprint: str) -> tuple[list, list[dict]]:
+def prepare_resume(output: Path, samples: list, options, fingerprint: str) -> tuple[list, list[dict]]:
     """-> (samples still to render, records kept). Rewrites the log if it changed."""
     output = Path(output)
     clean_temp_files(output)
     log_path = output / LOG_NAME
     records, clean = read_log(log_path)
-    planned = {sample_files(s, pairs)["input"]: s for s in samples}
+    planned = {sample_files(s, options)["input"]: s for s in samples}
     kept: dict[str, dict] = {}
     for rec in records:
         name = rec["file_name"]
@@ -68,7 +75,7 @@ def prepare_resume(output: Path, samples: list, pairs: bool, fingerprint: str) -
             continue
         kept[name] = rec  # a later line for the same file wins
     done = {name for name in kept if name in planned}
-    todo = [s for s in samples if sample_files(s, pairs)["input"] not in done]
+    todo = [s for s in samples if sample_files(s, options)["input"] not in done]
     kept_records = sorted(kept.values(), key=lambda r: r["file_name"])
     if not clean or len(kept_records) != len(records) or not log_path.exists():
         write_log(log_path, kept_records)

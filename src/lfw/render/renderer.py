@@ -7,7 +7,7 @@ import numpy as np
 
 from lfw.render.canvas import Canvas
 from lfw.render.context import FlareContext, border_fade
-from lfw.render.elements import ELEMENT_RENDERERS
+from lfw.render.elements import COMPONENTS, ELEMENT_COMPONENTS, ELEMENT_RENDERERS
 from lfw.render.frame import Frame
 from lfw.spec.model import FlareSpec
 
@@ -40,7 +40,40 @@ def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width
     return canvas.result()
 
 
-def _render_into(canvas: Canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
+def render_flare_layers(spec: FlareSpec, width: int, height: int,
+                        light_px: tuple[float, float]) -> dict[str, np.ndarray]:
+    """One flare split by component: ``{"source", "scattering", "reflective"}`` ->
+    float32 (height, width, 3) linear-light HDR layers, >= 0, whose sum is
+    :func:`render_flare` (to float rounding). A component no element has is black."""
+    return render_flares_layers([(spec, light_px)], width, height)
+
+
+def render_flares_layers(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int,
+                         height: int) -> dict[str, np.ndarray]:
+    """Several flares added together, split by component (see :func:`render_flare_layers`).
+
+    Each element draws into the canvas of its module's ``COMPONENT``: one
+    render gives every layer, and the flare is their sum.
+    """
+    if width <= 0 or height <= 0:
+        raise ValueError(f"image size must be positive, got {width}x{height}")
+    frame = Frame(int(width), int(height))
+    canvases = {name: Canvas(frame) for name in COMPONENTS}
+    for spec, light_px in flares:
+        _render_into(canvases, spec, frame, light_px)
+    return {name: canvas.result() for name, canvas in canvases.items()}
+
+
+def sum_layers(layers: dict[str, np.ndarray]) -> np.ndarray:
+    """The whole flare from its layers: source + scattering + reflective, in that order."""
+    total = layers[COMPONENTS[0]].copy()
+    for name in COMPONENTS[1:]:
+        total += layers[name]
+    return total
+
+
+def _render_into(canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
+    """Add one flare's elements into ``canvas`` (one Canvas, or a dict component -> Canvas)."""
     g = spec.globals
     ctx = FlareContext(frame=frame, light_px=(float(light_px[0]), float(light_px[1])),
                        color=tuple(g["color"][:3]), scale=g["scale"], intensity=g["intensity"])
@@ -56,4 +89,5 @@ def _render_into(canvas: Canvas, spec: FlareSpec, frame: Frame, light_px) -> Non
         renderer = ELEMENT_RENDERERS.get(element["type"])
         if renderer is None:
             raise NotImplementedError(f"element type {element['type']} has no renderer yet")
-        renderer(element, ctx, canvas)
+        target = canvas[ELEMENT_COMPONENTS[element["type"]]] if isinstance(canvas, dict) else canvas
+        renderer(element, ctx, target)

@@ -31,8 +31,7 @@ def test_each_element_lands_in_its_own_component_only():
     assert streaks.max() > 0 and ghosts.max() > 0
     assert np.allclose(layers["scattering"], streaks, atol=1e-6)
     assert np.allclose(layers["reflective"], ghosts, atol=1e-6)
-    if not any(v == "source" for v in ELEMENT_COMPONENTS.values()):
-        assert layers["source"].max() == 0
+    assert layers["source"].max() == 0  # no LIGHT_SOURCE element: a black source layer
 
 
 def test_several_flares_add_per_layer():
@@ -42,3 +41,13 @@ def test_several_flares_add_per_layer():
     for name in COMPONENTS:
         assert np.allclose(both[name], one[name] + two[name], atol=1e-6)
     assert np.allclose(sum_layers(both), render_flares([(a, (20, 20)), (b, (70, 40))], 96, 64), atol=1e-5)
+
+
+def test_light_source_is_the_source_layer():
+    s = spec([{"type": "LIGHT_SOURCE"}, {"type": "STREAKS"}, {"type": "GHOSTS"}])
+    layers = render_flare_layers(s, 128, 96, (40.5, 30.5))
+    alone = render_flare(spec([{"type": "LIGHT_SOURCE"}]), 128, 96, (40.5, 30.5))
+    assert ELEMENT_COMPONENTS["LIGHT_SOURCE"] == "source"
+    assert layers["source"].max() > 1  # the core clips: HDR, not clipped here
+    assert np.allclose(layers["source"], alone, atol=1e-6)
+    assert np.unravel_index(np.argmax(layers["source"].sum(axis=2)), (96, 128)) == (30, 40)

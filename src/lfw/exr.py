@@ -135,9 +135,25 @@ def _channels(chlist: bytes) -> list[tuple[str, int]]:
 
 
 def decode_exr(data: bytes) -> np.ndarray:
-    """OpenEXR bytes -> float32 (H, W, 3) RGB (channels R, G, B; missing ones are 0)."""
+    """OpenEXR bytes -> float32 (H, W, 3) RGB (channels R, G, B; missing ones are 0).
+
+    Raises :class:`ExrError` (a ValueError) for anything it cannot read.
+    """
     try:
-        attrs, pos = _read_header(bytes(data))
+        return _decode(bytes(data))
+    except ExrError:
+        raise
+    except (KeyError, IndexError, ValueError, OverflowError, MemoryError, struct.error, zlib.error) as exc:
+        raise ExrError(f"malformed or truncated OpenEXR data ({type(exc).__name__}: {exc})") from None
+
+
+#: refuse headers claiming more pixels than this (a corrupt size field would allocate without end)
+MAX_PIXELS = 1 << 28
+
+
+def _decode(data: bytes) -> np.ndarray:
+    try:
+        attrs, pos = _read_header(data)
         channels = _channels(attrs["channels"])
         compression = attrs["compression"][0]
         x0, y0, x1, y1 = struct.unpack("<iiii", attrs["dataWindow"])
@@ -148,6 +164,10 @@ def decode_exr(data: bytes) -> np.ndarray:
     if compression not in _LINES_PER_BLOCK:
         raise ExrError(f"OpenEXR compression {compression} is not supported (only none, ZIPS, ZIP)")
     width, height = x1 - x0 + 1, y1 - y0 + 1
+    if width <= 0 or height <= 0 or width * height * max(1, len(channels)) > MAX_PIXELS:
+        raise ExrError(f"OpenEXR data window {width}x{height} is empty or too large")
+    if any(kind not in _DTYPES for _, kind in channels):
+        raise ExrError("unknown OpenEXR channel pixel type")
     per = _LINES_PER_BLOCK[compression]
     count = -(-height // per)
     offsets = struct.unpack_from(f"<{count}Q", data, pos)
@@ -156,9 +176,13 @@ def decode_exr(data: bytes) -> np.ndarray:
     for offset in offsets:
         first, size = struct.unpack_from("<ii", data, offset)
         row = first - y0
+        if not 0 <= row < height or row % per:
+            raise ExrError(f"OpenEXR block at line {first} lies outside the data window")
         lines = min(per, height - row)
         chunk = data[offset + 8:offset + 8 + size]
         expected = lines * line_bytes
+        if size < 0 or len(chunk) != size:
+            raise ExrError("truncated OpenEXR block")
         raw = chunk if size == expected else _zip_unpack(chunk, expected)
         at = 0
         for i in range(lines):

@@ -64,3 +64,49 @@ def test_import_lfw_does_not_import_torch_and_missing_torch_is_explained():
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stderr
     assert "pip install lfw[torch]" in run.stdout
+
+
+LAMP_SPEC = {"elements": [{"type": "LIGHT_SOURCE"}, {"type": "STREAKS", "intensity": 0.6}, {"type": "GHOSTS"}]}
+
+
+def test_layers_on_request_match_the_flare(tmp_path):
+    from lfw.colorspace import srgb_to_linear
+    ds = FlareDataset(4, spec=LAMP_SPEC, size=(48, 64), seed=2, origin="centre",
+                      layers=("light", "scatter", "reflect", "flare_hdr"))
+    item = ds[0]
+    assert set(item) == {"flared", "clean", "flare", "mask", "light", "scatter", "reflect", "flare_hdr"}
+    for key in ("light", "scatter", "reflect", "flare_hdr"):
+        assert item[key].shape == (3, 48, 64) and item[key].dtype == torch.float32
+        assert float(item[key].max()) > 0
+    assert float(item["flare_hdr"].max()) > 2  # linear, unclipped
+    lin = {k: srgb_to_linear(item[k].numpy()) for k in ("light", "scatter", "reflect", "flare")}
+    unclipped = item["flare_hdr"].numpy().max(axis=0) < 1
+    total = lin["light"] + lin["scatter"] + lin["reflect"]
+    assert np.allclose(total[:, unclipped], lin["flare"][:, unclipped], atol=1e-4)
+    assert np.allclose(np.clip(item["flare_hdr"].numpy(), 0, 1), lin["flare"], atol=1e-4)
+    # without layers the same sample has the same flare
+    plain = FlareDataset(4, spec=LAMP_SPEC, size=(48, 64), seed=2, origin="centre")[0]
+    assert set(plain) == {"flared", "clean", "flare", "mask"}
+    assert torch.allclose(plain["flare"], item["flare"], atol=1e-5)
+    with pytest.raises(ValueError, match="unknown layer 'glare'"):
+        FlareDataset(2, layers=("glare",))
+
+
+def test_gt_light_puts_the_lamp_in_clean():
+    ds = FlareDataset(2, spec=LAMP_SPEC, size=(48, 64), seed=2, origin="centre", gt_light=True, layers=("light",))
+    item = ds[1]
+    assert float(item["clean"].max()) == 1.0  # black source, saturated lamp
+    assert torch.allclose(item["clean"], item["light"], atol=1 / 255)
+
+
+def test_readme_training_step_runs(tmp_path, monkeypatch):
+    import re
+    from pathlib import Path
+    readme = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
+    blocks = [b for b in re.findall(r"```python\n(.*?)```", readme, re.S) if "optimizer.step()" in b]
+    assert len(blocks) == 1, "README shows one FlareDataset training step"
+    make_sources(tmp_path / "photos", n=4)
+    monkeypatch.chdir(tmp_path)
+    scope = {}
+    exec(compile(blocks[0], "README.md", "exec"), scope)
+    assert scope["loss"].item() > 0 and scope["batch"]["flared"].shape[0] == 4

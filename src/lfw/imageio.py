@@ -28,6 +28,24 @@ def read_rgb8(path: str | os.PathLike) -> np.ndarray:
     return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
 
 
+def png_params(dtype) -> list[int]:
+    """Fast lossless PNG settings (zlib level 1 and one fixed row filter).
+
+    At 1920x1080 (``benchmarks/bench_encode.py``) these encode 8-bit images
+    1.5-3x faster than level 1 with adaptive filters, and no larger (the RLE
+    strategy with the Sub filter); 16-bit layers use the Paeth filter (as
+    small as adaptive, ~1.6x faster). OpenCV < 4.10 lacks the filter options
+    and gets plain level 1.
+    """
+    params = [cv2.IMWRITE_PNG_COMPRESSION, 1]
+    if not hasattr(cv2, "IMWRITE_PNG_FILTER"):
+        return params
+    if np.dtype(dtype) == np.uint8:
+        return params + [cv2.IMWRITE_PNG_STRATEGY, cv2.IMWRITE_PNG_STRATEGY_RLE,
+                         cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_SUB]
+    return params + [cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_PAETH]
+
+
 def encode_image(rgb: np.ndarray, suffix: str, quality: int = 95) -> bytes:
     """RGB (uint8 or uint16) -> encoded bytes for ``suffix`` (.jpg/.png/...)."""
     suffix = suffix.lower()
@@ -36,7 +54,7 @@ def encode_image(rgb: np.ndarray, suffix: str, quality: int = 95) -> bytes:
     if suffix in (".jpg", ".jpeg"):
         params = [cv2.IMWRITE_JPEG_QUALITY, int(quality)]
     elif suffix == ".png":
-        params = [cv2.IMWRITE_PNG_COMPRESSION, 1]
+        params = png_params(rgb.dtype)
     ok, buf = cv2.imencode(suffix, bgr, params)
     if not ok:
         raise OSError(f"could not encode image as {suffix}")

@@ -19,7 +19,10 @@ import numpy as np
 from lfw.colorspace import linear_to_srgb
 from lfw.generate import load_template_arg
 
-__all__ = ["FlareDataset", "fit_to_size", "load_template_arg"]
+__all__ = ["LAYERS", "FlareDataset", "fit_to_size", "load_template_arg"]
+
+#: extra tensors ``FlareDataset(layers=...)`` can return -> renderer component (None: the whole flare)
+LAYERS = {"light": "source", "scatter": "scattering", "reflect": "reflective", "flare_hdr": None}
 
 
 def fit_to_size(image: np.ndarray, height: int, width: int) -> np.ndarray:
@@ -53,17 +56,23 @@ class FlareDataset(Dataset):
     seed : root seed; sample ``i`` uses ``sample_seed(seed, i)``, no global RNG, so any
         DataLoader worker count gives the same tensors.
     lights : K or (min, max) flares per sample. mode : compositing mode (default linear).
-    origin : ``"random"`` (over the frame enlarged by ``outside_image`` percent) or ``"auto"``
-        (the source's own bright lights).
+    origin : ``"random"`` (over the frame enlarged by ``outside_image`` percent), ``"auto"``
+        (the source's own bright lights) or ``"centre"`` (near the frame centre).
+    layers : extra tensors per item, any of :data:`LAYERS`: ``light``, ``scatter``,
+        ``reflect`` (the flare's source, scattering and reflective components, encoded as
+        ``flare``; as ``lfw gen --components``) and ``flare_hdr`` (3, H, W, the flare in
+        linear light, unclipped; as ``--hdr``). One render gives them all.
+    gt_light : ``clean`` keeps the light source (clean + light layer, the Flare7K++
+        target; as ``--gt-light``).
 
     ``ds[i]`` is a dict of float32 CHW tensors in 0..1: ``flared`` and ``clean`` (3, H, W,
     sRGB), ``flare`` (3, H, W, the flare layer sRGB-encoded, clipped at 1; as the 16-bit
     ``flare/`` PNGs of ``lfw gen --pairs``), ``mask`` (1, H, W, 1 where the flare core
-    saturates).
+    saturates), plus the ``layers`` asked for.
     """
 
     def __init__(self, images, spec=None, size=256, seed: int = 0, lights=1, mode: str = "linear",
-                 origin: str = "random", outside_image: float = 20.0):
+                 origin: str = "random", outside_image: float = 20.0, layers=(), gt_light: bool = False):
         from lfw.composite import MODES
         from lfw.generate import GenOptions, list_source_images
 
@@ -88,14 +97,22 @@ class FlareDataset(Dataset):
             raise ValueError(f"size must be positive, got {size}")
         if mode not in MODES:
             raise ValueError(f"unknown compositing mode {mode!r}; expected one of {', '.join(MODES)}")
-        if origin not in ("random", "auto"):
-            raise ValueError(f"origin must be 'random' or 'auto', got {origin!r}")
+        if origin not in ("random", "auto", "centre"):
+            raise ValueError(f"origin must be 'random', 'auto' or 'centre', got {origin!r}")
+        if isinstance(layers, str):
+            layers = (layers,)
+        unknown = [name for name in layers if name not in LAYERS]
+        if unknown:
+            raise ValueError(f"unknown layer {unknown[0]!r}; layers are {', '.join(LAYERS)}")
+        self.layers = tuple(layers)
         lo, hi = (lights, lights) if isinstance(lights, int) else lights
         self.template = load_template_arg(spec)
         self.seed = int(seed)
         self._cv2_set = False
+        components = any(LAYERS[name] for name in self.layers)
         self.options = GenOptions(outside_image=outside_image, seed=self.seed, mode=mode,
-                                  origin_mode=origin, lights=(int(lo), int(hi)))
+                                  origin_mode=origin, lights=(int(lo), int(hi)),
+                                  components=components, gt_light=bool(gt_light))
 
     def __len__(self) -> int:
         return self.count
@@ -120,6 +137,13 @@ class FlareDataset(Dataset):
         else:
             clean = fit_to_size(read_rgb8(self.paths[index]), h, w)
         rendered = render_arrays(self.template, clean, w, h, sample_seed(self.seed, index), self.options)
-        return {"flared": _chw(rendered.image, 1 / 255.0), "clean": _chw(clean, 1 / 255.0),
+        item = {"flared": _chw(rendered.image, 1 / 255.0), "clean": _chw(rendered.gt, 1 / 255.0),
                 "flare": _chw(linear_to_srgb(rendered.flare), 1.0),
                 "mask": _chw(light_mask(rendered.flare), 1 / 255.0)}
+        for name in self.layers:
+            component = LAYERS[name]
+            if component is None:
+                item[name] = _chw(rendered.flare, 1.0)
+            else:
+                item[name] = _chw(linear_to_srgb(rendered.layers[component]), 1.0)
+        return item

@@ -14,17 +14,18 @@ from lfw.dataset.pipeline import GenReport, RunStopped, run_generation
 __all__ = ["GenReport", "RunStopped", "generate", "run_generation"]
 
 
-def generate(source, output, spec=None, *, seed: int = 0, size=(1920, 1080), pairs: bool = False,
+def generate(source, output, spec=None, *, seed: int = 0, size=None, pairs: bool = False,
              workers: int | None = None, scheduler: str | None = None, mode: str = "linear",
-             fmt: str | None = None, quality: int = 95, outside_image: float = 20.0, origin="random",
+             fmt: str | None = None, quality: int = 95, outside_image: float = 20.0, origin=None,
              lights=1, progress=None, layout: str | None = None, hdr: bool = False,
              components: bool = False, gt_light: bool = False) -> GenReport:
     """Library form of ``lfw gen``.
 
     ``source``: a folder of images or an int N (N images on black of
-    ``size`` = (width, height) px). ``spec``: a path, preset name or
-    FlareTemplate (default preset). ``origin``: ``"random"``, ``"auto"`` or
-    (x, y) pixels. ``lights``: K or (min, max) flares per image. ``layout``:
+    ``size`` = (width, height) px; default 1920 x 1080, 1440 x 1440 for
+    flare7k). ``spec``: a path, preset name or FlareTemplate (default preset).
+    ``origin``: ``"random"`` (default), ``"auto"``, ``"centre"`` (the flare7k
+    default) or (x, y) pixels. ``lights``: K or (min, max) flares per image. ``layout``:
     ``"paper"``, ``"pairs"`` (= ``pairs=True``) or ``"flare7k"``; ``hdr``,
     ``components``, ``gt_light`` add to pairs as the CLI flags do. ``fmt``:
     ``"jpg"`` or ``"png"`` (default png for pairs and flare7k, else jpg).
@@ -36,6 +37,8 @@ def generate(source, output, spec=None, *, seed: int = 0, size=(1920, 1080), pai
     template = spec if isinstance(spec, FlareTemplate) else load_spec(spec or DEFAULT_PRESET)
     lights = (int(lights), int(lights)) if isinstance(lights, int) else (int(lights[0]), int(lights[1]))
     layout = layout or ("pairs" if pairs else "paper")
+    size = size or ((1440, 1440) if layout == "flare7k" else (1920, 1080))
+    origin = origin or ("centre" if layout == "flare7k" else "random")
     fmt = "png" if layout == "flare7k" else fmt or ("png" if layout == "pairs" else "jpg")
     fixed = None if isinstance(origin, str) else (float(origin[0]), float(origin[1]))
     options = GenOptions(output=Path(output).absolute(), res_x=size[0], res_y=size[1],

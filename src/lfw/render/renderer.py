@@ -58,16 +58,30 @@ def render_flares_layers(flares: Sequence[tuple[FlareSpec, tuple[float, float]]]
     if width <= 0 or height <= 0:
         raise ValueError(f"image size must be positive, got {width}x{height}")
     frame = Frame(int(width), int(height))
-    canvases = {name: Canvas(frame) for name in COMPONENTS}
+    canvases = _ComponentCanvases(frame)
     for spec, light_px in flares:
         _render_into(canvases, spec, frame, light_px)
-    return {name: canvas.result() for name, canvas in canvases.items()}
+    return {name: canvases[name].result() if name in canvases.made else
+            np.zeros((frame.height, frame.width, 3), np.float32) for name in COMPONENTS}
+
+
+class _ComponentCanvases(dict):
+    """Component -> Canvas, each made when an element first draws into it."""
+
+    def __init__(self, frame: Frame):
+        super().__init__()
+        self.frame, self.made = frame, set()
+
+    def __missing__(self, name: str) -> Canvas:
+        self.made.add(name)
+        canvas = self[name] = Canvas(self.frame)
+        return canvas
 
 
 def sum_layers(layers: dict[str, np.ndarray]) -> np.ndarray:
     """The whole flare from its layers: source + scattering + reflective, in that order."""
-    total = layers[COMPONENTS[0]].copy()
-    for name in COMPONENTS[1:]:
+    total = np.add(layers[COMPONENTS[0]], layers[COMPONENTS[1]])
+    for name in COMPONENTS[2:]:
         total += layers[name]
     return total
 

@@ -57,7 +57,10 @@ class FlareDataset(Dataset):
         DataLoader worker count gives the same tensors.
     lights : K or (min, max) flares per sample. mode : compositing mode (default linear).
     origin : ``"random"`` (over the frame enlarged by ``outside_image`` percent), ``"auto"``
-        (the source's own bright lights) or ``"centre"`` (near the frame centre).
+        (the source's own lamps, random where there are none) or ``"centre"`` (near the
+        frame centre).
+    color : ``"spec"`` (the spec's global colour) or ``"auto"`` (with ``origin="auto"``, a
+        flare on a lamp takes the lamp's halo colour).
     layers : extra tensors per item, any of :data:`LAYERS`: ``light``, ``scatter``,
         ``reflect`` (the flare's source, scattering and reflective components, encoded as
         ``flare``; as ``lfw gen --components``) and ``flare_hdr`` (3, H, W, the flare in
@@ -72,9 +75,10 @@ class FlareDataset(Dataset):
     """
 
     def __init__(self, images, spec=None, size=256, seed: int = 0, lights=1, mode: str = "linear",
-                 origin: str = "random", outside_image: float = 20.0, layers=(), gt_light: bool = False):
+                 origin: str = "random", outside_image: float = 20.0, color: str = "spec",
+                 layers=(), gt_light: bool = False):
         from lfw.composite import MODES
-        from lfw.generate import GenOptions, list_source_images
+        from lfw.generate import COLOR_MODES, GenOptions, list_source_images
 
         if isinstance(images, bool):
             raise TypeError("images must be a folder, a list of paths or an int")
@@ -99,6 +103,8 @@ class FlareDataset(Dataset):
             raise ValueError(f"unknown compositing mode {mode!r}; expected one of {', '.join(MODES)}")
         if origin not in ("random", "auto", "centre"):
             raise ValueError(f"origin must be 'random', 'auto' or 'centre', got {origin!r}")
+        if color not in COLOR_MODES:
+            raise ValueError(f"color must be 'spec' or 'auto', got {color!r}")
         if isinstance(layers, str):
             layers = (layers,)
         unknown = [name for name in layers if name not in LAYERS]
@@ -111,7 +117,7 @@ class FlareDataset(Dataset):
         self._cv2_set = False
         components = any(LAYERS[name] for name in self.layers)
         self.options = GenOptions(outside_image=outside_image, seed=self.seed, mode=mode,
-                                  origin_mode=origin, lights=(int(lo), int(hi)),
+                                  origin_mode=origin, lights=(int(lo), int(hi)), color_mode=color,
                                   components=components, gt_light=bool(gt_light))
 
     def __len__(self) -> int:

@@ -36,6 +36,7 @@ examples:
   lfw gen -s photos -o pairs --pairs --origin auto --lights 1-3 --workers 8
   lfw gen -s photos -o pairs --pairs --hdr --components --gt-light
   lfw gen -s 1000 -o Flare7K_lfw --layout flare7k --seed 1
+  lfw gen -lf smartphone -s night_photos -o out --origin auto --color auto
   lfw gen -s photos -o /shared/out --scheduler tcp://10.0.0.5:8786
 """
 
@@ -76,9 +77,13 @@ def register(sub) -> None:
                    help="with --pairs: gt/ keeps the light source (source + light layer), the "
                         "Flare7K++ convention")
     p.add_argument("--origin", default=None, metavar="random|auto|centre|X,Y",
-                   help="light position: random (default, the paper), auto (the image's own bright "
-                        "lights, random where there are none), centre (within 10%% of the frame size "
-                        "of the centre; the default for --layout flare7k) or X,Y pixels (column,row)")
+                   help="light position: random (default, the paper), auto (the image's own lamps: small, "
+                        "clipped, glowing sources, not lit walls or glints; random where there are none), "
+                        "centre (within 10%% of the frame size of the centre; the default for --layout "
+                        "flare7k) or X,Y pixels (column,row)")
+    p.add_argument("--color", choices=("spec", "auto"), default="spec",
+                   help="flare colour: spec (default, the spec's global colour) or auto (with --origin auto: "
+                        "each flare on a lamp takes the colour of the lamp's halo)")
     p.add_argument("--lights", default="1", metavar="K|A-B",
                    help="flares per image: K, or a range A-B drawn per image (default 1)")
     p.add_argument("--workers", type=positive_int, default=None,
@@ -174,6 +179,9 @@ def run(args) -> int:
             ref = read_rgb8(args.ref_image)
             size = (ref.shape[1], ref.shape[0])
     origin_mode, origin = parse_origin_option(args.origin or ("centre" if layout == "flare7k" else "random"))
+    if args.color == "auto" and origin_mode != "auto":
+        raise UsageError("--color auto takes each flare's colour from the lamp it sits on; "
+                         f"use it with --origin auto (got --origin {args.origin or origin_mode})")
     seed = args.seed
     if seed is None:
         seed = previous_root_seed(output) if output.is_dir() else None
@@ -185,7 +193,8 @@ def run(args) -> int:
     options = GenOptions(output=output, res_x=res_x, res_y=res_y,
                          outside_image=args.outside_image, seed=seed, mode=args.composite, fmt=fmt,
                          quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
-                         layout=layout, hdr=args.hdr, components=args.components, gt_light=args.gt_light)
+                         layout=layout, hdr=args.hdr, components=args.components, gt_light=args.gt_light,
+                         color_mode=args.color)
 
     def progress(total, initial):
         from tqdm import tqdm

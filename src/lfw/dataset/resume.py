@@ -25,6 +25,8 @@ def run_fingerprint(template, options, size) -> str:
                 "origin": list(options.origin) if options.origin is not None else None,
                 "lights": list(options.lights), "pairs": bool(options.pairs)}
     # settings added later count only when used, so earlier runs keep their fingerprint
+    if getattr(options, "color_mode", "spec") != "spec":
+        settings["color_mode"] = options.color_mode
     if options.pairs:
         settings["gt_format"] = "png"  # gt/ was JPEG before it became an exact copy of the source
     for name, default in (("layout", "pairs" if options.pairs else "paper"), ("hdr", False),

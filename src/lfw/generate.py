@@ -265,7 +265,7 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     gives ``error="write"`` (files already in place are whole: writes are atomic).
     """
     from lfw import __version__
-    from lfw.dataset.outputs import encode_sample, sample_files, write_sample
+    from lfw.dataset.outputs import sample_files, write_sample
 
     try:
         rendered = render_sample(template, sample, options, size)
@@ -273,7 +273,7 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
         return SampleResult(sample, False, str(exc), error="unreadable")
     files = sample_files(sample, options)
     try:
-        write_sample(Path(options.output), encode_sample(files, rendered, options))
+        write_sample(Path(options.output), files, rendered, options)
     except OSError as exc:
         where = Path(options.output) / files["input"]
         return SampleResult(sample, False, f"cannot write {where}: {exc.strerror or exc}", error="write")

@@ -28,8 +28,8 @@ Flare7K++ layout (``--layout flare7k``), 8-bit sRGB PNGs on black:
 ``Reflective_Flare/<name>`` (reflective); compound + reflective, in linear
 light, is the whole flare.
 
-A sample's files are a list of (path relative to the output folder, encoded
-bytes) made by :func:`encode_sample` and written by :func:`write_sample`.
+A sample's files are one set: (path, encoder) pairs from
+:func:`sample_payloads`, written by :func:`write_sample`.
 """
 from __future__ import annotations
 
@@ -74,38 +74,57 @@ def make_folders(output: Path, files: dict[str, str]) -> None:
         (output / rel).parent.mkdir(parents=True, exist_ok=True)
 
 
-def encode_sample(files: dict[str, str], rendered, options) -> list[tuple[str, bytes]]:
-    """Every file of a sample as (relative path, bytes), each layer encoded once; ``input`` last."""
+def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, object]]:
+    """(path, encoder) for every file of a sample (every role of ``files``), ``input`` last.
+
+    An encoder is a function returning the file's bytes; each layer is encoded
+    once, when its file is written. A new layer joins the set by adding its
+    role to :func:`sample_files` and its encoder to :func:`_encoders`.
+    """
+    encoders = _encoders(rendered, options)
+    roles = [r for r in files if r != "input"] + ["input"]
+    return [(output / files[role], encoders[role](Path(files[role]).suffix)) for role in roles]
+
+
+def _encoders(rendered, options) -> dict:
+    """Role -> (suffix -> function returning the file's bytes)."""
     from lfw.exr import encode_exr
     from lfw.lights import light_mask
 
-    if options.layout == "flare7k":
-        layers = rendered.layers
-        arrays = {"input": encode_srgb8(layers["source"] + layers["scattering"]),
-                  "light": encode_srgb8(layers["source"]), "reflect": encode_srgb8(layers["reflective"])}
-        return [(files[r], encode_image(arrays[r], ".png")) for r in ("light", "reflect", "input")]
-    out = []
-    if "gt" in files:
-        gt = rendered.gt if rendered.gt is not None else np.zeros_like(rendered.image)
-        out.append((files["gt"], encode_image(gt, ".png")))
-        out.append((files["flare"], encode_image(encode_srgb16(rendered.flare), ".png")))
-        out.append((files["mask"], encode_image(light_mask(rendered.flare), ".png")))
-    if "flare_hdr" in files:
-        out.append((files["flare_hdr"], encode_exr(rendered.flare)))
+    def image(get_rgb, quality=95):
+        return lambda suffix: (lambda: encode_image(get_rgb(), suffix, quality))
+
+    layers = rendered.layers
+    if options.layout == "flare7k":  # 8-bit sRGB on black; compound + reflective = the flare
+        return {"input": image(lambda: encode_srgb8(layers["source"] + layers["scattering"])),
+                "light": image(lambda: encode_srgb8(layers["source"])),
+                "reflect": image(lambda: encode_srgb8(layers["reflective"]))}
+
+    def gt():
+        return rendered.gt if rendered.gt is not None else np.zeros_like(rendered.image)
+
+    encoders = {"input": image(lambda: rendered.image, options.quality),
+                "gt": image(gt),
+                "flare": image(lambda: encode_srgb16(rendered.flare)),
+                "mask": image(lambda: light_mask(rendered.flare)),
+                HDR_FOLDER: lambda suffix: (lambda: encode_exr(rendered.flare))}
     for folder, component in COMPONENT_FOLDERS.items():
-        if folder in files:
-            out.append((files[folder], encode_image(encode_srgb16(rendered.layers[component]), ".png")))
-    out.append((files["input"], encode_image(rendered.image, Path(files["input"]).suffix, options.quality)))
-    return out
+        encoders[folder] = image(lambda c=component: encode_srgb16(layers[c]))
+    return encoders
 
 
-def write_sample(output: Path, encoded: list[tuple[str, bytes]]) -> None:
-    """Write a sample's encoded files, each atomically, in list order (the flared ``input`` last)."""
-    for rel, data in encoded:
-        atomic_write_bytes(output / rel, data)
+def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:
+    """Write a sample's files, each atomically, the flared ``input`` last."""
+    for path, encode in sample_payloads(Path(output), files, rendered, options):
+        atomic_write_bytes(path, encode())
+
+
+def record_files(record: dict) -> list:
+    """Every file a log record names: ``file_name`` and each ``*_file_name``."""
+    return [record.get("file_name")] + [v for k, v in record.items()
+                                        if k.endswith("_file_name") and k != "file_name"]
 
 
 def files_present(output: Path, record: dict) -> bool:
-    """True when every file a log record names (``file_name``, ``*_file_name``) exists."""
-    names = [record.get("file_name")] + [v for k, v in record.items() if k.endswith("_file_name")]
-    return all(isinstance(n, str) and (output / n).is_file() for n in names)
+    """True when every file a log record names exists (the whole set with pairs)."""
+    return all(isinstance(n, str) and (output / n).is_file() for n in record_files(record))

@@ -32,6 +32,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .coating import MULTI_LAYER, stack_reflectance
 from .lens import D_LINE_NM, Lens, back_focal_distance, effective_focal_length, refractive_index
 
 RGB_WAVELENGTHS = (610.0, 550.0, 465.0)
@@ -180,8 +181,44 @@ def _hit_arrays(lens: Lens, hits):
     return np.abs(a), b * sign, sign, clear, surf
 
 
+def surface_designs(count: int, design_nm: float, spread_nm: float, seed: int) -> np.ndarray:
+    """Design wavelength (nm) of each surface's coating: design_nm +- spread_nm, seeded."""
+    if spread_nm <= 0:
+        return np.full(count, float(design_nm))
+    u = np.random.default_rng([int(seed), 0x6C47]).uniform(-1.0, 1.0, count)
+    return float(design_nm) + float(spread_nm) * u
+
+
+def surface_reflectances(lens: Lens, n: np.ndarray, wl: np.ndarray, coating_index, design_nm: float,
+                         coating: str = "single", spread_nm: float = 0.0, seed: int = 0) -> np.ndarray:
+    """(surfaces, w) reflectance of every surface at the wavelengths.
+
+    coating "single": one quarter-wave layer of ``coating_index`` (None: bare
+    glass); "multi": the three-layer stack of ``lfw.optics.coating``.  Each
+    air/glass surface's design wavelength is ``design_nm`` spread by
+    ``spread_nm`` (seeded), so different surface pairs leave different
+    residual colours; cemented surfaces stay bare Fresnel.  The multi-layer
+    residual varies fast with the wavelength, so each wavelength stands for
+    its band (+-40 nm or half the spacing) and the band's mean is taken.
+    """
+    designs = surface_designs(len(lens.surfaces), design_nm, spread_nm, seed)
+    rows = []
+    for k in range(len(lens.surfaces)):
+        n1, n2 = n[k], n[k + 1]
+        if coating == "multi" and coating_index is not None and np.isclose(min(n1[0], n2[0]), 1.0) \
+                and n1[0] != n2[0]:
+            # each wavelength stands for its colour channel's band: average over it
+            half = min(40.0, 0.5 * float(np.min(np.abs(np.diff(np.sort(wl)))))) if wl.size > 1 else 0.0
+            band = wl[:, None] + np.linspace(-half, half, 5)[None, :]
+            rows.append(stack_reflectance(MULTI_LAYER, np.maximum(n1, n2)[:, None], band, designs[k]).mean(1))
+        else:
+            rows.append(thin_film_reflectance(n1, n2, wl, coating_index, designs[k]))
+    return np.stack(rows)
+
+
 @functools.lru_cache(maxsize=64)
-def _coefficients(lens: Lens, wavelengths: tuple, coating_index, design_nm: float):
+def _coefficients(lens: Lens, wavelengths: tuple, coating_index, design_nm: float,
+                  coating: str = "single", spread_nm: float = 0.0, seed: int = 0):
     """Everything that depends neither on field angle nor on f-number."""
     wl = np.asarray(wavelengths, dtype=np.float64)
     w = wl.size
@@ -190,8 +227,7 @@ def _coefficients(lens: Lens, wavelengths: tuple, coating_index, design_nm: floa
     _, main_hits = _path(lens, n, None, bfd)
     main = _hit_arrays(lens, main_hits)
 
-    refl = np.stack([thin_film_reflectance(n[k], n[k + 1], wl, coating_index, design_nm)
-                     for k in range(len(lens.surfaces))])  # (surfaces, w)
+    refl = surface_reflectances(lens, n, wl, coating_index, design_nm, coating, spread_nm, seed)
     trans = 1.0 - refl
     pairs = ghost_pairs(lens)
     g_count = len(pairs)
@@ -234,12 +270,15 @@ def _pupil(a, clear, r_stop):
 
 def layout_ghosts(lens: Lens, field_angle_xy, f_number: float | None = None,
                   wavelengths=RGB_WAVELENGTHS, coating_index: float | None = MGF2_INDEX,
-                  coating_design_nm: float = COATING_DESIGN_NM) -> GhostLayout:
+                  coating_design_nm: float = COATING_DESIGN_NM, coating: str = "single",
+                  coating_spread_nm: float = 0.0, coating_seed: int = 0) -> GhostLayout:
     """Ghost centres, radii and energies on the sensor for one light.
 
     field_angle_xy: (2,) radians (x, y) of the light (see
     pixel_to_field_angle); f_number: defaults to the lens's; wavelengths in
-    nm.  Per-lens work is cached, so a call costs tens of microseconds.
+    nm; coating "single" or "multi" with per-surface design wavelengths
+    spread by coating_spread_nm (see surface_reflectances).  Per-lens work
+    is cached, so a call costs tens of microseconds.
     """
     f_number = lens.f_number if f_number is None else float(f_number)
     if f_number <= 0:
@@ -247,7 +286,8 @@ def layout_ghosts(lens: Lens, field_angle_xy, f_number: float | None = None,
     wl = tuple(float(v) for v in np.atleast_1d(wavelengths))
     ci = None if coating_index is None else float(coating_index)
     (pairs, wls, big_a, big_b, hit_a, hit_b, hit_s, clear, surf, rt,
-     main) = _coefficients(lens, wl, ci, float(coating_design_nm))
+     main) = _coefficients(lens, wl, ci, float(coating_design_nm), str(coating),
+                           float(coating_spread_nm), int(coating_seed))
     r_stop = stop_radius_mm(lens, f_number)
     rho_main, _ = _pupil(main[0], main[3], r_stop)  # (w,)
     rho, idx = _pupil(hit_a, clear, r_stop)  # (g, w)

@@ -7,7 +7,7 @@ import cv2
 import numpy as np
 
 from lfw.textures import load_texture, texture_mip
-from lfw.textures.library import _poly_parts
+from lfw.textures.library import _poly_parts, ghost_texture
 from lfw.textures.procedural import SOFTNESS
 
 
@@ -18,17 +18,28 @@ def _edge_softness(name: str) -> float:
     return SOFTNESS.get(parts[1], 0.5)
 
 
-def draw_sprite(canvas, texture: str, center_px, radii_units, rotation: float, rgb: np.ndarray) -> None:
+def draw_sprite(canvas, texture: str, center_px, radii_units, rotation: float, rgb: np.ndarray,
+                softness: float = 0.0, rim: float = 0.0) -> None:
     """Add ``texture * rgb`` on an ellipse of ``radii_units`` at ``center_px``.
 
     The texture's square covers [-r, r] in both axes; ``rotation`` in radians,
-    counter-clockwise.
+    counter-clockwise. ``softness`` (edge width, fraction of the radius) and
+    ``rim`` (brighter band inside the edge) give a ghost an optical edge
+    (see :func:`lfw.textures.library.ghost_texture`); 0 and 0 draw the
+    texture as it is.
     """
     unit = canvas.frame.unit
     rx, ry = radii_units[0] * unit, radii_units[1] * unit
     if rx < 0.25 or ry < 0.25 or not np.any(rgb):
         return
     soft = _edge_softness(texture)
+    if softness > 0 or rim > 0:
+        softness, rim = round(float(softness), 3), round(float(rim), 2)  # a handful of cached textures
+        base, extent = ghost_texture(texture, softness, rim)
+        rx, ry = rx * extent, ry * extent
+        soft = max(soft, softness / extent)
+    else:
+        base = None
     feature = max(1.0, min(rx, ry) * max(soft, 0.02) * 4)
     factor = canvas.level_for(feature, 3)
     cx, cy = center_px
@@ -39,11 +50,16 @@ def draw_sprite(canvas, texture: str, center_px, radii_units, rotation: float, r
     if region.empty:
         return
     target = 2 * max(rx, ry) / factor
-    base = load_texture(texture)
     level = 0
-    while base.shape[0] / 2 ** (level + 1) >= 2 * target and level < 6:
+    shape = (base if base is not None else load_texture(texture)).shape
+    while shape[0] / 2 ** (level + 1) >= 2 * target and level < 6:
         level += 1
-    tex = texture_mip(texture, level)
+    if base is None:
+        tex = texture_mip(texture, level)
+    elif level:
+        tex = cv2.resize(base, (max(1, shape[1] >> level), max(1, shape[0] >> level)), interpolation=cv2.INTER_AREA)
+    else:
+        tex = base
     th, tw = tex.shape[:2]
     f = float(factor)
     # continuous texture coords (u right, v down) -> continuous full-res pixels

@@ -25,6 +25,7 @@ PHYSICAL_SPECIAL = {
         "aperture_seed": Prop("int", 0, 0, None, "seed of the dust and scratches"),
         "light_spectrum": Prop("enum", 0, 0, 4, "0 white, 1 daylight D65, 2 tungsten, 3 sodium, 4 white LED"),
         "temperature": Prop("float", 0.0, 0.0, 40000.0, "blackbody temperature K; 0 = use light_spectrum"),
+        "source_size": Prop("float", 0.0, 0.0, 5.0, "diameter of the light's disc, units; washes out Airy rings and speckle (0 = a point)"),
     },
     "LENS_GHOSTS": {
         **_APERTURE,
@@ -34,6 +35,11 @@ PHYSICAL_SPECIAL = {
         "sensor_width_mm": Prop("float", 36.0, 1.0, 100.0, "sensor width, mm (maps to the image width)"),
         "coating_index": Prop("float", 1.38, 0.0, 3.0, "anti-reflection coating index (MgF2 1.38); <= 1: none"),
         "coating_design_nm": Prop("float", 550.0, 300.0, 1000.0, "quarter-wave design wavelength, nm"),
+        "coating_layers": Prop("enum", 0, 0, 1, "anti-reflection coating: 0 single layer, 1 multi layer"),
+        "coating_spread_nm": Prop("float", 0.0, 0.0, 200.0, "spread of each surface's design wavelength, nm (colours vary between ghosts)"),
+        "coating_seed": Prop("int", 0, 0, None, "seed of the per-surface design wavelengths"),
+        "edge_softness": Prop("float", 0.0, 0.0, 1.0, "edge feather of a 1-unit ghost, fraction of its radius; grows with the ghost's size"),
+        "ghost_max_radius": Prop("float", 40.0, 0.0, 100.0, "ghosts fade out from half this radius to it, units"),
     },
 }
 

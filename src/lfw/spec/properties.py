@@ -109,6 +109,10 @@ SPECIAL: dict[str, dict[str, Prop]] = {
         "ghosts_random_col_seed": _i(0),
         "ghosts_color_a": Prop("color", (0.02, 0.98, 0.115, 1.0), doc="colour ramp start"),
         "ghosts_color_b": Prop("color", (0.002, 0.192, 1.0, 1.0), doc="colour ramp end"),
+        "ghosts_softness": _f(0.0, 0.0, 1.0, "edge feather, fraction of the ghost's radius; 0 = the texture's edge"),
+        "ghosts_rim": _f(0.0, 0.0, 2.0, "extra brightness of a band inside the edge (built-in shapes; 1 doubles it)"),
+        "ghosts_chroma": _f(0.0, 0.0, 0.5, "red / blue images shifted along the axis, fraction of the ghost's distance from the centre"),
+        "ghosts_coating": Prop("enum", 0, 0, 2, "ghost colours: 0 colour ramp, 1 single MgF2 layer, 2 multi layer"),
         **_RANDOM,
     },
     "SHIMMER": {

@@ -82,3 +82,27 @@ def texture_mip(name: str, level: int) -> np.ndarray:
     h, w = tex.shape[:2]
     f = 2 ** level
     return cv2.resize(tex, (max(1, w // f), max(1, h // f)), interpolation=cv2.INTER_AREA)
+
+
+@lru_cache(maxsize=128)
+def ghost_texture(name: str, softness: float, rim: float) -> tuple[np.ndarray, float]:
+    """(texture, extent) of a ghost with a soft edge and a bright rim.
+
+    Built-in polygons are regenerated from their signed distance
+    (:func:`procedural.ghost_disc`); other textures are blurred by a
+    Gaussian of ``softness / 4`` of their radius (``rim`` needs a built-in
+    polygon: an image has no outline to brighten). ``extent``: half-size of
+    the texture in ghost radii (a soft edge reaches past the radius).
+    """
+    poly = _poly_parts(name)
+    if poly is not None:
+        return procedural.ghost_disc(poly[0], poly[1], softness, rim), procedural.ghost_extent(poly[1], softness)
+    tex = load_texture(name)
+    if softness <= 0:
+        return tex, 1.0
+    extent = 1.0 + softness / 2
+    h, w = tex.shape[:2]
+    pad_y, pad_x = int(round(h * (extent - 1) / 2)), int(round(w * (extent - 1) / 2))
+    padded = cv2.copyMakeBorder(tex, pad_y, pad_y, pad_x, pad_x, cv2.BORDER_CONSTANT, value=0)
+    sigma = softness / 4 * min(h, w) / 2
+    return cv2.GaussianBlur(padded, (0, 0), sigma), extent

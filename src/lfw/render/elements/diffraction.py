@@ -7,6 +7,9 @@ colour matching functions (``lfw.optics``). The pupil is a circle or an
 round, ``rotation`` radians) with optional dust specks and scratches.
 Its grid spans ``scale_x * f_number / 8`` units from the light to the edge
 (diffraction grows with the f-number); the core's peak is ``intensity``.
+``source_size`` (units, the light's diameter) convolves the PSF with a disc:
+a real lamp or the sun has an angular size, which washes out the Airy
+rings and the dust speckle (energy is kept, so the peak drops).
 PSFs are cached by their parameters, so a dataset computes each one once.
 """
 from __future__ import annotations
@@ -45,16 +48,41 @@ def cached_psf(blades: int, roundness: float, rotation: float, dust: int, dust_s
     return np.ascontiguousarray(psf / max(float(lum.max()), 1e-30))
 
 
-def element_psf(el: dict) -> np.ndarray:
+def disc_kernel(radius: float) -> np.ndarray:
+    """Anti-aliased disc of ``radius`` samples, unit sum, float32."""
+    n = int(math.ceil(radius)) + 1
+    yy, xx = np.mgrid[-n:n + 1, -n:n + 1]
+    k = np.clip(radius + 0.5 - np.hypot(xx, yy), 0.0, 1.0).astype(np.float32)
+    return k / k.sum()
+
+
+@lru_cache(maxsize=32)
+def source_psf(key: tuple, radius: float) -> np.ndarray:
+    """``cached_psf(*key)`` convolved with a disc of ``radius`` PSF samples (the light's size)."""
+    psf = cached_psf(*key)
+    if radius < 0.5:
+        return psf
+    out = cv2.filter2D(psf, -1, disc_kernel(radius), borderType=cv2.BORDER_CONSTANT)
+    out.setflags(write=False)
+    return out
+
+
+def element_psf(el: dict, source_radius: float = 0.0) -> np.ndarray:
     """The element's PSF at rotation 0 (the image is rotated when drawn).
 
     Continuous parameters are quantised for the cache key (roundness 0.05,
     temperature 100 K, dust and scratch sizes 0.01, defocus 0.25 waves), so
     a preset with ranges re-uses a handful of PSFs instead of computing one
-    FFT stack per sample.
+    FFT stack per sample. ``source_radius``: the light's radius in PSF
+    samples (quantised to 0.5).
     """
     lamp = LAMPS[int(el["light_spectrum"]) % len(LAMPS)]
-    return cached_psf(int(el["aperture_blades"]), round(el["aperture_roundness"] * 20) / 20, 0.0,
+    return source_psf(psf_key(el, lamp), round(source_radius * 2) / 2)
+
+
+def psf_key(el: dict, lamp: str) -> tuple:
+    """Quantised arguments of :func:`cached_psf` for an element."""
+    return (int(el["aperture_blades"]), round(el["aperture_roundness"] * 20) / 20, 0.0,
                       int(el["dust_count"]), round(el["dust_size"], 2), round(el["dust_opacity"], 2),
                       int(el["scratch_count"]), round(el["scratch_width"], 2), round(el["scratch_opacity"], 2),
                       round(el["defocus"] * 4) / 4, int(el["aperture_seed"]), lamp,
@@ -69,10 +97,10 @@ def render(el: dict, ctx, canvas) -> None:
     unit = ctx.frame.unit
     reach = max(el["f_number"], 0.1) / 8.0
     rx, ry = sx * reach * unit, sy * reach * unit  # px from the centre to the grid's edge
-    psf = element_psf(el)
+    px_per_sample = 2 * min(rx, ry) / PSF_SIZE
+    psf = element_psf(el, el["source_size"] / 2 * unit / px_per_sample)
     rgb = (element_color(el, ctx) * gain).astype(np.float32)
     cx, cy = ctx.frame.to_px(*element_center(el, ctx))
-    px_per_sample = 2 * min(rx, ry) / PSF_SIZE
     factor = canvas.level_for(px_per_sample * 4, 3)
     r = max(rx, ry)
     region = canvas.region(factor, cx - r, cy - r, cx + r, cy + r)

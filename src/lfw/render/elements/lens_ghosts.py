@@ -9,6 +9,20 @@ coating. The ghost takes the aperture's shape (``aperture_blades``); its
 brightness is its energy spread over its area, so a bigger ghost is dimmer.
 The lens's focal length (or ``focal_length_mm``) and ``sensor_width_mm``
 map the light's pixel position to the field angle.
+
+Optical options: ``edge_softness`` feathers each ghost's edge by a fraction
+of its radius that grows with its defocus (its radius: a ghost of 1 unit
+radius gets ``edge_softness``, smaller ones proportionally to the square
+root of their radius, so small ghosts near focus stay crisp);
+``coating_layers`` 1 uses a multi-layer coating and ``coating_spread_nm``
+gives every surface its own design wavelength (seeded by ``coating_seed``),
+so different surface pairs leave different residual colours;
+``ghost_max_radius`` fades ghosts larger than half of it out (paraxial
+optics ignores the vignetting that clips strongly defocused ghost beams).
+When the red, green and blue images of a ghost differ, each channel is
+drawn as two sub-images spread over its band of the spectrum and (with
+``edge_softness``) the edge is at least as wide as the split, so the
+colours blend instead of splitting into hard fringes.
 """
 from __future__ import annotations
 
@@ -18,7 +32,7 @@ import math
 
 import numpy as np
 
-from lfw.render.context import element_gain
+from lfw.render.context import element_color, element_gain
 from lfw.render.sprite import draw_sprite
 
 GHOST_GAIN = 3.0e3   # pixel value per unit of (energy / area in units^2)
@@ -43,10 +57,37 @@ def lens_layout(el: dict, frame, light_px):
     f_number = el["f_number"] or lens.f_number
     coating = el["coating_index"] if el["coating_index"] > 1.0 else None
     layout = layout_ghosts(lens, angle, f_number, coating_index=coating,
-                           coating_design_nm=el["coating_design_nm"])
+                           coating_design_nm=el["coating_design_nm"],
+                           coating="multi" if el["coating_layers"] else "single",
+                           coating_spread_nm=el["coating_spread_nm"], coating_seed=el["coating_seed"])
     centres = sensor_mm_to_pixel(layout.centres, frame.width, frame.height, sensor)
     radii = layout.radii * (frame.width / sensor)
     return layout, centres, radii
+
+
+def ghost_softness(el: dict, r_units: float) -> float:
+    """Edge width (fraction of the radius) of a ghost of ``r_units``: grows with its defocus."""
+    return float(min(0.9, el["edge_softness"] * math.sqrt(max(r_units, 0.0))))
+
+
+def size_fade(el: dict, r_units: np.ndarray) -> np.ndarray:
+    """1 up to half of ``ghost_max_radius``, smoothly 0 at it."""
+    m = el["ghost_max_radius"]
+    t = np.clip((m - r_units) / (0.5 * m), 0.0, 1.0) if m > 0 else np.zeros_like(r_units)
+    return t * t * (3 - 2 * t)
+
+
+# each channel's sub-images: (weight, fraction of the way from green towards that channel's image)
+CHANNEL_SAMPLES = {0: ((0.5, 0.5), (0.5, 1.0)), 1: ((0.5, 0.25), (0.5, -0.25)), 2: ((0.5, 0.5), (0.5, 1.0))}
+
+
+def _sub_image(centres, radii, ch: int, t: float):
+    """Centre (px) and radius part of the way from the green image to channel ``ch``'s (green: t < 0 towards blue)."""
+    other = ch if ch != 1 else (0 if t > 0 else 2)
+    t = abs(t)
+    c = centres[1] * (1 - t) + centres[other] * t
+    r = radii[1] * (1 - t) + radii[other] * t
+    return (float(c[0]), float(c[1])), float(r)
 
 
 def render(el: dict, ctx, canvas) -> None:
@@ -57,26 +98,37 @@ def render(el: dict, ctx, canvas) -> None:
     layout, centres, radii = lens_layout(el, frame, ctx.light_px)
     unit = frame.unit
     texture = ghost_texture(el["aperture_blades"], el["aperture_roundness"])
-    tint = np.asarray(el["color"][:3], np.float32)
+    tint = element_color(el, ctx)
     size_k = el["scale_x"] * ctx.scale
     n_wl = min(3, layout.radii.shape[1])
     for g in range(len(layout.pairs)):
         r_units = np.maximum(radii[g, :n_wl] / unit * size_k, 0.5 / unit)
         density = GHOST_GAIN * layout.energies[g, :n_wl] / (math.pi * r_units * r_units)
-        values = gain * density * tint[:n_wl]
-        keep = (density >= MIN_DENSITY) & (r_units <= 40)
+        values = gain * density * tint[:n_wl] * size_fade(el, r_units)
+        keep = (density >= MIN_DENSITY) & (r_units <= 40) & (values > 0)
         if not keep.any():
             continue
         rotation = el["rotation"] + (math.pi if layout.flipped[g, 1 % n_wl] else 0.0)
+        soft = ghost_softness(el, float(r_units.mean()))
         spread = np.ptp(centres[g, :n_wl], axis=0).max() + np.ptp(radii[g, :n_wl])
         if keep.all() and spread < max(0.75, 0.02 * float(radii[g, :n_wl].mean())):  # colours coincide: one sprite
             rgb = np.zeros(3, np.float32)
             rgb[:n_wl] = values
             cx, cy = centres[g, 1 % n_wl]
-            draw_sprite(canvas, texture, (float(cx), float(cy)), (float(r_units.mean()),) * 2, rotation, rgb)
+            draw_sprite(canvas, texture, (float(cx), float(cy)), (float(r_units.mean()),) * 2, rotation, rgb, soft)
+            continue
+        if el["edge_softness"] > 0:  # an edge at least as wide as the colour split, so the colours blend
+            soft = max(soft, min(0.9, float(spread) / max(float(radii[g, :n_wl].mean()), 1e-6)))
+        if n_wl < 3:
+            for ch in np.flatnonzero(keep):
+                rgb = np.zeros(3, np.float32)
+                rgb[ch] = values[ch]
+                draw_sprite(canvas, texture, tuple(map(float, centres[g, ch])), (float(r_units[ch]),) * 2,
+                            rotation, rgb, soft)
             continue
         for ch in np.flatnonzero(keep):
-            rgb = np.zeros(3, np.float32)
-            rgb[ch] = values[ch]
-            cx, cy = centres[g, ch]
-            draw_sprite(canvas, texture, (float(cx), float(cy)), (float(r_units[ch]),) * 2, rotation, rgb)
+            for weight, t in CHANNEL_SAMPLES[ch]:
+                c, r = _sub_image(centres[g], r_units, ch, t)
+                rgb = np.zeros(3, np.float32)
+                rgb[ch] = values[ch] * weight
+                draw_sprite(canvas, texture, c, (r, r), rotation, rgb, soft)

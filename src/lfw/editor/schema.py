@@ -24,6 +24,7 @@ UI_RANGES = {
     "shimmer_speed": (0.0, 10.0), "noise_scale": (0.0, 20.0), "spectrum_offset": (0.0, 10.0),
     "fade_distance": (0.0, 10.0), "feather": (0.0, 10.0), "mask_size": (0.0, 10.0),
     "mask_feather": (0.0, 20.0), "distortion": (0.0, 2.0),
+    "ghost_max_radius": (0.0, 10.0), "source_size": (0.0, 1.0),
 }
 _ENUM_LABEL = re.compile(r"(\d+)\s+([A-Za-z][A-Za-z ]*?)\s*(?:,|$)")
 

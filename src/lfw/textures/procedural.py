@@ -64,32 +64,34 @@ def glow_disc(size: int = 256) -> np.ndarray:
 
 def ghost_extent(smoothness: int, softness: float) -> float:
     """Half-size of a :func:`ghost_disc` texture, in shape radii (the soft edge reaches past 1)."""
-    return 1.0 + max(SOFTNESS.get(smoothness, 0.5), softness) / 2 if softness > 0 else 1.0
+    base = SOFTNESS.get(smoothness, 0.5)
+    return 1.0 + max(0.0, softness - base) / 2 if softness > 0 else 1.0
 
 
 def ghost_disc(sides: int, smoothness: int, softness: float, rim: float, size: int = 256) -> np.ndarray:
     """A disc or regular polygon like :func:`polygon_disc`, with an optical edge.
 
-    ``softness``: width of the edge (a smoothstep centred on the outline),
-    fraction of the radius; 0 keeps the texture's own edge. ``rim``: extra
-    brightness of a band just inside the edge (0 none, 1 doubles it). The
-    texture spans :func:`ghost_extent` radii from its centre.
+    ``softness``: width of the edge (a smoothstep), fraction of the radius,
+    centred on the texture's own half-level outline so the ghost keeps its
+    size and (nearly) its energy; 0 keeps the texture's own edge. ``rim``:
+    extra brightness of a band just inside the edge (0 none, 1 doubles it).
+    The texture spans :func:`ghost_extent` radii from its centre.
     """
-    if softness <= 0:
-        base = polygon_disc(sides, smoothness, size)
-        x, y = unit_grid(size)
-        d = polygon_distance(x / 0.96, y / 0.96, sides)
-        width = max(SOFTNESS.get(smoothness, 0.5), 2.0 / size)
-        return (base * (1.0 + rim * _rim_band(d, width))).astype(np.float32)
+    base = SOFTNESS.get(smoothness, 0.5)
     extent = ghost_extent(smoothness, softness)
     x, y = unit_grid(size)
-    d = polygon_distance(x * extent, y * extent, sides)
-    width = max(SOFTNESS.get(smoothness, 0.5), softness, 2.0 * extent / size)
-    t = np.clip(0.5 - d / width, 0.0, 1.0)
-    cover = t * t * (3 - 2 * t)
-    depth = np.clip(1.0 + d, 0.0, 1.0)
-    body = 0.85 + 0.15 * depth ** 2
-    return (cover * body * (1.0 + rim * _rim_band(d, width))).astype(np.float32)
+    margin = 0.96
+    d = polygon_distance(x * extent / margin, y * extent / margin, sides)
+    pixel = 2.0 * extent / size / margin
+    width = max(base, softness)
+    if width < pixel:
+        cover = np.clip(0.5 - d / pixel, 0.0, 1.0)
+    else:
+        t = np.clip(0.5 - (d + base / 2) / width, 0.0, 1.0)
+        cover = t * t * (3 - 2 * t)
+    depth = np.clip(1.0 + d, 0.0, 1.0)  # 0 at centre, 1 at the edge
+    body = 0.7 + 0.3 * depth ** 6 if base < 0.4 else 0.85 + 0.15 * depth ** 2
+    return (cover * body * (1.0 + rim * _rim_band(d + base / 2, max(width, pixel)))).astype(np.float32)
 
 
 def _rim_band(d: np.ndarray, width: float) -> np.ndarray:

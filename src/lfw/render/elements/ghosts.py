@@ -62,7 +62,7 @@ def ghost_layout(el: dict, ctx) -> list[dict]:
 COATING_DESIGNS = {1: ("single", 510.0, 590.0), 2: ("multi", 460.0, 640.0)}
 GLASS_INDEX = (1.5, 1.8)
 # spectral sub-images per channel: offsets in units of ghosts_chroma (red +, blue -)
-CHROMA_SAMPLES = ((0.5, 0.83), (-0.17, 0.17), (-0.83, -0.5))
+CHROMA_SAMPLES = ((0.3, 0.9), (-0.3, 0.3), (-0.9, -0.3))
 
 
 def coating_color(coating: int, seed: int) -> np.ndarray:

@@ -105,8 +105,8 @@ def render(el: dict, ctx, canvas) -> None:
         r_units = np.maximum(radii[g, :n_wl] / unit * size_k, 0.5 / unit)
         density = GHOST_GAIN * layout.energies[g, :n_wl] / (math.pi * r_units * r_units)
         values = gain * density * tint[:n_wl] * size_fade(el, r_units)
-        keep = (density >= MIN_DENSITY) & (r_units <= 40) & (values > 0)
-        if not keep.any():
+        keep = (density >= MIN_DENSITY) & (r_units <= 40) & (size_fade(el, r_units) > 0)
+        if not keep.any() or not values.any():
             continue
         rotation = el["rotation"] + (math.pi if layout.flipped[g, 1 % n_wl] else 0.0)
         soft = ghost_softness(el, float(r_units.mean()))
@@ -126,7 +126,7 @@ def render(el: dict, ctx, canvas) -> None:
                 draw_sprite(canvas, texture, tuple(map(float, centres[g, ch])), (float(r_units[ch]),) * 2,
                             rotation, rgb, soft)
             continue
-        for ch in np.flatnonzero(keep):
+        for ch in np.flatnonzero(keep & (values > 0)):
             for weight, t in CHANNEL_SAMPLES[ch]:
                 c, r = _sub_image(centres[g], r_units, ch, t)
                 rgb = np.zeros(3, np.float32)

@@ -43,15 +43,21 @@ def stack_reflectance(layers, substrate_index, wavelength_nm, design_nm: float =
     return np.abs((b - cc) / (b + cc)) ** 2
 
 
-def ghost_tint(coating: str, designs_nm, glass_indices, wavelengths_nm=(610.0, 550.0, 465.0)) -> np.ndarray:
-    """Colour (3,) of a two-reflection ghost, max channel 1.
+def ghost_tint(coating: str, designs_nm, glass_indices) -> np.ndarray:
+    """Colour (3,) of a two-reflection ghost, linear RGB, max channel 1.
 
     The product of the residual reflectances of two coated air/glass
-    surfaces (designs_nm and glass_indices: two values each) at the red,
-    green and blue wavelengths.
+    surfaces (``designs_nm`` and ``glass_indices``: two values each),
+    integrated over 400-700 nm with the colour matching functions, then its
+    square root: the ghost keeps the hue of the pair but the saturation of
+    one surface's residual (two saturated residuals multiplied look more
+    saturated than ghosts do).
     """
-    stack = STACKS[coating]
-    r = np.ones(len(wavelengths_nm))
+    from lfw.optics.cie import rgb_cmf
+    wl = np.linspace(400.0, 700.0, 61)
+    r = np.ones_like(wl)
     for design, glass in zip(designs_nm, glass_indices):
-        r = r * stack_reflectance(stack, glass, np.asarray(wavelengths_nm), float(design))
-    return (r / max(float(r.max()), 1e-30)).astype(np.float32)
+        r = r * stack_reflectance(STACKS[coating], glass, wl, float(design))
+    cmf = np.clip(rgb_cmf(wl), 0.0, None)
+    rgb = np.sqrt((r[:, None] * cmf).sum(0) / cmf.sum(0))
+    return (rgb / max(float(rgb.max()), 1e-30)).astype(np.float32)

@@ -59,7 +59,7 @@ def ghost_layout(el: dict, ctx) -> list[dict]:
 
 
 # design wavelength (nm) range of each coating's surfaces; glass index range
-COATING_DESIGNS = {1: ("single", 510.0, 590.0), 2: ("multi", 460.0, 640.0)}
+COATING_DESIGNS = {1: ("single", 510.0, 590.0), 2: ("multi", 460.0, 540.0)}
 GLASS_INDEX = (1.5, 1.8)
 # spectral sub-images per channel: offsets in units of ghosts_chroma (red +, blue -)
 CHROMA_SAMPLES = ((0.3, 0.9), (-0.3, 0.3), (-0.9, -0.3))

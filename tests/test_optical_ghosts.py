@@ -273,3 +273,14 @@ def test_hoop_arcs_differ_between_seeds(name):
         el = next(e for e in sample_spec(preset(name), seed).elements if e["type"] == "HOOP")
         return el["position"], el["circular_completion"], el["ring_ray_length"]
     assert len({hoop(s) for s in range(6)}) == 6
+
+
+def test_smartphone_ghost_sits_at_the_point_mirrored_through_the_centre():
+    """GHOSTS ``position`` 2 is the point symmetry of a phone lens, soft and chromatic options included."""
+    light = (200, 40)
+    img = render([{**GHOST, "position": 2.0, "scale_x": 0.3, "scale_y": 0.3, "ghosts_softness": 0.4,
+                   "ghosts_rim": 0.5, "ghosts_chroma": 0.05, "ghosts_coating": 1}], light=light)
+    lum = img @ LUM
+    yy, xx = np.mgrid[:144, :256]
+    cx, cy = (lum * xx).sum() / lum.sum() + 0.5, (lum * yy).sum() / lum.sum() + 0.5
+    assert (cx, cy) == pytest.approx((256 - light[0], 144 - light[1]), abs=0.75)

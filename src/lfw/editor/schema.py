@@ -25,6 +25,7 @@ UI_RANGES = {
     "fade_distance": (0.0, 10.0), "feather": (0.0, 10.0), "mask_size": (0.0, 10.0),
     "mask_feather": (0.0, 20.0), "distortion": (0.0, 2.0),
     "ghost_max_radius": (0.0, 10.0), "source_size": (0.0, 1.0),
+    "temperature": (0.0, 12000.0), "bloom": (0.0, 5.0),
 }
 _ENUM_LABEL = re.compile(r"(\d+)\s+([A-Za-z][A-Za-z ]*?)\s*(?:,|$)")
 

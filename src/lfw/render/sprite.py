@@ -34,7 +34,8 @@ def draw_sprite(canvas, texture: str, center_px, radii_units, rotation: float, r
         return
     soft = _edge_softness(texture)
     if softness > 0 or rim > 0:
-        softness, rim = round(float(softness), 3), round(float(rim), 2)  # a handful of cached textures
+        # quantised (0.025, 0.05): a few dozen cached textures per shape serve every ghost
+        softness, rim = round(float(softness) * 40) / 40, round(float(rim) * 20) / 20
         base, extent = ghost_texture(texture, softness, rim)
         rx, ry = rx * extent, ry * extent
         soft = max(soft, softness / extent)

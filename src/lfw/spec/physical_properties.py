@@ -37,7 +37,7 @@ PHYSICAL_SPECIAL = {
         "coating_design_nm": Prop("float", 550.0, 300.0, 1000.0, "quarter-wave design wavelength, nm"),
         "coating_layers": Prop("enum", 0, 0, 1, "anti-reflection coating: 0 single layer, 1 multi layer"),
         "coating_spread_nm": Prop("float", 0.0, 0.0, 200.0, "spread of each surface's design wavelength, nm (colours vary between ghosts)"),
-        "coating_seed": Prop("int", 0, 0, None, "seed of the per-surface design wavelengths"),
+        "coating_seed": Prop("int", 0, 0, None, "seed of the per-surface design wavelengths (with coating_spread_nm > 0)"),
         "edge_softness": Prop("float", 0.0, 0.0, 1.0, "edge feather of a 1-unit ghost, fraction of its radius; grows with the ghost's size"),
         "ghost_max_radius": Prop("float", 40.0, 0.0, 100.0, "ghosts fade out from half this radius to it, units"),
     },

@@ -284,3 +284,17 @@ def test_smartphone_ghost_sits_at_the_point_mirrored_through_the_centre():
     yy, xx = np.mgrid[:144, :256]
     cx, cy = (lum * xx).sum() / lum.sum() + 0.5, (lum * yy).sum() / lum.sum() + 0.5
     assert (cx, cy) == pytest.approx((256 - light[0], 144 - light[1]), abs=0.75)
+
+
+@pytest.mark.parametrize("kw", [{}, {"edge_softness": 0.5, "coating_layers": 1, "coating_spread_nm": 50.0}])
+@pytest.mark.parametrize("light", [(250.0, 70.0), (80.0, 240.0)])  # on the diagonals: the frame clips symmetrically
+def test_rendered_lens_ghosts_are_centred_on_the_light_centre_line(kw, light):
+    light = np.array(light)
+    img = render([{"type": "LENS_GHOSTS", "lens": "heliar", "f_number": 8.0, "aperture_blades": 0, **kw}],
+                 320, 320, tuple(light))
+    yy, xx = np.mgrid[:320, :320]
+    centre = np.array([160.0, 160.0])
+    axis = (light - centre) / np.linalg.norm(light - centre)
+    across = (xx + 0.5 - centre[0]) * axis[1] - (yy + 0.5 - centre[1]) * axis[0]  # distance from the line
+    for c in range(3):  # each colour's ghosts: centroid on the line through the light and the centre
+        assert abs((img[..., c] * across).sum() / img[..., c].sum()) < 1.0

@@ -112,7 +112,7 @@ SPECIAL: dict[str, dict[str, Prop]] = {
         "ghosts_softness": _f(0.0, 0.0, 1.0, "edge feather, fraction of the ghost's radius; 0 = the texture's edge"),
         "ghosts_rim": _f(0.0, 0.0, 2.0, "extra brightness of a band inside the edge (built-in shapes; 1 doubles it)"),
         "ghosts_chroma": _f(0.0, 0.0, 0.5, "red / blue images shifted along the axis, fraction of the ghost's distance from the centre"),
-        "ghosts_coating": Prop("enum", 0, 0, 2, "ghost colours: 0 colour ramp, 1 single MgF2 layer, 2 multi layer"),
+        "ghosts_coating": Prop("enum", 0, 0, 2, "ghost colours, the residual of an MgF2 single layer or a multi-layer coating: 0 colour ramp, 1 single layer, 2 multi layer"),
         **_RANDOM,
     },
     "SHIMMER": {

@@ -116,11 +116,15 @@ def test_ghost_coatings_colour_each_ghost():
     assert not np.allclose(tints(2, 3), tints(2, 4))  # drawn from the element's seed
 
 
-def test_ghost_defaults_draw_the_texture_as_before():
-    plain = render([{**GHOST, "image": "Poly_hexagon_smt1.png"}])
-    zeros = render([{**GHOST, "image": "Poly_hexagon_smt1.png", "ghosts_softness": 0.0, "ghosts_rim": 0.0,
-                     "ghosts_chroma": 0.0, "ghosts_coating": 0}])
-    np.testing.assert_array_equal(plain, zeros)
+@pytest.mark.parametrize("name", ["Poly_hexagon_smt0.png", "Poly_circle_smt1.png", "Poly_pentagon_smt2.png"])
+def test_ghost_texture_without_options_is_the_addon_texture(name):
+    from lfw.textures import load_texture
+    from lfw.textures.library import ghost_texture
+    tex, extent = ghost_texture(name, 0.0, 0.0)
+    assert extent == 1.0
+    np.testing.assert_allclose(tex, load_texture(name), atol=1e-6)
+    soft, extent = ghost_texture(name, 0.6, 0.0)
+    assert extent > 1.0 and soft.sum() * extent ** 2 == pytest.approx(tex.sum(), rel=0.06)  # same light, wider edge
 
 
 def test_soft_user_texture_is_blurred(tmp_path):

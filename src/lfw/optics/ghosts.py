@@ -217,18 +217,14 @@ def surface_reflectances(lens: Lens, n: np.ndarray, wl: np.ndarray, coating_inde
 
 
 @functools.lru_cache(maxsize=64)
-def _coefficients(lens: Lens, wavelengths: tuple, coating_index, design_nm: float,
-                  coating: str = "single", spread_nm: float = 0.0, seed: int = 0):
-    """Everything that depends neither on field angle nor on f-number."""
+def _geometry(lens: Lens, wavelengths: tuple):
+    """Ray-transfer coefficients of every ghost path: depend on the lens and wavelengths only."""
     wl = np.asarray(wavelengths, dtype=np.float64)
     w = wl.size
     n = _indices(lens, wl)
     bfd = back_focal_distance(lens)
     _, main_hits = _path(lens, n, None, bfd)
     main = _hit_arrays(lens, main_hits)
-
-    refl = surface_reflectances(lens, n, wl, coating_index, design_nm, coating, spread_nm, seed)
-    trans = 1.0 - refl
     pairs = ghost_pairs(lens)
     g_count = len(pairs)
     c_max = 3 * len(lens.surfaces)
@@ -239,7 +235,7 @@ def _coefficients(lens: Lens, wavelengths: tuple, coating_index, design_nm: floa
     hit_s = np.ones((g_count, c_max, w))
     clear = np.full((g_count, c_max), np.inf)
     surf = np.full((g_count, c_max), -1)
-    rt = np.empty((g_count, w))
+    passes = np.zeros((g_count, len(lens.surfaces)))  # transmissions per surface
     for g, (i, j) in enumerate(pairs):
         m, hits = _path(lens, n, (i, j), bfd)
         a, b, sg, c, k = _hit_arrays(lens, hits)
@@ -247,16 +243,27 @@ def _coefficients(lens: Lens, wavelengths: tuple, coating_index, design_nm: floa
         hit_a[g, :c_n], hit_b[g, :c_n], hit_s[g, :c_n] = a, b, sg
         clear[g, :c_n], surf[g, :c_n] = c, k
         big_a[g], big_b[g] = m[:, 0, 0], m[:, 0, 1]
-        passes = np.zeros(len(lens.surfaces))  # transmissions per surface
-        passes[:j] = 1.0  # in through 0..j-1 (i included, before it reflects)
-        passes[i + 1:j] = 3.0  # ... and back and forth between i and j
-        passes[j + 1:] = 1.0  # out through j+1..end
-        rt[g] = refl[i] * refl[j] * np.prod(trans ** passes[:, None], axis=0)
-    out = (pairs, wl.astype(np.float32), big_a, big_b, hit_a, hit_b, hit_s, clear, surf, rt,
-           main)
+        passes[g, :j] = 1.0  # in through 0..j-1 (i included, before it reflects)
+        passes[g, i + 1:j] = 3.0  # ... and back and forth between i and j
+        passes[g, j + 1:] = 1.0  # out through j+1..end
+    out = (pairs, wl.astype(np.float32), big_a, big_b, hit_a, hit_b, hit_s, clear, surf, passes, n, main)
     for arr in out[:-1]:
         arr.setflags(write=False)
     return out
+
+
+@functools.lru_cache(maxsize=256)
+def _coefficients(lens: Lens, wavelengths: tuple, coating_index, design_nm: float,
+                  coating: str = "single", spread_nm: float = 0.0, seed: int = 0):
+    """Everything that depends neither on field angle nor on f-number."""
+    (pairs, wl32, big_a, big_b, hit_a, hit_b, hit_s, clear, surf, passes, n,
+     main) = _geometry(lens, wavelengths)
+    wl = np.asarray(wavelengths, dtype=np.float64)
+    refl = surface_reflectances(lens, n, wl, coating_index, design_nm, coating, spread_nm, seed)
+    log_t = np.log(np.maximum(1.0 - refl, 1e-300))  # (surfaces, w)
+    rt = refl[pairs[:, 0]] * refl[pairs[:, 1]] * np.exp(passes @ log_t)
+    rt.setflags(write=False)
+    return (pairs, wl32, big_a, big_b, hit_a, hit_b, hit_s, clear, surf, rt, main)
 
 
 def _pupil(a, clear, r_stop):

@@ -7,7 +7,7 @@ import cv2
 import numpy as np
 
 from lfw.textures import load_texture, texture_mip
-from lfw.textures.library import _poly_parts, ghost_texture
+from lfw.textures.library import _poly_parts, ghost_texture, ghost_texture_mip
 from lfw.textures.procedural import SOFTNESS
 
 
@@ -55,12 +55,7 @@ def draw_sprite(canvas, texture: str, center_px, radii_units, rotation: float, r
     shape = (base if base is not None else load_texture(texture)).shape
     while shape[0] / 2 ** (level + 1) >= 2 * target and level < 6:
         level += 1
-    if base is None:
-        tex = texture_mip(texture, level)
-    elif level:
-        tex = cv2.resize(base, (max(1, shape[1] >> level), max(1, shape[0] >> level)), interpolation=cv2.INTER_AREA)
-    else:
-        tex = base
+    tex = texture_mip(texture, level) if base is None else ghost_texture_mip(texture, softness, rim, level)
     th, tw = tex.shape[:2]
     f = float(factor)
     # continuous texture coords (u right, v down) -> continuous full-res pixels

@@ -106,3 +106,13 @@ def ghost_texture(name: str, softness: float, rim: float) -> tuple[np.ndarray, f
     padded = cv2.copyMakeBorder(tex, pad_y, pad_y, pad_x, pad_x, cv2.BORDER_CONSTANT, value=0)
     sigma = softness / 4 * min(h, w) / 2
     return cv2.GaussianBlur(padded, (0, 0), sigma), extent
+
+
+@lru_cache(maxsize=256)
+def ghost_texture_mip(name: str, softness: float, rim: float, level: int) -> np.ndarray:
+    """:func:`ghost_texture` downsampled by 2**level (area filter), cached."""
+    tex = ghost_texture(name, softness, rim)[0]
+    if level <= 0:
+        return tex
+    h, w = tex.shape[:2]
+    return cv2.resize(tex, (max(1, w >> level), max(1, h >> level)), interpolation=cv2.INTER_AREA)

@@ -115,3 +115,24 @@ def test_the_log_says_when_the_papers_border_fade_leaves_no_flare(paper_specs):
             break
     assert faded is not None
     assert faded.record["fades"] == [0.0] and faded.image.max() == 0
+
+
+# ---- every realistic preset ---------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", REALISTIC)
+def test_realistic_preset_shows_the_light_itself_and_a_glare_tail(name):
+    template = load_spec(name, strict=True)
+    types = {el.type for el in template.elements}
+    assert {"LIGHT_SOURCE", "VEILING_GLARE"} <= types
+    if name == "double_gauss_street":
+        assert {"LENS_GHOSTS", "DIFFRACTION"} <= types
+    w, h, light = 512, 384, (150.0, 125.0)
+    d = np.hypot(_XS[:h, :w] + 0.5 - light[0], _YS[:h, :w] + 0.5 - light[1])
+    for seed in range(5):
+        img = render_flare(sample_spec(template, seed), w, h, light)
+        srgb = encode_srgb8(img)
+        assert srgb[d <= 1.5].min() >= 250, f"{name} seed {seed}: the light's core is not clipped"
+        lum = img @ LUMA
+        far = [np.median(lum[(d >= r - 2) & (d < r + 2)]) for r in (60, 120, 240)]
+        assert far[0] > far[1] > far[2] > 0, f"{name} seed {seed}: glare must fall smoothly and reach far"
+        assert lum[-1, -1] > 0

@@ -1,7 +1,7 @@
 """Regenerate the README's pictures in docs/images/ (tests never write there).
 
     python docs/make_images.py              # all of them
-    python docs/make_images.py editor sheet # some: editor, sheet, calibration, physical, photo
+    python docs/make_images.py editor sheet # some: editor, sheet, calibration, physical, photo, realistic
 
 The editor screenshot needs Playwright and Chromium (/usr/bin/chromium, or CHROMIUM=path).
 """
@@ -103,7 +103,15 @@ def editor(out: Path = IMAGES / "editor.png") -> None:
             server.wait(10)
 
 
-MAKERS = {"sheet": sheet, "calibration": calibration, "physical": physical, "photo": photo, "editor": editor}
+def realistic(out: Path = IMAGES) -> None:
+    """The realistic presets on black and on drawn night streets / a sunny day (docs/make_realistic_images.py)."""
+    sys.path.insert(0, str(ROOT / "docs"))
+    from make_realistic_images import write_all
+    write_all(out)
+
+
+MAKERS = {"sheet": sheet, "calibration": calibration, "physical": physical, "photo": photo, "editor": editor,
+          "realistic": realistic}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(MAKERS)

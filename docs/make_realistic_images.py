@@ -1,6 +1,6 @@
 """Regenerate the README's "Realistic flare" images (synthetic scenes, so the project may ship them).
 
-    PYTHONPATH=src python docs/make_realistic_images.py [--out docs/images]
+    python docs/make_realistic_images.py [--out docs/images]     (or: python docs/make_images.py realistic)
 
 Writes ``realistic-sheet.jpg`` (each realistic preset on black, three seeds) and
 ``realistic-on-photo.jpg`` (the presets on procedurally drawn night streets and a
@@ -9,16 +9,21 @@ daylight scene). Everything is drawn here: no photograph is read.
 from __future__ import annotations
 
 import argparse
+import sys
 from dataclasses import replace
 from pathlib import Path
 
 import cv2
 import numpy as np
 
-from lfw.composite import composite
-from lfw.colorspace import encode_srgb8
-from lfw.render import render_flares
-from lfw.spec import load_spec, sample_spec
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "src"))  # this checkout's lfw, installed or not
+
+from lfw.colorspace import encode_srgb8  # noqa: E402
+from lfw.composite import composite  # noqa: E402
+from lfw.imageio import write_image  # noqa: E402
+from lfw.render import render_flares  # noqa: E402
+from lfw.spec import load_spec, sample_spec  # noqa: E402
 
 PRESETS = ("smartphone_night", "dashcam_windshield_night", "dslr_zoom_sun", "double_gauss_street")
 
@@ -122,21 +127,24 @@ def sheet_row(name, seeds=(0, 1, 2), w=400, h=300, gap=4) -> np.ndarray:
     return np.hstack(tiles[:-1])
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", type=Path, default=Path(__file__).parent / "images")
-    args = parser.parse_args()
-    args.out.mkdir(parents=True, exist_ok=True)
+def write_all(out: Path = ROOT / "docs" / "images") -> None:
+    """Write realistic-sheet.jpg and realistic-on-photo.jpg into ``out``."""
+    out.mkdir(parents=True, exist_ok=True)
     rows = [sheet_row(name) for name in PRESETS]
     gap = np.full((4, rows[0].shape[1], 3), 40, np.uint8)
     sheet = np.vstack([x for row in rows for x in (row, gap)][:-1])
-    photos = [on_photo(name, seed) for name, seed in zip(PRESETS, (0, 1, 0, 2))]
+    photos = [on_photo(name, seed) for name, seed in zip(PRESETS, (0, 1, 0, 1))]
     vgap, hgap = np.full((512, 4, 3), 40, np.uint8), np.full((4, 768 * 2 + 4, 3), 40, np.uint8)
     grid = np.vstack([np.hstack([photos[0], vgap, photos[1]]), hgap, np.hstack([photos[2], vgap, photos[3]])])
     for file, img in (("realistic-sheet.jpg", sheet), ("realistic-on-photo.jpg", grid)):
-        path = args.out / file
-        cv2.imwrite(str(path), cv2.cvtColor(img, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 88])
-        print(f"wrote {path} ({img.shape[1]}x{img.shape[0]})")
+        write_image(out / file, img)
+        print(f"wrote {out / file} ({img.shape[1]}x{img.shape[0]})")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", type=Path, default=ROOT / "docs" / "images")
+    write_all(parser.parse_args().out)
 
 
 if __name__ == "__main__":

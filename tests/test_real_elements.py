@@ -149,6 +149,21 @@ def test_scatter_streak_lies_at_the_configured_angle_and_stands_out(angle):
         assert np.nanmax(values) >= 4 * np.nanmedian(values)
 
 
+def test_scatter_streak_at_real_size_stands_out_300_and_450_px_from_the_light():
+    light, angle = (300.0, 250.0), -0.35  # 1024 x 768: the streak runs down to the right, inside the frame
+    img = render([{"type": "SCATTER_STREAK", "rotation": angle, "streak_haze": 0.1},
+                  {"type": "VEILING_GLARE", "intensity": 1.0, "scale_x": 0.3, "scale_y": 0.3}],
+                 w=1024, h=768, light=light)
+    lum = luminance(img)
+    for radius in (300, 450):
+        theta, values = circle_profile(lum, light, radius)
+        ok = ~np.isnan(values)
+        best = theta[ok][np.argmax(values[ok])]
+        diff = (best - angle) % math.pi
+        assert min(diff, math.pi - diff) < math.radians(0.5)
+        assert np.nanmax(values) >= 4 * np.nanmedian(values)
+
+
 def test_scatter_streak_fades_slowly_as_a_power_and_is_wider_near_the_light():
     light = (256.0, 192.0)
     p = 1.2

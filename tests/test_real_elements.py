@@ -193,6 +193,14 @@ def test_scatter_streak_spectral_spread_puts_red_and_blue_on_either_side():
     assert red < 192.0 < blue and blue - red > 3.0
 
 
+def test_scatter_streak_balance_brightens_the_half_towards_rotation():
+    light = (256.0, 192.0)
+    img = render([{"type": "SCATTER_STREAK", "rotation": 0.0, "streak_balance": 0.5}], light=light)
+    row = luminance(img)[192]
+    right, left = row[256 + 100], row[256 - 101]  # pixel centres 100.5 px either side
+    assert right / left == pytest.approx(3.0, rel=0.05)
+
+
 def test_scatter_streak_count_and_spread():
     from lfw.render.elements.scatter_streak import streak_angles
     el = {"streak_count": 3, "streak_angle_spread": 0.4, "streak_seed": 5}

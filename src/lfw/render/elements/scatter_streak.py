@@ -4,20 +4,22 @@ grease smudges and wipe marks on a phone's cover glass or a windshield.
 Each streak runs through the element centre in both directions. Along it
 (distance ``a`` from the light, units) the brightness falls as
 
-    A(a) = 1 / (1 + (a / a0)^p) * taper(a),   a0 = 0.05 * length,
+    A(a) = 1 / (1 + (a / a0)^p) * taper(a),   a0 = streak_knee * length,
 
 with p = ``light_falloff`` and ``taper`` a smooth fade over the last 30 % of
-the half length ``scale_x``; across it the profile is a Gaussian of
-half width ``scale_y`` x (1 + ``streak_widening`` x exp(-a / (0.25 length))),
-so the streak is slightly wider near the light; ``streak_haze`` adds a
-profile HAZE_WIDTH times the far width with that fraction of the brightness (the soft
-glow around a real streak). ``spectral_spread`` shifts
-the red and blue images to either side of the streak (in streak widths).
-Streak 0 lies at ``rotation``; the others at ``rotation`` + a random angle
-up to ``streak_angle_spread`` (``streak_seed``).
+the half length ``scale_x``; across it the profile is a Gaussian of half
+width ``scale_y`` x (1 + ``streak_widening`` x exp(-a / (0.25 length))), so
+the streak is slightly wider near the light. ``streak_haze`` adds a profile
+HAZE_WIDTH times the far width with that fraction of the brightness (the
+soft glow around a real streak); ``spectral_spread`` shifts the red and blue
+images to either side (in streak widths); ``streak_balance`` b brightens the
+half towards ``rotation`` by (1 + b) and dims the other by (1 - b). Streak 0
+lies at ``rotation``, the others at ``rotation`` + a random angle up to
+``streak_angle_spread`` (``streak_seed``).
 
 Each streak is drawn into its own straight strip and mapped into the frame
-with one affine warp, so its cost hardly depends on its angle.
+with affine warps, one per band along the streak (see ``bands``), so its cost
+follows its length, not its bounding box.
 """
 from __future__ import annotations
 
@@ -32,7 +34,6 @@ from lfw.noise import cell_noise
 from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale
 from lfw.render.elements._lamp import lamp_rgb
 
-KNEE = 0.05         # a0 as a fraction of the half length
 TAPER = 0.3         # fraction of the half length over which the end fades
 NEAR = 0.25         # widening decays over this fraction of the half length
 SIGMAS = 4.0        # strip half height, in (widest) streak widths
@@ -48,17 +49,19 @@ def streak_angles(el: dict, rotation: float) -> np.ndarray:
     return rotation + np.where(i == 0, 0.0, jitter)
 
 
-def along(a: np.ndarray, length: float, falloff: float) -> np.ndarray:
-    """Brightness along a streak at distance ``a`` from the light (same unit as ``length``)."""
+def along(a: np.ndarray, length: float, falloff: float, knee: float = 0.05) -> np.ndarray:
+    """Brightness along a streak at distance ``a`` from the light (same unit as ``length``);
+    the fade starts at ``knee`` x ``length``."""
     a = np.abs(a)
-    with np.errstate(over="ignore"):  # steep falloffs overflow far out, where the streak is 0
-        base = 1.0 / (1.0 + (a / (KNEE * length)) ** falloff)
+    with np.errstate(over="ignore", divide="ignore"):  # steep falloffs overflow far out, where the streak is 0
+        base = 1.0 / (1.0 + (a / (max(knee, 1e-6) * length)) ** falloff)
     t = np.clip((length - a) / (TAPER * length), 0.0, 1.0)
     return base * t * t * (3 - 2 * t)
 
 
 def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,
-          step_u: float, step_v: float, haze: float = 0.0) -> tuple[np.ndarray, float, float]:
+          step_u: float, step_v: float, haze: float = 0.0, knee: float = 0.05,
+          balance: float = 0.0) -> tuple[np.ndarray, float, float]:
     """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px)."""
     half_v = SIGMAS * width_px * max((1 + widening) * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0)
     nu = max(2, int(math.ceil(2 * length_px / step_u)))
@@ -66,7 +69,7 @@ def strip(length_px: float, width_px: float, widening: float, falloff: float, sp
     a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * length_px / nu) - length_px
     v = (np.arange(nv, dtype=np.float32) + 0.5) * (2 * half_v / nv) - half_v
     width = width_px * (1 + widening * np.exp(-np.abs(a) / (NEAR * length_px)))
-    amp = along(a, length_px, falloff)
+    amp = along(a, length_px, falloff, knee) * (1.0 + np.float32(balance) * np.sign(a))
     out = np.empty((nv, nu, 3), np.float32)
     inv_width = (1.0 / width)[None, :]
     for ch, shift in enumerate((spread, 0.0, -spread)):
@@ -127,7 +130,8 @@ def render(el: dict, ctx, canvas) -> None:
     step_v = min(f, width_px / 3)
     image, half_u, half_v = strip(length_px, width_px, float(el["streak_widening"]), float(el["light_falloff"]),
                                   float(el["spectral_spread"]), step_u=f, step_v=step_v,
-                                  haze=float(el["streak_haze"]))
+                                  haze=float(el["streak_haze"]), knee=float(el["streak_knee"]),
+                                  balance=float(el["streak_balance"]))
     nv, nu = image.shape[:2]
     for angle in streak_angles(el, element_rotation(el, ctx)):
         c, s = math.cos(angle), math.sin(angle)

@@ -121,25 +121,26 @@ def test_other_settings_rerender_and_seed_is_reused(tmp_path, capsys):
 def test_full_disk_stops_cleanly_and_keeps_what_was_written(tmp_path, capsys, monkeypatch):
     import errno
 
-    import lfw.dataset.outputs as outputs
+    import lfw.atomicio as atomicio
     src = make_sources(tmp_path / "src", n=6, size=(32, 48))
     out = tmp_path / "out"
-    real = outputs.write_image
+    real = atomicio.fill
     calls = {"n": 0}
 
-    def failing(path, rgb, quality=95):
-        calls["n"] += 1
-        if calls["n"] > 3:
-            raise OSError(errno.ENOSPC, "No space left on device")
-        real(path, rgb, quality)
+    def failing(f, data, path):
+        if path.suffix == ".jpg":
+            calls["n"] += 1
+            if calls["n"] > 3:
+                raise OSError(errno.ENOSPC, "No space left on device")
+        real(f, data, path)
 
-    monkeypatch.setattr(outputs, "write_image", failing)
+    monkeypatch.setattr(atomicio, "fill", failing)
     args = ["gen", "-s", str(src), "-o", str(out), "--seed", "3", "--workers", "1"]
     assert main(args) == 2
     err = capsys.readouterr().err
     assert "No space left on device" in err and "stopped after writing 3 images" in err
     assert "Traceback" not in err
     assert len(complete_records(out / "metadata.jsonl")) == 3
-    monkeypatch.setattr(outputs, "write_image", real)
+    monkeypatch.setattr(atomicio, "fill", real)
     assert main(args) == 0
     assert "wrote 3 images" in capsys.readouterr().err

@@ -37,6 +37,8 @@ class GenOptions:
     ``origin``, pixels) or ``auto`` (the source's own bright lights). Lights
     not placed by ``fixed``/``auto`` are random. ``lights``: (min, max) flares
     per image. ``pairs``: write input/gt/flare/mask instead of one image.
+    ``max_pixels``: the image-size limit in the workers (None: their own
+    default, see :mod:`lfw.imagelimits`).
     """
 
     output: Path | None = None
@@ -51,6 +53,7 @@ class GenOptions:
     origin_mode: str = "random"
     lights: tuple[int, int] = (1, 1)
     pairs: bool = False
+    max_pixels: int | None = None
 
 
 @dataclass
@@ -90,9 +93,16 @@ class Rendered:
     record: dict
 
 
-def list_source_images(folder: Path) -> list[Path]:
-    """Images in ``folder`` (.png/.jpg/.jpeg/.bmp, any letter case), sorted by name."""
-    return sorted(p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES)
+def list_source_images(folder: Path, regular_only: bool = True) -> list[Path]:
+    """Images in ``folder`` (.png/.jpg/.jpeg/.bmp, any letter case), sorted by name.
+
+    ``regular_only=False`` also lists entries with an image suffix that are
+    not regular files (a folder ``x.jpg``, a FIFO, a link to a device), so
+    that ``lfw gen`` can report them as skipped instead of ignoring them;
+    reading one fails with :class:`~lfw.imageio.ImageReadError` (it never blocks).
+    """
+    entries = (p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
+    return sorted(p for p in entries if not regular_only or p.is_file())
 
 
 def plan_folder(images: list[Path], fmt: str, pairs: bool = False) -> list[Sample]:
@@ -191,15 +201,18 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     from lfw import __version__
     from lfw.dataset.outputs import sample_files, write_sample
 
+    from lfw.imagelimits import pixel_limit
+
     try:
-        rendered = render_sample(template, sample, options, size)
+        with pixel_limit(options.max_pixels):
+            rendered = render_sample(template, sample, options, size)
     except ImageReadError as exc:
         return SampleResult(sample, False, str(exc), error="unreadable")
     files = sample_files(sample, options.pairs)
     try:
         write_sample(Path(options.output), files, rendered, options)
-    except OSError as exc:
-        where = Path(options.output) / files["input"]
+    except OSError as exc:  # FileWriteError names the file that failed
+        where = getattr(exc, "filename", None) or Path(options.output) / files["input"]
         return SampleResult(sample, False, f"cannot write {where}: {exc.strerror or exc}", error="write")
     record = {"file_name": files["input"]}
     for role in ("gt", "flare", "mask"):

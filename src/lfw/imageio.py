@@ -1,30 +1,44 @@
-"""Image files: read as 8-bit RGB, write atomically (temp name, then rename)."""
+"""Image files: read as 8-bit RGB (after the checks of :mod:`lfw.imagelimits`),
+write atomically (:mod:`lfw.atomicio`: temporary name, then rename; umask honoured)."""
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import cv2
 import numpy as np
 
+from lfw.atomicio import atomic_write_bytes  # noqa: F401 - the shared writer, re-exported
+from lfw.imagelimits import ImageReadError, ImageTooLarge, check_image_bytes, read_image_bytes  # noqa: F401
+
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
 
 
-class ImageReadError(OSError):
-    """An image file is missing or cannot be decoded."""
+def decode_image(data: bytes, what: str, flags: int = cv2.IMREAD_COLOR) -> np.ndarray:
+    """Encoded bytes -> OpenCV array (BGR order), after the header's pixel count
+    is checked; ImageReadError (naming ``what``) if it cannot be decoded."""
+    check_image_bytes(data, what)
+    try:
+        img = cv2.imdecode(np.frombuffer(data, np.uint8), flags)
+    except cv2.error as exc:
+        raise ImageReadError(f"{what}: cannot decode the image ({str(exc).strip().splitlines()[-1]})") from None
+    except MemoryError:
+        raise ImageReadError(f"{what}: not enough memory to decode the image") from None
+    if img is None or img.size == 0:
+        raise ImageReadError(f"{what}: not a readable image (broken or truncated)")
+    return img
+
+
+def read_image(path: str | os.PathLike, flags: int = cv2.IMREAD_COLOR, what: str | None = None) -> np.ndarray:
+    """Image file -> OpenCV array (BGR order): regular file, pixel limit, decode.
+    Errors start with ``what`` (default: the path)."""
+    what = str(path) if what is None else what
+    return decode_image(read_image_bytes(path, what), what, flags)
 
 
 def read_rgb8(path: str | os.PathLike) -> np.ndarray:
     """Image file -> uint8 RGB array (H, W, 3); 16-bit and alpha are reduced."""
-    p = Path(path)
-    try:
-        data = np.fromfile(str(p), dtype=np.uint8)
-    except OSError as exc:
-        raise ImageReadError(f"{p}: cannot read ({exc.strerror or exc})") from None
-    img = cv2.imdecode(data, cv2.IMREAD_COLOR) if data.size else None
-    if img is None:
-        raise ImageReadError(f"{p}: not a readable image")
+    img = read_image(path, cv2.IMREAD_COLOR)
     return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
 
 
@@ -41,22 +55,6 @@ def encode_image(rgb: np.ndarray, suffix: str, quality: int = 95) -> bytes:
     if not ok:
         raise OSError(f"could not encode image as {suffix}")
     return buf.tobytes()
-
-
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same folder and a rename."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=str(path.parent))
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 def write_image(path: str | os.PathLike, rgb: np.ndarray, quality: int = 95) -> None:

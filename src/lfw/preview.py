@@ -14,6 +14,7 @@ import numpy as np
 
 from lfw.colorspace import encode_srgb8
 from lfw.composite import composite
+from lfw.imagelimits import check_output_size
 from lfw.origins import random_origin
 from lfw.render import render_flare
 from lfw.spec import FlareTemplate, sample_spec
@@ -79,6 +80,7 @@ def contact_sheet(template: FlareTemplate, n: int = 16, *, seed: int = 0, cols: 
         aspect = background.shape[0] / background.shape[1] if background is not None else 9 / 16
         tile_height = max(1, int(round(tile_width * aspect)))
     cols, rows, sheet_w, sheet_h = sheet_layout(n, cols, tile_width, tile_height)
+    check_output_size(sheet_w, sheet_h, "the contact sheet")
     bg = None
     if background is not None:
         bg = cv2.resize(background, (tile_width, tile_height), interpolation=cv2.INTER_AREA)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lfw.cli.common import UsageError, add_size_options, add_spec_option, load_template
+from lfw.cli.common import UsageError, add_pixel_limit_option, add_size_options, add_spec_option, load_template
 from lfw.composite import MODES
 
 
@@ -29,11 +29,13 @@ def register(sub) -> None:
     p.add_argument("target", help="target image")
     p.add_argument("-o", "--output", required=True)
     p.add_argument("--mode", choices=MODES, default="linear", help="compositing mode (default linear)")
+    add_pixel_limit_option(p)
     p.set_defaults(func=run_composite)
 
     p = sub.add_parser("compare", help="gray SSIM, colour SSIM and PSNR of two images")
     p.add_argument("a")
     p.add_argument("b")
+    add_pixel_limit_option(p)
     p.set_defaults(func=run_compare)
 
     p = sub.add_parser("presets", help="list the built-in presets, or `presets show NAME`")

@@ -31,6 +31,15 @@ def add_size_options(parser):
                         help="width in pixels when there is no image (default 1920)")
     parser.add_argument("-ry", "--res_y", "--res-y", dest="res_y", type=positive_int, default=1080,
                         help="height in pixels when there is no image (default 1080)")
+    add_pixel_limit_option(parser)
+
+
+def add_pixel_limit_option(parser):
+    """``--max-pixels N``: the image-size limit (see :mod:`lfw.imagelimits`)."""
+    parser.add_argument("--max-pixels", "--max_pixels", dest="max_pixels", type=positive_int, default=None,
+                        metavar="N", help="refuse images (read or rendered) over N pixels, checked from the "
+                                          "file header before decoding (default 100000000, or "
+                                          "$LFW_MAX_PIXELS)")
 
 
 def positive_int(text: str) -> int:

@@ -89,12 +89,22 @@ def parse_origin_option(text: str):
         raise UsageError(f"--origin must be random, auto or X,Y: {exc}") from None
 
 
+def _check_size(width: int, height: int) -> None:
+    """UsageError when -rx x -ry is over the pixel limit (before anything is written)."""
+    from lfw.imagelimits import OutputTooLarge, check_output_size
+    try:
+        check_output_size(width, height, f"-rx {width} -ry {height}")
+    except OutputTooLarge as exc:
+        raise UsageError(str(exc)) from None
+
+
 def run(args) -> int:
     from lfw.dataset import RunStopped, run_generation
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
     from lfw.imageio import read_rgb8
+    from lfw.imagelimits import max_pixels
 
     if not 0 <= args.outside_image <= 1000:
         raise UsageError(f"--outside_image must be a percentage between 0 and 1000, got {args.outside_image}")
@@ -109,7 +119,7 @@ def run(args) -> int:
         if same_folder(source, output):
             raise UsageError(f"--output {output} is the --source folder; choose another folder "
                              "(source images are never overwritten)")
-        images = [p.absolute() for p in list_source_images(source)]
+        images = [p.absolute() for p in list_source_images(source, regular_only=False)]
         if not images:
             raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
         samples = plan_folder(images, args.format, args.pairs)
@@ -125,6 +135,8 @@ def run(args) -> int:
         if args.ref_image:
             ref = read_rgb8(args.ref_image)
             size = (ref.shape[1], ref.shape[0])
+        else:
+            _check_size(args.res_x, args.res_y)
     seed = args.seed
     if seed is None:
         seed = previous_root_seed(output) if output.is_dir() else None
@@ -136,7 +148,7 @@ def run(args) -> int:
     options = GenOptions(output=output, res_x=res_x, res_y=res_y,
                          outside_image=args.outside_image, seed=seed, mode=args.composite, fmt=args.format,
                          quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
-                         pairs=args.pairs)
+                         pairs=args.pairs, max_pixels=max_pixels())
 
     def progress(total, initial):
         from tqdm import tqdm

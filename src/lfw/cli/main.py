@@ -41,8 +41,10 @@ def main(argv=None) -> int:
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2
+    from lfw.imagelimits import pixel_limit
     try:
-        return int(args.func(args) or 0)
+        with pixel_limit(getattr(args, "max_pixels", None)):  # --max-pixels, for this command only
+            return int(args.func(args) or 0)
     except KeyboardInterrupt:
         print("lfw: interrupted", file=sys.stderr)
         return 130
@@ -55,6 +57,10 @@ def main(argv=None) -> int:
         from lfw.textures import TextureError
         if isinstance(exc, (SpecError, ImageReadError, TextureError, OSError, ValueError)):
             print(f"lfw {args.command}: error: {exc}", file=sys.stderr)
+            return 2
+        if isinstance(exc, MemoryError):
+            print(f"lfw {args.command}: error: out of memory (an image or texture too large? see --max-pixels)",
+                  file=sys.stderr)
             return 2
         raise
 

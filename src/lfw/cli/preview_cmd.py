@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from lfw.cli.common import UsageError, add_spec_option, load_template
+from lfw.cli.common import UsageError, add_pixel_limit_option, add_spec_option, load_template
 from lfw.presets import DEFAULT_PRESET
 
 HELP = """\
@@ -32,6 +32,7 @@ def register(sub) -> None:
                    help="tile width in pixels (default 320)")
     p.add_argument("-oi", "--outside_image", "--outside-image", dest="outside_image", type=float, default=20.0,
                    help="how far the light may go outside a tile, percent of its size (default 20)")
+    add_pixel_limit_option(p)
     p.set_defaults(func=run)
 
 

@@ -20,8 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
+from lfw.atomicio import write_file_set
 from lfw.colorspace import encode_srgb16
-from lfw.imageio import write_image
+from lfw.imageio import encode_image
 
 PAIR_FOLDERS = ("input", "gt", "flare", "mask")
 
@@ -43,20 +44,43 @@ def make_folders(output: Path, pairs: bool) -> None:
             (output / name).mkdir(exist_ok=True)
 
 
-def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:
-    """Write a sample's files atomically; the flared ``input`` file goes last."""
+def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, object]]:
+    """(path, encoder) for every file of a sample, the flared ``input`` last.
+
+    Encoders are called one at a time while the set is written, so only one
+    encoded file is held in memory. A new layer joins the set by adding its
+    role to :func:`sample_files` and its encoder here.
+    """
     from lfw.lights import light_mask
 
+    def image(rgb, suffix, quality=95):
+        return lambda: encode_image(rgb, suffix, quality)
+
+    items = []
     if "gt" in files:
         clean = rendered.clean if rendered.clean is not None else np.zeros_like(rendered.image)
-        write_image(output / files["gt"], clean, options.quality)
-        write_image(output / files["flare"], encode_srgb16(rendered.flare))
-        write_image(output / files["mask"], light_mask(rendered.flare))
-    write_image(output / files["input"], rendered.image, options.quality)
+        items += [(output / files["gt"], image(clean, Path(files["gt"]).suffix, options.quality)),
+                  (output / files["flare"], lambda: encode_image(encode_srgb16(rendered.flare), ".png")),
+                  (output / files["mask"], lambda: encode_image(light_mask(rendered.flare), ".png"))]
+    items.append((output / files["input"], image(rendered.image, Path(files["input"]).suffix, options.quality)))
+    return items
+
+
+def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:
+    """Write a sample's files as one atomic set: all present, or none.
+
+    Raises :class:`~lfw.atomicio.FileWriteError` (an OSError) naming the
+    file whose write failed; nothing of the sample is left behind.
+    """
+    write_file_set(sample_payloads(Path(output), files, rendered, options))
+
+
+def record_files(record: dict) -> list:
+    """Every file a log record names: ``file_name`` and each ``*_file_name``."""
+    return [record.get("file_name")] + [v for k, v in record.items()
+                                        if k.endswith("_file_name") and k != "file_name"]
 
 
 def files_present(output: Path, record: dict) -> bool:
-    """True when every file a log record names exists (all four with pairs)."""
-    names = [record.get("file_name")] + [record[k] for k in ("gt_file_name", "flare_file_name",
-                                                            "mask_file_name") if k in record]
-    return all(isinstance(n, str) and (output / n).is_file() for n in names)
+    """True when every file a log record names exists (the whole set with pairs)."""
+    return all(isinstance(n, str) and (output / n).is_file() for n in record_files(record))

@@ -1,6 +1,7 @@
 """A whole ``lfw gen`` run: resume, execute, log, report."""
 from __future__ import annotations
 
+import dataclasses
 import time
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
@@ -43,10 +44,17 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     """Render every sample not already present in ``options.output``.
 
     ``progress(total, initial)`` may return a bar with ``update(n)`` and
-    ``close()`` (e.g. ``tqdm``). Unreadable sources are skipped and listed in
-    ``report.skipped``; an OSError writing files or the log raises
+    ``close()`` (e.g. ``tqdm``). Unreadable sources (broken, not regular
+    files, over the pixel limit) are skipped and listed in ``report.skipped``;
+    a ``size`` over the pixel limit raises OutputTooLarge before anything is written; an OSError writing files or the log raises
     :class:`RunStopped` after closing the log (everything logged is whole).
     """
+    from lfw.imagelimits import check_output_size, max_pixels
+
+    if options.max_pixels is None:  # workers (other processes, other machines) use this process's limit
+        options = dataclasses.replace(options, max_pixels=max_pixels())
+    if size is not None:
+        check_output_size(size[0], size[1], f"the image size {size[0]}x{size[1]}")
     output = Path(options.output)
     make_folders(output, options.pairs)
     fingerprint = run_fingerprint(template, options, size)

@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from pathlib import Path
 
 from lfw.dataset.metadata import LOG_NAME, read_log, write_log
-from lfw.dataset.outputs import PAIR_FOLDERS, files_present, sample_files
+from lfw.dataset.outputs import files_present, sample_files
 
 
 def run_fingerprint(template, options, size) -> str:
@@ -29,11 +30,13 @@ def run_fingerprint(template, options, size) -> str:
 
 
 def clean_temp_files(output: Path) -> int:
-    """Remove ``.*.tmp`` files (killed atomic writes) from the output folders."""
+    """Remove ``.*.tmp`` files (killed atomic writes) from the output folder and its subfolders."""
     removed = 0
-    for folder in [output] + [output / n for n in PAIR_FOLDERS]:
-        if not folder.is_dir():
-            continue
+    if not output.is_dir():
+        return 0
+    with os.scandir(output) as it:  # d_type: no stat per file, even with 100 000 images
+        folders = [output] + [Path(e.path) for e in it if e.is_dir(follow_symlinks=False)]
+    for folder in folders:
         for p in folder.glob(".*.tmp"):
             try:
                 p.unlink()

@@ -5,6 +5,7 @@ from typing import Sequence
 
 import numpy as np
 
+from lfw.imagelimits import check_output_size
 from lfw.render.canvas import Canvas
 from lfw.render.context import FlareContext, border_fade
 from lfw.render.elements import ELEMENT_RENDERERS
@@ -33,6 +34,7 @@ def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width
     """Several flares (each a concrete spec and its light position) added together."""
     if width <= 0 or height <= 0:
         raise ValueError(f"image size must be positive, got {width}x{height}")
+    check_output_size(width, height)
     frame = Frame(int(width), int(height))
     canvas = Canvas(frame)
     for spec, light_px in flares:

@@ -250,6 +250,7 @@ def _component(raw, prop, path, problems, wrap=False):
 
 def _parse_texture(raw, path, problems, base_dir):
     from lfw.textures import is_builtin_texture
+    from lfw.textures.library import texture_file_problem
     if isinstance(raw, dict) and set(raw) == {"choice"}:
         raw = raw["choice"]
         as_choice = True
@@ -264,9 +265,12 @@ def _parse_texture(raw, path, problems, base_dir):
         if is_builtin_texture(name):
             continue
         resolved = resolve_texture_path(name, base_dir)
+        sub = f"{path}[{i}]" if len(names) > 1 else path
         if resolved is None:
-            sub = f"{path}[{i}]" if len(names) > 1 else path
             problems.add(sub, f"texture {name!r} is neither a built-in texture nor a readable image file")
+            ok = False
+        elif (why := texture_file_problem(resolved)) is not None:  # header only: no decoding
+            problems.add(sub, why)
             ok = False
     if not ok:
         return None

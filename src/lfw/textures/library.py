@@ -53,12 +53,11 @@ def load_texture(name: str) -> np.ndarray:
 
 def _read_user_texture(path: str) -> np.ndarray:
     from lfw.colorspace import srgb_to_linear
-    p = Path(path)
-    if not p.is_file():
-        raise TextureError(f"texture {path!r} is neither a built-in texture nor a readable image file")
-    img = cv2.imdecode(np.fromfile(str(p), dtype=np.uint8), cv2.IMREAD_UNCHANGED)
-    if img is None:
-        raise TextureError(f"texture {path!r} is not an image OpenCV can read")
+    from lfw.imageio import ImageReadError, read_image
+    try:
+        img = read_image(path, cv2.IMREAD_UNCHANGED, what=f"texture {_short(path)}")
+    except ImageReadError as exc:
+        raise TextureError(str(exc)) from None
     scale = 255.0 if img.dtype == np.uint8 else 65535.0
     img = img.astype(np.float32) / scale
     if img.ndim == 2:
@@ -71,6 +70,30 @@ def _read_user_texture(path: str) -> np.ndarray:
     if np.allclose(rgb[..., 0], rgb[..., 1]) and np.allclose(rgb[..., 1], rgb[..., 2]):
         return np.ascontiguousarray(rgb[..., 0])
     return np.ascontiguousarray(rgb, dtype=np.float32)
+
+
+def _short(name: str, limit: int = 200) -> str:
+    return repr(name) if len(name) <= limit else repr(name[:limit - 3] + "...")
+
+
+def texture_file_problem(path: str | Path) -> str | None:
+    """Why the user texture file ``path`` cannot be used (not a regular file,
+    no image header, over the pixel limit), or None; reads the header only."""
+    from lfw.imagelimits import ImageReadError, check_image_bytes, regular_file_problem
+    problem = regular_file_problem(path)
+    if problem:
+        return f"texture {_short(str(path))}: {problem}"
+    try:
+        with open(path, "rb") as f:
+            head = f.read(1 << 16)
+        if not head:
+            return f"texture {_short(str(path))}: empty file, not an image"
+        check_image_bytes(head, f"texture {_short(str(path))}")
+    except ImageReadError as exc:
+        return str(exc)
+    except OSError as exc:
+        return f"texture {_short(str(path))}: cannot read ({exc.strerror or exc})"
+    return None
 
 
 @lru_cache(maxsize=256)

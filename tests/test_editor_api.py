@@ -40,7 +40,7 @@ def env(tmp_path):
     save.parent.mkdir()
     uploads = tmp_path / "uploads"
     app = create_app(load_spec("default"), save_path=save, width=1920, height=1080, upload_dir=uploads)
-    return TestClient(app), save, uploads
+    return TestClient(app, base_url="http://127.0.0.1:8765"), save, uploads
 
 
 def decode(content: bytes) -> np.ndarray:
@@ -64,7 +64,7 @@ def test_preview_over_reference_image_and_flare_only(tmp_path):
     red = np.zeros((150, 200, 3), np.uint8)
     red[..., 0] = 200
     client = TestClient(create_app(loads_spec(json.dumps(SMALL)), save_path=tmp_path / "s.json",
-                                   background=red, upload_dir=tmp_path / "u"))
+                                   background=red, upload_dir=tmp_path / "u"), base_url="http://127.0.0.1:8765")
     body = {"spec": SMALL, "light": [150, 40]}
     over = decode(client.post("/api/preview", json=body).content)
     alone = decode(client.post("/api/preview", json={**body, "flare_only": True}).content)

@@ -15,6 +15,7 @@ import io
 import os
 import stat
 import struct
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -79,6 +80,8 @@ def max_file_bytes(limit: int | None = None) -> int:
 
 
 def _megapixels(n: int) -> str:
+    if n < 1_000_000:
+        return f"{n} pixels"
     text = f"{n / 1e6:.1f}".rstrip("0").rstrip(".")
     return f"{text} megapixels"
 
@@ -226,7 +229,9 @@ def _pil_size(data: bytes) -> tuple[int, int] | None:
             ok = accept(prefix) if accept else True
             if not ok or isinstance(ok, str):
                 continue
-            im = factory(io.BytesIO(data), "")
+            with warnings.catch_warnings():  # "corrupt EXIF" and the like: the decoder decides
+                warnings.simplefilter("ignore")
+                im = factory(io.BytesIO(data), "")
         except Exception:  # noqa: BLE001 - a plugin failing means "not this format"
             continue
         w, h = im.size

@@ -90,7 +90,10 @@ def run_setup(args) -> int:
                                            log_level="warning", access_log=False))
     if not args.no_browser:
         threading.Thread(target=_open_when_up, args=(server, url), daemon=True).start()
-    server.run()
+    try:
+        server.run()  # SIGTERM: uvicorn stops, then lfw.tempdirs' handler removes the upload folder
+    finally:
+        app.state.cleanup()
     return 0
 
 

@@ -19,13 +19,21 @@ from lfw.spec import FlareTemplate, SpecError, sample_spec
 
 PREVIEW_MAX_WIDTH = 960
 JPEG_QUALITY = 85
+#: Seconds a request waits for the render lock before answering "busy" (503).
+RENDER_WAIT_S = 10.0
+
+
+class RenderBusy(RuntimeError):
+    """Another render has held the lock for longer than :data:`RENDER_WAIT_S`."""
 
 
 class RenderService:
     """Renders views of a template over the reference image (or black)."""
 
-    def __init__(self, width: int, height: int, background: np.ndarray | None = None):
+    def __init__(self, width: int, height: int, background: np.ndarray | None = None,
+                 wait_s: float = RENDER_WAIT_S):
         self.width, self.height = int(width), int(height)
+        self.wait_s = float(wait_s)
         self.background = background
         self._lock = threading.Lock()  # one render at a time: the CPU is shared
         self._backgrounds: dict[tuple[int, int], np.ndarray] = {}
@@ -57,11 +65,15 @@ class RenderService:
         w, h = self.size_for(max_width)
         f = w / self.width
         spec = sample_spec(template, seed)
-        with self._lock:
-            try:
-                flare = render_flare(spec, w, h, (light_px[0] * f, light_px[1] * f))
-            except NotImplementedError as exc:
-                raise SpecError([_no_renderer_problem(template, str(exc))]) from None
+        if not self._lock.acquire(timeout=self.wait_s):
+            raise RenderBusy(f"the renderer is busy with another preview (waited {self.wait_s:g} s); "
+                             "try again")
+        try:
+            flare = render_flare(spec, w, h, (light_px[0] * f, light_px[1] * f))
+        except NotImplementedError as exc:
+            raise SpecError([_no_renderer_problem(template, str(exc))]) from None
+        finally:
+            self._lock.release()
         if flare_only:
             return encode_srgb8(flare)
         return composite(self.background_at(w, h), flare, mode)

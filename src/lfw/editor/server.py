@@ -11,7 +11,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import tempfile
 from pathlib import Path
 from typing import Any, Literal, Optional
 
@@ -24,17 +23,20 @@ from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, Field
 
 from lfw.composite import MODES
-from lfw.editor.render_service import PREVIEW_MAX_WIDTH, RenderService, texture_thumbnail
+from lfw.editor.limits import BodyLimit
+from lfw.editor.render_service import PREVIEW_MAX_WIDTH, RenderBusy, RenderService, texture_thumbnail
 from lfw.editor.safety import TexturePolicy, split_problem, trusted_textures, validate_browser_spec
 from lfw.editor.schema import schema_json
-from lfw.imageio import atomic_write_bytes
+from lfw.imageio import ImageReadError, atomic_write_bytes, decode_image
+from lfw.imagelimits import check_image_bytes
+from lfw.tempdirs import make_temp_dir, remove_temp_dir
 from lfw.spec import FlareTemplate, SpecError, template_to_json
 
 STATIC = Path(__file__).parent / "static"
 MAX_UPLOAD_BYTES = 8 * 1024 * 1024
 MAX_BODY_BYTES = 16 * 1024 * 1024
 MAX_TEXTURE_SIDE = 8192
-_LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "[::1]", "testserver")
+LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "[::1]")
 
 class ViewRequest(BaseModel):
     spec: Any
@@ -63,15 +65,19 @@ def problems_response(problems: list[str], status: int = 422) -> JSONResponse:
 
 def create_app(template: FlareTemplate, *, save_path: str | Path, background: np.ndarray | None = None,
                width: int = 1920, height: int = 1080, upload_dir: str | Path | None = None,
-               light_px: tuple[float, float] | None = None, check_host: bool = True) -> FastAPI:
+               light_px: tuple[float, float] | None = None, check_host: bool = True,
+               allowed_hosts: tuple[str, ...] = LOOPBACK_HOSTS) -> FastAPI:
     """The editor app for ``template`` (the spec to start from).
 
     ``save_path``: the only file the app writes specs to. ``background``: the
     reference image (uint8 RGB; its size overrides ``width``/``height``).
-    ``upload_dir``: where uploaded textures go (a new temp folder if None).
+    ``upload_dir``: where uploaded textures go (None: a new temp folder,
+    removed at exit, on SIGTERM/SIGINT, or by ``app.state.cleanup()``).
     Cross-site requests (an Origin other than the page's) are refused;
-    ``check_host`` also refuses a Host that is not loopback (a DNS-rebinding
-    guard; turn it off when binding a public address).
+    ``check_host`` also refuses a Host name not in ``allowed_hosts``
+    (loopback names: a DNS-rebinding guard; turn it off when binding a
+    public address). Request bodies are limited to :data:`MAX_BODY_BYTES`
+    counted as they are read (not from Content-Length).
     """
     from lfw.render.elements import ELEMENT_RENDERERS
     from lfw.render.frame import Frame
@@ -79,8 +85,13 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
     if background is not None:
         height, width = background.shape[:2]
     save_path = Path(save_path).resolve()
-    upload = Path(upload_dir) if upload_dir is not None else Path(tempfile.mkdtemp(prefix="lfw-setup-uploads-"))
-    upload.mkdir(parents=True, exist_ok=True)
+    if upload_dir is None:
+        upload = make_temp_dir("lfw-setup-uploads-")
+        cleanup = lambda: remove_temp_dir(upload)  # noqa: E731
+    else:
+        upload = Path(upload_dir)
+        upload.mkdir(parents=True, exist_ok=True)
+        cleanup = lambda: None  # noqa: E731
     policy = TexturePolicy(upload, trusted_textures(template))
     base_dir = template.base_dir
     service = RenderService(width, height, background)
@@ -88,6 +99,8 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
 
     app = FastAPI(title="lfw setup", docs_url=None, redoc_url=None, openapi_url=None)
     app.state.service, app.state.policy, app.state.save_path = service, policy, save_path
+    app.state.cleanup = cleanup
+    hosts = tuple(allowed_hosts)
 
     @app.exception_handler(RequestValidationError)
     async def _bad_request(request, exc: RequestValidationError):
@@ -101,21 +114,32 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
     async def _bad_spec(request, exc: SpecError):
         return problems_response(exc.problems)
 
+    @app.exception_handler(RenderBusy)
+    async def _busy(request, exc: RenderBusy):
+        return problems_response([str(exc)], 503)
+
     @app.exception_handler(Exception)
     async def _bug(request, exc: Exception):  # a bug, not bad input: still JSON, never an HTML page
         return JSONResponse({"problems": [{"path": "", "message": f"internal error: {exc!r}"}]}, status_code=500)
 
+    app.add_middleware(BodyLimit, limit=MAX_BODY_BYTES)  # inside the guard: refused requests are not read
+
     @app.middleware("http")
     async def _guard(request: Request, call_next):
-        if not _same_site(request, check_host):
+        if not _same_site(request, hosts if check_host else None):
             return problems_response(["request refused: not from this editor's page"], 403)
-        size = request.headers.get("content-length")
-        if size is not None and (not size.isdigit() or int(size) > MAX_BODY_BYTES):
-            return problems_response([f"request body too large (limit {MAX_BODY_BYTES // 2**20} MB)"], 413)
         return await call_next(request)
 
     def validated(spec) -> FlareTemplate:
-        return validate_browser_spec(spec, policy, base_dir)
+        """The browser's spec as a template; any failure is the spec's problem (422), never a 500."""
+        try:
+            return validate_browser_spec(spec, policy, base_dir)
+        except SpecError:
+            raise
+        except RecursionError:
+            raise SpecError(["spec: nested too deeply"]) from None
+        except Exception as exc:  # noqa: BLE001 - a loader bug on odd input: still the input's answer
+            raise SpecError([f"spec: cannot be read ({type(exc).__name__}: {exc})"]) from None
 
     def light_of(req: ViewRequest):
         light = req.light or default_light
@@ -131,7 +155,9 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
             return problems_response([f"texture: {exc}"])
         if isinstance(exc, ValueError):
             return problems_response([f"render: {exc}"])
-        raise exc
+        if isinstance(exc, RenderBusy):
+            raise exc  # 503: try again
+        return problems_response([f"render: this spec cannot be rendered ({type(exc).__name__}: {exc})"])
 
     @app.get("/")
     def index():
@@ -180,6 +206,8 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
             data = json.loads(req.text)
         except json.JSONDecodeError as exc:
             raise SpecError([f"malformed JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"]) from None
+        except RecursionError:
+            raise SpecError(["malformed JSON: nested too deeply"]) from None
         t = validated(data)
         return {"spec": template_to_json(t), "warnings": t.warnings, "legacy": t.legacy}
 
@@ -206,11 +234,18 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
             data += chunk
             if len(data) > MAX_UPLOAD_BYTES:
                 return problems_response([f"upload: file larger than {MAX_UPLOAD_BYTES // 2**20} MB"], 413)
-        image = cv2.imdecode(np.frombuffer(bytes(data), np.uint8), cv2.IMREAD_UNCHANGED) if data else None
-        if image is None or image.ndim not in (2, 3) or min(image.shape[:2]) < 1:
+        data = bytes(data)
+        try:
+            if not data:
+                raise ImageReadError("upload: empty file, not an image")
+            w, h = check_image_bytes(data, "upload")  # header only: refuse a bomb before decoding
+            if max(w, h) > MAX_TEXTURE_SIDE:
+                return problems_response([f"upload: image is {w}x{h}, larger than {MAX_TEXTURE_SIDE} px on a side"])
+            image = decode_image(data, "upload", cv2.IMREAD_UNCHANGED)
+        except ImageReadError as exc:
+            return problems_response([str(exc)])
+        if image.ndim not in (2, 3) or min(image.shape[:2]) < 1:
             return problems_response(["upload: not an image (PNG, JPEG, BMP, TIFF or WebP expected)"])
-        if max(image.shape[:2]) > MAX_TEXTURE_SIDE:
-            return problems_response([f"upload: image larger than {MAX_TEXTURE_SIDE} px on a side"])
         png = _encode_png(image)
         path = policy.upload_path(hashlib.sha256(png).hexdigest()[:16])
         if not path.exists():
@@ -242,11 +277,11 @@ def _spec_text(template: FlareTemplate) -> str:
     return json.dumps(template_to_json(template), indent=2) + "\n"
 
 
-def _same_site(request: Request, loopback_only: bool) -> bool:
-    """Any Origin is this same host (port included); the Host is loopback if asked."""
+def _same_site(request: Request, hosts: tuple[str, ...] | None) -> bool:
+    """Any Origin is this same host (port included); the Host name is in ``hosts`` if given."""
     host = request.headers.get("host", "")
     name = host.rsplit(":", 1)[0] if not host.startswith("[") else host.split("]")[0] + "]"
-    if loopback_only and name not in _LOOPBACK_HOSTS:
+    if hosts is not None and name.lower() not in hosts:
         return False
     origin = request.headers.get("origin")
     if origin is None:

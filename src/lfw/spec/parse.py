@@ -269,7 +269,7 @@ def _parse_texture(raw, path, problems, base_dir):
         if resolved is None:
             problems.add(sub, f"texture {name!r} is neither a built-in texture nor a readable image file")
             ok = False
-        elif (why := texture_file_problem(resolved)) is not None:  # header only: no decoding
+        elif (why := texture_file_problem(resolved, name)) is not None:  # header only: no decoding
             problems.add(sub, why)
             ok = False
     if not ok:

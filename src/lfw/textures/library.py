@@ -76,23 +76,25 @@ def _short(name: str, limit: int = 200) -> str:
     return repr(name) if len(name) <= limit else repr(name[:limit - 3] + "...")
 
 
-def texture_file_problem(path: str | Path) -> str | None:
+def texture_file_problem(path: str | Path, name: str | None = None) -> str | None:
     """Why the user texture file ``path`` cannot be used (not a regular file,
-    no image header, over the pixel limit), or None; reads the header only."""
+    no image header, over the pixel limit), or None; reads the header only.
+    Messages name the texture as ``name`` (default: the path)."""
     from lfw.imagelimits import ImageReadError, check_image_bytes, regular_file_problem
+    what = f"texture {_short(str(path) if name is None else name)}"
     problem = regular_file_problem(path)
     if problem:
-        return f"texture {_short(str(path))}: {problem}"
+        return f"{what}: {problem}"
     try:
         with open(path, "rb") as f:
             head = f.read(1 << 16)
         if not head:
-            return f"texture {_short(str(path))}: empty file, not an image"
-        check_image_bytes(head, f"texture {_short(str(path))}")
+            return f"{what}: empty file, not an image"
+        check_image_bytes(head, what)
     except ImageReadError as exc:
         return str(exc)
     except OSError as exc:
-        return f"texture {_short(str(path))}: cannot read ({exc.strerror or exc})"
+        return f"{what}: cannot read ({exc.strerror or exc})"
     return None
 
 

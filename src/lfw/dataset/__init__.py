@@ -38,5 +38,6 @@ def generate(source, output, spec=None, *, seed: int = 0, size=(1920, 1080), pai
     if isinstance(source, int):
         samples, run_size = plan_black(source, fmt, pairs), tuple(size)
     else:
-        samples, run_size = plan_folder([p.absolute() for p in list_source_images(Path(source))], fmt, pairs), None
+        images = [p.absolute() for p in list_source_images(Path(source), regular_only=False)]
+        samples, run_size = plan_folder(images, fmt, pairs), None
     return run_generation(template, samples, options, run_size, workers, scheduler, progress)

@@ -377,3 +377,35 @@ def test_temp_folders_are_removed_at_normal_exit():
                           env={**os.environ, "PYTHONPATH": SRC})
     folder = Path(proc.stdout.strip())
     assert proc.returncode == 0 and folder.name.startswith("lfw-test-") and not folder.exists()
+
+
+# --- textures: same values as the general formula, far less memory --------------------------
+
+def _texture_by_formula(img: np.ndarray) -> np.ndarray:
+    """The plain definition: code / max -> srgb_to_linear, BGR(A) -> RGB, alpha multiplies."""
+    from lfw.colorspace import srgb_to_linear
+    img = img.astype(np.float32) / (255.0 if img.dtype == np.uint8 else 65535.0)
+    if img.ndim == 2:
+        return srgb_to_linear(img)
+    rgb = srgb_to_linear(img[..., 2::-1])
+    if img.shape[2] == 4:
+        rgb = rgb * img[..., 3:4]
+    if np.allclose(rgb[..., 0], rgb[..., 1]) and np.allclose(rgb[..., 1], rgb[..., 2]):
+        return rgb[..., 0]
+    return rgb
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(channels=st.sampled_from([0, 3, 4]), dtype=st.sampled_from([np.uint8, np.uint16]),
+       h=st.integers(1, 24), w=st.integers(1, 24), grey=st.booleans(), seed=st.integers(0, 2**32 - 1))
+def test_texture_conversion_equals_the_formula(channels, dtype, h, w, grey, seed):
+    from lfw.textures.library import texture_from_decoded
+    rng = np.random.default_rng(seed)
+    top = np.iinfo(dtype).max
+    img = rng.integers(0, top + 1, (h, w) if channels == 0 else (h, w, channels), dtype=dtype)
+    if grey and channels:
+        img[..., 1] = img[..., 0]
+        img[..., 2] = img[..., 0]
+    got, want = texture_from_decoded(img), _texture_by_formula(img)
+    assert got.dtype == np.float32 and got.shape == want.shape
+    assert np.array_equal(got, want)

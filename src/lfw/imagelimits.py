@@ -114,6 +114,9 @@ def read_image_bytes(path: str | os.PathLike, what: str | None = None) -> bytes:
     Errors start with ``what`` (default: the path)."""
     p = Path(path)
     what = str(p) if what is None else what
+    problem = regular_file_problem(p)  # before opening: a device is never even opened
+    if problem:
+        raise ImageReadError(f"{what}: {problem}")
     try:
         fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as exc:
@@ -127,7 +130,7 @@ def read_image_bytes(path: str | os.PathLike, what: str | None = None) -> bytes:
             raise ImageReadError(f"{what}: file of {st.st_size} bytes is larger than any image within the "
                                  f"pixel limit ({limit} bytes); raise it with --max-pixels N or {ENV_VAR}=N")
         with os.fdopen(fd, "rb", closefd=False) as f:
-            data = f.read(limit + 1)
+            data = f.read(st.st_size + 1)  # the size fstat gave, +1 to reach end of file
     except OSError as exc:
         if isinstance(exc, ImageReadError):
             raise

@@ -93,7 +93,7 @@ def _check_size(width: int, height: int) -> None:
     """UsageError when -rx x -ry is over the pixel limit (before anything is written)."""
     from lfw.imagelimits import OutputTooLarge, check_output_size
     try:
-        check_output_size(width, height, f"-rx {width} -ry {height}")
+        check_output_size(width, height, "the image size (-rx x -ry)")
     except OutputTooLarge as exc:
         raise UsageError(str(exc)) from None
 

@@ -45,25 +45,31 @@ def make_folders(output: Path, pairs: bool) -> None:
 
 
 def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, object]]:
-    """(path, encoder) for every file of a sample, the flared ``input`` last.
+    """(path, encoder) for every file of a sample (every role of ``files``), ``input`` last.
 
     Encoders are called one at a time while the set is written, so only one
     encoded file is held in memory. A new layer joins the set by adding its
-    role to :func:`sample_files` and its encoder here.
+    role to :func:`sample_files` and its encoder to :func:`_encoders`.
     """
+    encoders = _encoders(rendered, options)
+    roles = [r for r in files if r != "input"] + ["input"]
+    return [(output / files[role], encoders[role](Path(files[role]).suffix)) for role in roles]
+
+
+def _encoders(rendered, options) -> dict:
+    """Role -> (suffix -> function returning the file's bytes)."""
     from lfw.lights import light_mask
 
-    def image(rgb, suffix, quality=95):
-        return lambda: encode_image(rgb, suffix, quality)
+    def image(get_rgb, quality=95):
+        return lambda suffix: (lambda: encode_image(get_rgb(), suffix, quality))
 
-    items = []
-    if "gt" in files:
-        clean = rendered.clean if rendered.clean is not None else np.zeros_like(rendered.image)
-        items += [(output / files["gt"], image(clean, Path(files["gt"]).suffix, options.quality)),
-                  (output / files["flare"], lambda: encode_image(encode_srgb16(rendered.flare), ".png")),
-                  (output / files["mask"], lambda: encode_image(light_mask(rendered.flare), ".png"))]
-    items.append((output / files["input"], image(rendered.image, Path(files["input"]).suffix, options.quality)))
-    return items
+    def clean():
+        return rendered.clean if rendered.clean is not None else np.zeros_like(rendered.image)
+
+    return {"input": image(lambda: rendered.image, options.quality),
+            "gt": image(clean, options.quality),
+            "flare": image(lambda: encode_srgb16(rendered.flare)),
+            "mask": image(lambda: light_mask(rendered.flare))}
 
 
 def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:

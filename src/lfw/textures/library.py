@@ -52,18 +52,63 @@ def load_texture(name: str) -> np.ndarray:
 
 
 def _read_user_texture(path: str) -> np.ndarray:
-    from lfw.colorspace import srgb_to_linear
     from lfw.imageio import ImageReadError, read_image
     try:
         img = read_image(path, cv2.IMREAD_UNCHANGED, what=f"texture {_short(path)}")
     except ImageReadError as exc:
         raise TextureError(str(exc)) from None
+    return texture_from_decoded(img)
+
+
+@lru_cache(maxsize=2)
+def _srgb_lut(levels: int) -> np.ndarray:
+    """Integer code -> linear light, float32, for ``levels`` codes (256 or 65536)."""
+    from lfw.colorspace import srgb_to_linear
+    return srgb_to_linear(np.arange(levels, dtype=np.float32) / float(levels - 1))
+
+
+def texture_from_decoded(img: np.ndarray) -> np.ndarray:
+    """A decoded image (OpenCV order: grey, BGR or BGRA; 8 or 16 bit) -> float32
+    linear light, (H, W) when all colour channels are equal, else (H, W, 3);
+    alpha multiplies the colour.
+
+    Integer codes go through a lookup table (the same values as
+    ``srgb_to_linear(code / max)``) and channels are swapped before the
+    conversion, so an 8192 x 8192 texture costs about 1 GB at peak, not 3.4.
+    """
+    if img.ndim == 3 and img.shape[2] == 1:
+        img = img[..., 0]
+    if img.dtype not in (np.uint8, np.uint16) or (img.ndim == 3 and img.shape[2] not in (3, 4)):
+        return _texture_from_float(img)
+    lut = _srgb_lut(256 if img.dtype == np.uint8 else 65536)
+    if img.ndim == 2:
+        return _lookup(lut, img)
+    rgb = _lookup(lut, cv2.cvtColor(img, cv2.COLOR_BGRA2RGB if img.shape[2] == 4 else cv2.COLOR_BGR2RGB))
+    if img.shape[2] == 4:
+        rgb *= img[..., 3:4].astype(np.float32) / (255.0 if img.dtype == np.uint8 else 65535.0)
+    if np.array_equal(rgb[..., 0], rgb[..., 1]) and np.array_equal(rgb[..., 1], rgb[..., 2]):
+        return np.ascontiguousarray(rgb[..., 0])
+    return rgb
+
+
+def _lookup(lut: np.ndarray, codes: np.ndarray) -> np.ndarray:
+    """``lut[codes]`` as float32 without an int64 copy of the codes (row blocks for 16 bit)."""
+    if codes.dtype == np.uint8:
+        return cv2.LUT(np.ascontiguousarray(codes), lut)
+    out = np.empty(codes.shape, np.float32)
+    step = max(1, (1 << 22) // max(1, codes[0].size))
+    for r in range(0, codes.shape[0], step):
+        np.take(lut, codes[r:r + step], out=out[r:r + step])
+    return out
+
+
+def _texture_from_float(img: np.ndarray) -> np.ndarray:
+    """Other decoded images (float TIFF, odd channel counts): the general formula."""
+    from lfw.colorspace import srgb_to_linear
     scale = 255.0 if img.dtype == np.uint8 else 65535.0
     img = img.astype(np.float32) / scale
     if img.ndim == 2:
         return srgb_to_linear(img)
-    if img.shape[2] == 1:
-        return srgb_to_linear(img[..., 0])
     rgb = srgb_to_linear(img[..., 2::-1])
     if img.shape[2] == 4:
         rgb = rgb * img[..., 3:4]

@@ -256,3 +256,22 @@ def test_setup_removes_its_upload_folder_on_sigterm(tmp_path):
             if proc.poll() is None:
                 proc.kill()
     assert not folder.exists()
+
+
+def test_a_full_disk_or_unwritable_save_path_is_not_a_500(editor, monkeypatch):
+    import errno
+
+    import lfw.atomicio as atomicio
+    client, _, save, _ = editor
+
+    def full(f, data, path):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(atomicio, "fill", full)
+    r = client.post("/api/save", json={"spec": SMALL})
+    assert r.status_code == 507 and "No space left on device" in r.json()["problems"][0]["message"]
+    assert not save.exists() and list(save.parent.glob(".*.tmp")) == []
+    monkeypatch.undo()
+    save.mkdir()  # the save path is now a folder: cannot be replaced by a file
+    r = client.post("/api/save", json={"spec": SMALL})
+    assert r.status_code == 409 and str(save) in r.json()["problems"][0]["message"]

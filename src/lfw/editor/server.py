@@ -8,6 +8,7 @@ upload folder.
 """
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import math
@@ -61,6 +62,12 @@ class OpenRequest(BaseModel):
 
 def problems_response(problems: list[str], status: int = 422) -> JSONResponse:
     return JSONResponse({"problems": [split_problem(p) for p in problems]}, status_code=status)
+
+
+def write_problem(what: str, exc: OSError) -> JSONResponse:
+    """A file the server must write cannot be written: 507 when the disk is full, else 409."""
+    full = exc.errno in (errno.ENOSPC, getattr(errno, "EDQUOT", errno.ENOSPC))
+    return problems_response([f"{what}: {exc}"], 507 if full else 409)
 
 
 def create_app(template: FlareTemplate, *, save_path: str | Path, background: np.ndarray | None = None,
@@ -220,7 +227,10 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
     @app.post("/api/save")
     def save(req: SpecRequest):
         t = validated(req.spec)
-        atomic_write_bytes(save_path, _spec_text(t).encode("utf-8"))
+        try:
+            atomic_write_bytes(save_path, _spec_text(t).encode("utf-8"))
+        except OSError as exc:
+            return write_problem("save", exc)
         notes = list(t.warnings)
         if str(policy.upload_dir) in json.dumps(template_to_json(t)):
             notes.append(f"this spec uses uploaded textures stored in {policy.upload_dir}; "
@@ -249,7 +259,10 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
         png = _encode_png(image)
         path = policy.upload_path(hashlib.sha256(png).hexdigest()[:16])
         if not path.exists():
-            atomic_write_bytes(path, png)
+            try:
+                atomic_write_bytes(path, png)
+            except OSError as exc:
+                return write_problem("upload", exc)
         return {"name": str(path)}
 
     @app.get("/api/texture_thumb")

@@ -251,6 +251,7 @@ def check_image_bytes(data: bytes, what: str) -> tuple[int, int]:
     except (struct.error, ValueError, IndexError):
         size = None
     if size is None or min(size) <= 0:
-        raise ImageReadError(f"{what}: not a readable image (no valid PNG, JPEG, BMP, TIFF or WebP header)")
+        raise ImageReadError(f"{what}: not a readable image (unknown format or broken header; "
+                             "PNG, JPEG, BMP, TIFF or WebP expected)")
     check_pixels(size[0], size[1], what)
     return size

@@ -46,7 +46,8 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     ``progress(total, initial)`` may return a bar with ``update(n)`` and
     ``close()`` (e.g. ``tqdm``). Unreadable sources (broken, not regular
     files, over the pixel limit) are skipped and listed in ``report.skipped``;
-    a ``size`` over the pixel limit raises OutputTooLarge before anything is written; an OSError writing files or the log raises
+    a ``size`` over the pixel limit raises OutputTooLarge before anything
+    is written; an OSError writing files or the log raises
     :class:`RunStopped` after closing the log (everything logged is whole).
     """
     from lfw.imagelimits import check_output_size, max_pixels

@@ -254,9 +254,12 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
             image = decode_image(data, "upload", cv2.IMREAD_UNCHANGED)
         except ImageReadError as exc:
             return problems_response([str(exc)])
-        if image.ndim not in (2, 3) or min(image.shape[:2]) < 1:
-            return problems_response(["upload: not an image (PNG, JPEG, BMP, TIFF or WebP expected)"])
-        png = _encode_png(image)
+        if image.ndim not in (2, 3) or min(image.shape[:2]) < 1 or image.dtype not in (np.uint8, np.uint16):
+            return problems_response(["upload: not an 8- or 16-bit image (PNG, JPEG, BMP, TIFF or WebP expected)"])
+        try:
+            png = _encode_png(image)
+        except (OSError, cv2.error):
+            return problems_response(["upload: this image cannot be stored as PNG (grey, RGB or RGBA expected)"])
         path = policy.upload_path(hashlib.sha256(png).hexdigest()[:16])
         if not path.exists():
             try:

@@ -40,7 +40,7 @@ def _existing_mode(path: Path) -> int | None:
         st = os.stat(path)
     except OSError:
         return None
-    return stat.S_IMODE(st.st_mode) if stat.S_ISREG(st.st_mode) else None
+    return stat.S_IMODE(st.st_mode) & 0o777 if stat.S_ISREG(st.st_mode) else None  # no setuid/setgid
 
 
 def _temp_name(path: Path) -> Path:

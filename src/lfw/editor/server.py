@@ -30,8 +30,8 @@ from lfw.editor.safety import TexturePolicy, split_problem, trusted_textures, va
 from lfw.editor.schema import schema_json
 from lfw.imageio import ImageReadError, atomic_write_bytes, decode_image
 from lfw.imagelimits import check_image_bytes
-from lfw.tempdirs import make_temp_dir, remove_temp_dir
 from lfw.spec import FlareTemplate, SpecError, template_to_json
+from lfw.tempdirs import make_temp_dir, remove_temp_dir
 
 STATIC = Path(__file__).parent / "static"
 MAX_UPLOAD_BYTES = 8 * 1024 * 1024

@@ -4,7 +4,9 @@
 counted as it arrives: past ``limit`` bytes the request is answered 413 and
 the application never sees it. Bodies within the limit are buffered and
 replayed to the application unchanged (the editor's bodies are small JSON
-or an upload of at most a few MB).
+or an upload of at most a few MB). The rest of a refused body is read and
+discarded up to ``4 x limit`` so that the client, still sending, gets the
+413 answer instead of a reset connection; past that the connection is closed.
 """
 from __future__ import annotations
 
@@ -32,6 +34,7 @@ class BodyLimit:
             body = message.get("body", b"")
             total += len(body)
             if total > self.limit:
+                await self._discard(receive, message, total)
                 return await self._refuse(send)
             chunks.append(body)
             if not message.get("more_body", False):
@@ -47,6 +50,14 @@ class BodyLimit:
             return await receive()
 
         return await self.app(scope, replay, send)
+
+    async def _discard(self, receive, message, total: int) -> None:
+        """Read and drop what is left of a refused body, at most ``4 x limit`` in all."""
+        while message.get("more_body", False) and total <= 4 * self.limit:
+            message = await receive()
+            if message["type"] == "http.disconnect":
+                return
+            total += len(message.get("body", b""))
 
     async def _refuse(self, send) -> None:
         text = f"request body too large (limit {self.limit // 2**20} MB)"

@@ -66,7 +66,7 @@ def test_kill_9_then_resume(tmp_path):
     assert f"{len(before)} already present" in rerun.stderr
     after = complete_records(log)
     assert log.read_text().count("\n") == N
-    assert sorted(r["file_name"] for r in after) == [f"input/k{i:02d}.jpg" for i in range(N)]
+    assert sorted(r["file_name"] for r in after) == [f"input/k{i:02d}.png" for i in range(N)]
     assert not list(out.rglob("*.tmp"))
     for rec in after:
         assert all(p.is_file() for p in record_files(out, rec))

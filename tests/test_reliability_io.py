@@ -311,7 +311,9 @@ def test_disk_full_on_the_second_file_leaves_no_partial_sample(tmp_path, capsys,
     assert not [p for p in out.rglob(".*.tmp")]
     monkeypatch.setattr(atomicio, "fill", real)
     assert main(args) == 0
-    assert _pair_files(out) == ["flare/a.png", "gt/a.jpg", "input/a.jpg", "mask/a.png"]
+    from lfw.dataset.outputs import record_files
+    record = json.loads((out / "metadata.jsonl").read_text())
+    assert _pair_files(out) == sorted(record_files(record)) and len(record_files(record)) == 4
 
 
 def test_a_failed_rename_removes_the_members_already_in_place(tmp_path, monkeypatch):
@@ -342,12 +344,12 @@ def test_resume_renders_again_a_sample_with_a_member_missing(tmp_path, capsys):
     out = tmp_path / "out"
     args = ["gen", "-s", str(src), "-o", str(out), "--pairs", "--seed", "4", "--workers", "1"]
     assert main(args) == 0
-    before = (out / "gt" / "b.jpg").read_bytes()
+    before = (out / "gt" / "b.png").read_bytes()
     (out / "mask" / "b.png").unlink()
     capsys.readouterr()
     assert main(args) == 0
     assert "wrote 1 image" in capsys.readouterr().err
-    assert (out / "mask" / "b.png").is_file() and (out / "gt" / "b.jpg").read_bytes() == before
+    assert (out / "mask" / "b.png").is_file() and (out / "gt" / "b.png").read_bytes() == before
     assert len((out / "metadata.jsonl").read_text().splitlines()) == 2
 
 

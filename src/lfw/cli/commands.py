@@ -86,8 +86,8 @@ def _render_from_metadata(args) -> int:
     from lfw.colorspace import encode_srgb8
     from lfw.composite import composite
     from lfw.dataset.metadata import find_record
+    from lfw.generate import render_sample_flare
     from lfw.imageio import read_rgb8, write_image
-    from lfw.render import render_flares
     from lfw.spec import concrete_from_json
 
     if args.index is None:
@@ -104,7 +104,7 @@ def _render_from_metadata(args) -> int:
         raise UsageError(str(exc.args[0])) from None
     except (TypeError, ValueError, IndexError):
         raise UsageError(f"{args.from_metadata}: the line of sample {args.index} is not an lfw gen record") from None
-    flare = render_flares(list(zip(specs, origins)), w, h)
+    flare, _ = render_sample_flare(list(zip(specs, origins)), w, h, bool(rec.get("layered")))
     if rec.get("source"):
         clean = read_rgb8(rec["source"])
         if clean.shape[:2] != (h, w):
@@ -156,7 +156,9 @@ def run_presets(args) -> int:
             raise UsageError("`lfw presets show NAME` needs a preset name")
         path = preset_path(args.name)
         if path is None:
-            raise UsageError(f"no preset named {args.name!r}; presets: {', '.join(preset_names())}")
+            from lfw.suggest import did_you_mean
+            raise UsageError(f"no preset named {args.name!r}{did_you_mean(args.name, preset_names())} "
+                             f"(presets: {', '.join(preset_names())})")
         print(path.read_text(encoding="utf-8"), end="")
         return 0
     names = preset_names()
@@ -177,6 +179,7 @@ def run_convert(args) -> int:
 def run_validate(args) -> int:
     template = load_template(args.lf_params, args.strict)
     kinds = ", ".join(e.type for e in template.elements) or "no elements"
-    print(f"{args.lf_params}: OK ({len(template.elements)} elements: {kinds}; "
+    n = len(template.elements)
+    print(f"{args.lf_params}: OK ({n} element{'s' * (n != 1)}: {kinds}; "
           f"{'has ranges' if template.is_random else 'no ranges'})")
     return 0

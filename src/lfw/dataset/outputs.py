@@ -1,4 +1,4 @@
-"""Output layout: which files a sample writes, writing them, checking they exist.
+"""Output layout: which files a sample writes, encoding them, writing them, checking they exist.
 
 Paper layout (default): one image per sample, ``<stem>_lf.<fmt>`` or
 ``lf_0000.<fmt>``, in the output folder.
@@ -6,13 +6,30 @@ Paper layout (default): one image per sample, ``<stem>_lf.<fmt>`` or
 Paired layout (``--pairs``), one file per folder with the same stem:
 
 * ``input/<stem>.<fmt>`` the flared image (8-bit sRGB; flare-only on black);
-* ``gt/<stem>.<fmt>``    the clean source at the same size (black on black);
+  PNG unless ``--format jpg``;
+* ``gt/<stem>.png``      the clean source exactly as decoded (lossless PNG at
+  the same size; black on black); with ``--gt-light`` the source plus the
+  light-source layer, composited as ``input``;
 * ``flare/<stem>.png``   the flare layer alone, **16-bit sRGB-encoded** PNG:
   ``linear_to_srgb(clip(flare, 0, 1)) * 65535``. For ``--composite linear``,
   ``input == encode_srgb8(decode_srgb8(gt) + srgb_to_linear(flare / 65535))``
   up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
 * ``mask/<stem>.png``    8-bit single-channel light-core mask, 255 where the
-  flare alone saturates (linear luminance >= 1), else 0.
+  flare alone saturates (linear luminance >= 1), else 0;
+* ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
+  float32 RGB OpenEXR;
+* ``light/``, ``scatter/``, ``reflect/`` ``<stem>.png`` (``--components``)
+  the ``source``, ``scattering`` and ``reflective`` components, encoded as
+  ``flare/``; where none is clipped their linear sum is the flare.
+
+Flare7K++ layout (``--layout flare7k``), 8-bit sRGB PNGs on black:
+``Scattering_Flare/Compound_Flare/<name>`` (source + scattering),
+``Scattering_Flare/Light_Source/<name>`` (source alone) and
+``Reflective_Flare/<name>`` (reflective); compound + reflective, in linear
+light, is the whole flare.
+
+A sample's files are one set: (path, encoder) pairs from
+:func:`sample_payloads`, written by :func:`write_sample`.
 """
 from __future__ import annotations
 
@@ -21,34 +38,48 @@ from pathlib import Path
 import numpy as np
 
 from lfw.atomicio import write_file_set
-from lfw.colorspace import encode_srgb16
+from lfw.colorspace import encode_srgb8, encode_srgb16
 from lfw.imageio import encode_image
 
 PAIR_FOLDERS = ("input", "gt", "flare", "mask")
+HDR_FOLDER = "flare_hdr"
+#: ``--components`` folder -> renderer component
+COMPONENT_FOLDERS = {"light": "source", "scatter": "scattering", "reflect": "reflective"}
+#: Flare7K++ flare-library role -> folder
+FLARE7K_FOLDERS = {"input": "Scattering_Flare/Compound_Flare", "light": "Scattering_Flare/Light_Source",
+                   "reflect": "Reflective_Flare"}
+#: every folder any layout writes (where killed writes may have left temp files)
+ALL_FOLDERS = PAIR_FOLDERS + (HDR_FOLDER,) + tuple(COMPONENT_FOLDERS) + tuple(FLARE7K_FOLDERS.values())
 
 
-def sample_files(sample, pairs: bool) -> dict[str, str]:
-    """Role -> path relative to the output folder (always has ``input``)."""
-    if not pairs:
+def sample_files(sample, options) -> dict[str, str]:
+    """Role -> path relative to the output folder (always has ``input``, the flared image)."""
+    if options.layout == "flare7k":
+        return {role: f"{folder}/{sample.out_name}" for role, folder in FLARE7K_FOLDERS.items()}
+    if options.layout != "pairs":
         return {"input": sample.out_name}
     stem = Path(sample.out_name).stem
-    return {"input": f"input/{sample.out_name}", "gt": f"gt/{sample.out_name}",
-            "flare": f"flare/{stem}.png", "mask": f"mask/{stem}.png"}
+    files = {"input": f"input/{sample.out_name}", "gt": f"gt/{stem}.png",
+             "flare": f"flare/{stem}.png", "mask": f"mask/{stem}.png"}
+    if options.hdr:
+        files["flare_hdr"] = f"{HDR_FOLDER}/{stem}.exr"
+    if options.components:
+        files.update({folder: f"{folder}/{stem}.png" for folder in COMPONENT_FOLDERS})
+    return files
 
 
-def make_folders(output: Path, pairs: bool) -> None:
-    """Create the output folder (and the pair folders); OSError if impossible."""
+def make_folders(output: Path, files: dict[str, str]) -> None:
+    """Create the output folder and the folders of ``files``; OSError if impossible."""
     output.mkdir(parents=True, exist_ok=True)
-    if pairs:
-        for name in PAIR_FOLDERS:
-            (output / name).mkdir(exist_ok=True)
+    for rel in files.values():
+        (output / rel).parent.mkdir(parents=True, exist_ok=True)
 
 
 def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, object]]:
     """(path, encoder) for every file of a sample (every role of ``files``), ``input`` last.
 
-    Encoders are called one at a time while the set is written, so only one
-    encoded file is held in memory. A new layer joins the set by adding its
+    An encoder is a function returning the file's bytes; each layer is encoded
+    once, when its file is written. A new layer joins the set by adding its
     role to :func:`sample_files` and its encoder to :func:`_encoders`.
     """
     encoders = _encoders(rendered, options)
@@ -58,18 +89,29 @@ def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> l
 
 def _encoders(rendered, options) -> dict:
     """Role -> (suffix -> function returning the file's bytes)."""
+    from lfw.exr import encode_exr
     from lfw.lights import light_mask
 
     def image(get_rgb, quality=95):
         return lambda suffix: (lambda: encode_image(get_rgb(), suffix, quality))
 
-    def clean():
-        return rendered.clean if rendered.clean is not None else np.zeros_like(rendered.image)
+    layers = rendered.layers
+    if options.layout == "flare7k":  # 8-bit sRGB on black; compound + reflective = the flare
+        return {"input": image(lambda: encode_srgb8(layers["source"] + layers["scattering"])),
+                "light": image(lambda: encode_srgb8(layers["source"])),
+                "reflect": image(lambda: encode_srgb8(layers["reflective"]))}
 
-    return {"input": image(lambda: rendered.image, options.quality),
-            "gt": image(clean, options.quality),
-            "flare": image(lambda: encode_srgb16(rendered.flare)),
-            "mask": image(lambda: light_mask(rendered.flare))}
+    def gt():
+        return rendered.gt if rendered.gt is not None else np.zeros_like(rendered.image)
+
+    encoders = {"input": image(lambda: rendered.image, options.quality),
+                "gt": image(gt),
+                "flare": image(lambda: encode_srgb16(rendered.flare)),
+                "mask": image(lambda: light_mask(rendered.flare)),
+                HDR_FOLDER: lambda suffix: (lambda: encode_exr(rendered.flare))}
+    for folder, component in COMPONENT_FOLDERS.items():
+        encoders[folder] = image(lambda c=component: encode_srgb16(layers[c]))
+    return encoders
 
 
 def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:

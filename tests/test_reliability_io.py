@@ -285,8 +285,10 @@ def _pair_files(out: Path) -> list[str]:
     return sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file() and p.name != "metadata.jsonl")
 
 
-def test_disk_full_on_the_second_file_leaves_no_partial_sample(tmp_path, capsys, monkeypatch):
+@pytest.mark.parametrize("extra, fail_at, files", [([], 2, 4), (["--hdr", "--components"], 6, 8)])
+def test_disk_full_mid_sample_leaves_no_partial_sample(tmp_path, capsys, monkeypatch, extra, fail_at, files):
     import lfw.atomicio as atomicio
+    from lfw.dataset.outputs import record_files
     src = tmp_path / "src"
     src.mkdir()
     write_photo(src / "a.jpg", 64, 48)
@@ -294,26 +296,25 @@ def test_disk_full_on_the_second_file_leaves_no_partial_sample(tmp_path, capsys,
     real = atomicio.fill
     written = []
 
-    def disk_full_on_second(f, data, path):
+    def disk_full(f, data, path):
         if path.suffix != ".jsonl":
             written.append(path)
-            if len(written) == 2:
+            if len(written) == fail_at:
                 raise OSError(errno.ENOSPC, "No space left on device")
         real(f, data, path)
 
-    monkeypatch.setattr(atomicio, "fill", disk_full_on_second)
-    args = ["gen", "-s", str(src), "-o", str(out), "--pairs", "--seed", "4", "--workers", "1"]
+    monkeypatch.setattr(atomicio, "fill", disk_full)
+    args = ["gen", "-s", str(src), "-o", str(out), "--pairs", "--seed", "4", "--workers", "1"] + extra
     assert main(args) == 2
     err = capsys.readouterr().err
-    failed = written[1]
-    assert f"cannot write {failed}: No space left on device" in err and failed.parent.name == "flare"
+    failed = written[fail_at - 1]
+    assert f"cannot write {failed}: No space left on device" in err
     assert _pair_files(out) == []
     assert not [p for p in out.rglob(".*.tmp")]
     monkeypatch.setattr(atomicio, "fill", real)
     assert main(args) == 0
-    from lfw.dataset.outputs import record_files
     record = json.loads((out / "metadata.jsonl").read_text())
-    assert _pair_files(out) == sorted(record_files(record)) and len(record_files(record)) == 4
+    assert _pair_files(out) == sorted(record_files(record)) and len(record_files(record)) == files
 
 
 def test_a_failed_rename_removes_the_members_already_in_place(tmp_path, monkeypatch):

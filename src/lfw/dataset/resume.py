@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from pathlib import Path
 
 from lfw.dataset.metadata import LOG_NAME, read_log, write_log
@@ -38,9 +39,14 @@ def run_fingerprint(template, options, size) -> str:
 
 
 def clean_temp_files(output: Path) -> int:
-    """Remove ``.*.tmp`` files (killed atomic writes) from the output folders."""
+    """Remove ``.*.tmp`` files (killed atomic writes) from the output folder and its subfolders."""
     removed = 0
-    for folder in [output] + [output / n for n in ALL_FOLDERS]:
+    if not output.is_dir():
+        return 0
+    with os.scandir(output) as it:  # d_type: no stat per file, even with 100 000 images
+        subfolders = [Path(e.path) for e in it if e.is_dir(follow_symlinks=False)]
+    folders = dict.fromkeys([output] + subfolders + [output / n for n in ALL_FOLDERS])
+    for folder in folders:
         if not folder.is_dir():
             continue
         for p in folder.glob(".*.tmp"):

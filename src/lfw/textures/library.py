@@ -52,25 +52,95 @@ def load_texture(name: str) -> np.ndarray:
 
 
 def _read_user_texture(path: str) -> np.ndarray:
+    from lfw.imageio import ImageReadError, read_image
+    try:
+        img = read_image(path, cv2.IMREAD_UNCHANGED, what=f"texture {_short(path)}")
+    except ImageReadError as exc:
+        raise TextureError(str(exc)) from None
+    return texture_from_decoded(img)
+
+
+@lru_cache(maxsize=2)
+def _srgb_lut(levels: int) -> np.ndarray:
+    """Integer code -> linear light, float32, for ``levels`` codes (256 or 65536)."""
     from lfw.colorspace import srgb_to_linear
-    p = Path(path)
-    if not p.is_file():
-        raise TextureError(f"texture {path!r} is neither a built-in texture nor a readable image file")
-    img = cv2.imdecode(np.fromfile(str(p), dtype=np.uint8), cv2.IMREAD_UNCHANGED)
-    if img is None:
-        raise TextureError(f"texture {path!r} is not an image OpenCV can read")
+    return srgb_to_linear(np.arange(levels, dtype=np.float32) / float(levels - 1))
+
+
+def texture_from_decoded(img: np.ndarray) -> np.ndarray:
+    """A decoded image (OpenCV order: grey, BGR or BGRA; 8 or 16 bit) -> float32
+    linear light, (H, W) when all colour channels are equal, else (H, W, 3);
+    alpha multiplies the colour.
+
+    Integer codes go through a lookup table (the same values as
+    ``srgb_to_linear(code / max)``) and channels are swapped before the
+    conversion, so an 8192 x 8192 texture costs about 1 GB at peak, not 3.4.
+    """
+    if img.ndim == 3 and img.shape[2] == 1:
+        img = img[..., 0]
+    if img.dtype not in (np.uint8, np.uint16) or (img.ndim == 3 and img.shape[2] not in (3, 4)):
+        return _texture_from_float(img)
+    lut = _srgb_lut(256 if img.dtype == np.uint8 else 65536)
+    if img.ndim == 2:
+        return _lookup(lut, img)
+    rgb = _lookup(lut, cv2.cvtColor(img, cv2.COLOR_BGRA2RGB if img.shape[2] == 4 else cv2.COLOR_BGR2RGB))
+    if img.shape[2] == 4:
+        rgb *= img[..., 3:4].astype(np.float32) / (255.0 if img.dtype == np.uint8 else 65535.0)
+    if np.array_equal(rgb[..., 0], rgb[..., 1]) and np.array_equal(rgb[..., 1], rgb[..., 2]):
+        return np.ascontiguousarray(rgb[..., 0])
+    return rgb
+
+
+def _lookup(lut: np.ndarray, codes: np.ndarray) -> np.ndarray:
+    """``lut[codes]`` as float32 without an int64 copy of the codes (row blocks for 16 bit)."""
+    if codes.dtype == np.uint8:
+        return cv2.LUT(np.ascontiguousarray(codes), lut)
+    out = np.empty(codes.shape, np.float32)
+    step = max(1, (1 << 22) // max(1, codes[0].size))
+    for r in range(0, codes.shape[0], step):
+        np.take(lut, codes[r:r + step], out=out[r:r + step])
+    return out
+
+
+def _texture_from_float(img: np.ndarray) -> np.ndarray:
+    """Other decoded images (float TIFF, odd channel counts): the general formula."""
+    from lfw.colorspace import srgb_to_linear
     scale = 255.0 if img.dtype == np.uint8 else 65535.0
     img = img.astype(np.float32) / scale
     if img.ndim == 2:
         return srgb_to_linear(img)
-    if img.shape[2] == 1:
-        return srgb_to_linear(img[..., 0])
     rgb = srgb_to_linear(img[..., 2::-1])
     if img.shape[2] == 4:
         rgb = rgb * img[..., 3:4]
     if np.allclose(rgb[..., 0], rgb[..., 1]) and np.allclose(rgb[..., 1], rgb[..., 2]):
         return np.ascontiguousarray(rgb[..., 0])
     return np.ascontiguousarray(rgb, dtype=np.float32)
+
+
+def _short(name: str, limit: int = 200) -> str:
+    return repr(name) if len(name) <= limit else repr(name[:limit - 3] + "...")
+
+
+def texture_file_problem(path: str | Path, name: str | None = None) -> str | None:
+    """Why the user texture file ``path`` cannot be used (not a regular file,
+    no image header, over the pixel limit), or None; reads the header only.
+    Messages name the texture as ``name`` (default: the path)."""
+    from lfw.imagelimits import ImageReadError, check_image_bytes, regular_file_problem
+    what = f"texture {_short(str(path) if name is None else name)}"
+    problem = regular_file_problem(path)
+    if problem:
+        return f"{what}: {problem}"
+    try:
+        with open(path, "rb") as f:
+            head = f.read(1 << 16)
+        if not head:
+            return f"{what}: empty file, not an image"
+        check_image_bytes(head, what)
+    except ImageReadError as exc:
+        return str(exc)
+    except OSError as exc:
+        return f"{what}: cannot read ({exc.strerror or exc})"
+    return None
 
 
 @lru_cache(maxsize=256)

@@ -6,6 +6,12 @@ import math
 import numpy as np
 
 from lfw.render.canvas import Canvas, Region
+from lfw.render.elements._declare import number
+
+COMPLETION = {  # read by arc_mask's callers
+    "circular_completion": number(0.0, 0.0, 1.0, "fraction of the circle cut away"),
+    "completion_feather": number(0.0, 0.0, 1.0, "softness of the cut", needs={"circular_completion": 0.5}),
+}
 
 
 def offsets_units(region: Region, center_px: tuple[float, float], unit: float):

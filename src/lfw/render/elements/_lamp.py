@@ -5,8 +5,17 @@ from functools import lru_cache
 
 import numpy as np
 
+from lfw.render.elements._declare import choice, number
+
 LAMPS = ("white", "d65", "tungsten", "sodium", "led")
 MIN_TEMPERATURE_K = 1000.0
+
+LAMP = {
+    "light_spectrum": choice(0, ("white", "daylight D65", "tungsten", "sodium", "white LED"), "lamp colour",
+                             needs={"temperature": 0.0}),
+    "temperature": number(0.0, 0.0, 40000.0, "blackbody temperature; 0 = use light_spectrum", unit="K",
+                          ui=(0.0, 12000.0)),
+}
 
 
 @lru_cache(maxsize=64)

@@ -16,13 +16,22 @@ COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
 
 import numpy as np
 
-from lfw.render.context import (
-    gain_and_scale, element_center, element_color, element_rotation, shape_curve, spectrum,
-)
+from lfw.render.context import gain_and_scale, element_center, element_color, element_rotation, shape_curve
+from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, number
 from lfw.render.elements._grid import box_region, offsets_units, rotate
-from lfw.render.elements.ring import SPECTRUM_GAIN
+from lfw.render.elements._spectrum import SPECTRUM, add_tinted
 
 CUSP_GAIN = 1.5
+
+PROPERTIES = {
+    "caustic_shape": number(0.5, 0.0, 1.0, "0 circle .. 1 astroid (X)"),
+    "caustic_thikness": number(0.1, 0.0, 1.0, "line width, fraction of the radius"),
+    **SPECTRUM,
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
+DEFAULTS = {"scale_x": 0.05, "scale_y": 0.05, "position": 2.0}
+NOTES = {"scale_x": {"doc": "radius in x"}, "scale_y": {"doc": "radius in y"},
+         "light_falloff": {"doc": "power of the fade across the line"}}
 
 
 def caustic_distance(x: np.ndarray, y: np.ndarray, shape: float) -> np.ndarray:
@@ -66,14 +75,4 @@ def render(el: dict, ctx, canvas) -> None:
     if shape > 0:
         cusp = np.abs(x * x - y * y) / np.maximum(x * x + y * y, np.float32(1e-12))  # |cos 2 theta|
         value = value * (np.float32(1.0) + np.float32(CUSP_GAIN * shape) * cusp ** 6)
-    rgb = (element_color(el, ctx) * gain).astype(np.float32)
-    s = el["use_spectrum"]
-    if s > 0:
-        t = np.clip(d / np.float32(2 * half) + 0.5, 0.0, 1.0)
-        if el["spectrum_offset"] > 1:
-            t = (t * np.float32(el["spectrum_offset"])) % 1.0
-        t = shape_curve(t, el["spectrum_interpolation"])
-        tint = np.float32(1 - s) + np.float32(s * SPECTRUM_GAIN) * spectrum(1.0 - t)
-        region.pixels += (value[..., None] * tint) * rgb
-    else:
-        region.pixels += value[..., None] * rgb
+    add_tinted(region, value, element_color(el, ctx) * gain, el, lambda: d / np.float32(2 * half) + 0.5)

@@ -23,9 +23,33 @@ import cv2
 import numpy as np
 
 from lfw.render.context import gain_and_scale, element_center, element_color, element_rotation
+from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
+from lfw.render.elements._lamp import LAMP, LAMPS
 
 PSF_SIZE = 256
-LAMPS = ("white", "d65", "tungsten", "sodium", "led")
+
+_DUST = {"dust_count": 40}
+_SCRATCHES = {"scratch_count": 6}
+PROPERTIES = {
+    "aperture_blades": integer(6, 0, 32, "diaphragm blades; 0 (or 1, 2: no polygon) = circular aperture"),
+    "aperture_roundness": number(0.0, 0.0, 1.0, "0 straight blades .. 1 round"),
+    "f_number": number(8.0, 0.0, 64.0, "f-number; the starburst grows with it", ui=(0.0, 32.0)),
+    "dust_count": integer(0, 0, 1000, "dust specks on the pupil (scattering flare)", ui=(0.0, 200.0)),
+    "dust_size": number(0.04, 0.0, 0.5, "largest speck radius, fraction of the pupil radius", needs=_DUST),
+    "dust_opacity": number(0.8, 0.0, 1.0, "largest speck opacity", needs=_DUST),
+    "scratch_count": integer(0, 0, 200, "scratch lines on the pupil", ui=(0.0, 50.0)),
+    "scratch_width": number(0.01, 0.0, 0.2, "scratch width, fraction of the pupil radius", needs=_SCRATCHES),
+    "scratch_opacity": number(0.5, 0.0, 1.0, "scratch opacity", needs=_SCRATCHES),
+    "defocus": number(0.0, 0.0, 20.0, "defocus, waves at the pupil edge", ui=(0.0, 5.0)),
+    "aperture_seed": seed("seed of the dust and scratches", needs=_DUST),
+    **LAMP,
+    "source_size": number(0.0, 0.0, 5.0, "diameter of the light's disc; washes out Airy rings and speckle "
+                                         "(0 = a point)", unit="units", ui=(0.0, 1.0)),
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED
+DEFAULTS = {"scale_x": 4.0, "scale_y": 4.0, "intensity": 400.0}
+NOTES = {"scale_x": {"doc": "PSF grid half width at f/8"}, "scale_y": {"doc": "PSF grid half height at f/8"},
+         "intensity": {"doc": "peak of the core (linear light)", "ui": (0.0, 1000.0)}}
 
 
 @lru_cache(maxsize=32)

@@ -28,7 +28,39 @@ import numpy as np
 from lfw.noise import cell_noise
 from lfw.optics.coating import ghost_tint
 from lfw.render.context import axis_point, element_color, element_gain, element_rotation, element_scale
+from lfw.render.elements._declare import (
+    COLOURED, GAIN, PLACED, SIZED, TURNED, choice, colour, integer, number, offset, seed, texture,
+)
 from lfw.render.sprite import draw_sprite
+
+_POLYGON = {"image": "Poly_hexagon_smt1.png"}  # a round ghost does not show its rotation
+_RAMP = {"use_global_color": 0.0}  # the global colour replaces the ramp (a multiply-mix)
+PROPERTIES = {
+    "image": texture("Poly_circle_smt1.png", "texture of every ghost: a built-in name or an image path"),
+    "ghosts_count": integer(10, 1, 30, "ghosts in the chain"),
+    "ghosts_distance": offset(0.2, "spacing along the axis, in axis positions", unit="", ui=(-1.0, 1.0)),
+    "ghosts_random_distance": offset(0.0, "random shift along the axis, in axis positions", unit="", ui=(0.0, 2.0)),
+    "ghosts_random_x": offset(0.0, "random x jitter", ui=(0.0, 2.0)),
+    "ghosts_random_y": offset(0.0, "random y jitter", ui=(0.0, 2.0)),
+    "ghosts_random_loc_seed": seed("seed of the position jitter", needs={"ghosts_random_distance": 0.5}),
+    "ghosts_random_col_seed": seed("seed of each ghost's place on the colour ramp", needs=_RAMP),
+    "ghosts_color_a": colour((0.02, 0.98, 0.115, 1.0), "colour ramp start (with use_global_color < 1)", needs=_RAMP),
+    "ghosts_color_b": colour((0.002, 0.192, 1.0, 1.0), "colour ramp end (with use_global_color < 1)", needs=_RAMP),
+    "ghosts_softness": number(0.0, 0.0, 1.0, "edge feather, fraction of the ghost's radius; 0 = the texture's edge"),
+    "ghosts_rim": number(0.0, 0.0, 2.0, "extra brightness of a band inside the edge (built-in shapes; 1 doubles it)"),
+    "ghosts_chroma": number(0.0, 0.0, 0.5, "red / blue images shifted along the axis, fraction of the ghost's "
+                                           "distance from the centre"),
+    "ghosts_coating": choice(0, ("colour ramp", "single layer", "multi layer"),
+                             "ghost colours: the ramp, or the residual of an MgF2 single layer or a multi-layer coating"),
+    "random_rot": number(0.0, doc="random rotation of each ghost, times pi", ui=(0.0, 1.0), needs=_POLYGON),
+    "random_rot_seed": seed("seed of the random rotations", needs={**_POLYGON, "random_rot": 0.5}),
+    "random_scale": number(0.0, 0.0, 1.0, "random size of each ghost (0 all equal .. 1)"),
+    "random_scale_seed": seed("seed of the random sizes", needs={"random_scale": 0.5}),
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED
+DEFAULTS = {"scale_x": 0.15, "scale_y": 0.15, "position": 1.25, "intensity": 0.1}
+NOTES = {"rotation": {"needs": tuple(_POLYGON.items())}, "track_target": {"needs": tuple(_POLYGON.items())},
+         "position": {"doc": "axis position of the first ghost"}}
 
 
 def ghost_layout(el: dict, ctx) -> list[dict]:

@@ -14,7 +14,13 @@ import numpy as np
 from lfw.render.context import (
     gain_and_scale, element_center, element_color, element_rotation, shape_curve,
 )
+from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED
 from lfw.render.elements._grid import add_rgb, box_region, offsets_units, rotate
+
+PROPERTIES = {}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
+DEFAULTS = {"light_falloff": 2.0}
+NOTES = {"rotation": {"needs": (("scale_y", 0.5),)}, "track_target": {"needs": (("scale_y", 0.5),)}}
 
 
 def render(el: dict, ctx, canvas) -> None:

@@ -15,7 +15,14 @@ COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
 import math
 
 from lfw.render.context import element_center, element_rotation
+from lfw.render.elements import ring
 from lfw.render.elements.ring import render_ring
+
+PROPERTIES = ring.PROPERTIES
+HONOURS = ring.HONOURS
+DEFAULTS = {"scale_x": 2.0, "scale_y": 2.0, "position": 1.5, "rotation": 3.141592653589793,
+            "circular_completion": 0.55, "completion_feather": 0.4, "ring_ray_length": 0.12}
+NOTES = {**ring.NOTES, "rotation": {"doc": "the cut's angle from the direction towards the light"}}
 
 
 def hoop_gap_angle(el: dict, ctx, center_units) -> float:

@@ -20,7 +20,19 @@ import cv2
 import numpy as np
 
 from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale
+from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
 from lfw.textures import load_texture, texture_mip
+
+_OVAL = {"scale_y": 0.25}  # a round glow does not show its rotation
+PROPERTIES = {
+    "image": texture("Glow.jpg", "the sprite's texture: a built-in name or an image path"),
+    "fade_distance": number(0.0, 0.0, 100.0, "fade past the centre along the axis; 0 = off", unit="units",
+                            ui=(0.0, 10.0)),
+    "feather": number(1.0, 0.0, 100.0, "edge blur, percent of the texture width", ui=(0.0, 10.0)),
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED
+DEFAULTS = {"scale_x": 0.5, "scale_y": 0.5}
+NOTES = {"rotation": {"needs": tuple(_OVAL.items())}, "track_target": {"needs": tuple(_OVAL.items())}}
 
 
 @lru_cache(maxsize=64)

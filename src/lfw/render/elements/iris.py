@@ -24,13 +24,31 @@ import math
 
 import numpy as np
 
-from lfw.render.context import (
-    gain_and_scale, element_center, element_color, element_rotation, shape_curve, spectrum,
-)
-from lfw.render.elements._grid import arc_mask, box_region, offsets_units, rotate
-from lfw.render.elements.ring import SPECTRUM_GAIN
+from lfw.render.context import gain_and_scale, element_center, element_color, element_rotation, shape_curve
+from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number
+from lfw.render.elements._grid import COMPLETION, arc_mask, box_region, offsets_units, rotate
+from lfw.render.elements._spectrum import SPECTRUM, add_tinted
 
 OUTLINE_WIDTH = 0.25  # outline band width (fraction of the radius) at thickness 1
+
+PROPERTIES = {
+    "iris_count": integer(6, 3, 200, "sides", ui=(3.0, 24.0)),
+    "iris_roundness": number(1.5, 0.5, 5.0, "0.5 sharp polygon .. 5 circle"),
+    "iris_blades": number(0.0, -0.5, 0.5, "edge curvature: > 0 bows edges out, < 0 in"),
+    "iris_feather": number(0.1, 0.0, 1.0, "soft edge width, fraction of the radius"),
+    "iris_outline_thikness": number(0.0, 0.0, 1.0, "outline width (1 = a quarter of the radius)",
+                                    needs={"iris_outline_opacity": 1.0}),
+    "iris_outline_opacity": number(0.0, 0.0, 1.0, "outline brightness added to the rim",
+                                   needs={"iris_outline_thikness": 0.5}),
+    "iris_rings_count": integer(8, 0, 100, "concentric inner rings", needs={"iris_rings_opacity": 1.0}),
+    "iris_rings_opacity": number(0.0, 0.0, 1.0, "brightness of the inner rings"),
+    **SPECTRUM,
+    **COMPLETION,
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("interpolation",)
+DEFAULTS = {"scale_x": 0.15, "scale_y": 0.15, "position": 1.3, "intensity": 0.1}
+NOTES = {"scale_x": {"doc": "circumradius in x"}, "scale_y": {"doc": "circumradius in y"},
+         "interpolation": {"doc": "curve of the soft edge"}}
 
 
 def iris_field(x: np.ndarray, y: np.ndarray, sides: int, roundness: float, blades: float) -> np.ndarray:
@@ -100,14 +118,4 @@ def render(el: dict, ctx, canvas) -> None:
     if el["circular_completion"] > 0:
         theta = np.arctan2(v, u) + np.float32(rotation)
         value = value * arc_mask(theta, el["circular_completion"], el["completion_feather"], rotation - math.pi / 2)
-    rgb = (element_color(el, ctx) * gain).astype(np.float32)
-    s = el["use_spectrum"]
-    if s > 0:
-        t = np.clip(fc, 0.0, 1.0)
-        if el["spectrum_offset"] > 1:
-            t = (t * np.float32(el["spectrum_offset"])) % 1.0
-        t = shape_curve(t, el["spectrum_interpolation"])
-        tint = np.float32(1 - s) + np.float32(s * SPECTRUM_GAIN) * spectrum(1.0 - t)
-        region.pixels += (value[..., None] * tint) * rgb
-    else:
-        region.pixels += value[..., None] * rgb
+    add_tinted(region, value, element_color(el, ctx) * gain, el, lambda: fc)

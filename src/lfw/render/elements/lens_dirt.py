@@ -22,7 +22,20 @@ from lfw.render.context import (
     element_center, element_color, element_gain, element_rotation, element_scale, shape_curve,
 )
 from lfw.render.elements._grid import rotate
+from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
 from lfw.textures import load_texture
+
+_OVAL = {"scale_y": 0.5}  # a round mask does not show its rotation
+PROPERTIES = {
+    "image": texture("Lens_Dirt_1.png", "dirt texture: a built-in name or an image path"),
+    "mask_size": number(1.0, 0.0, 100.0, "radius of the fully lit area around the light", unit="units",
+                        ui=(0.0, 10.0)),
+    "mask_feather": number(5.0, 0.0, 100.0, "soft fade beyond mask_size", unit="units", ui=(0.0, 20.0)),
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("interpolation",)
+NOTES = {"scale_x": {"doc": "stretch of the mask in x"}, "scale_y": {"doc": "stretch of the mask in y"},
+         "rotation": {"needs": tuple(_OVAL.items())}, "track_target": {"needs": tuple(_OVAL.items())},
+         "interpolation": {"doc": "curve of the mask's fade (0 = smooth here)"}}
 
 
 @lru_cache(maxsize=8)

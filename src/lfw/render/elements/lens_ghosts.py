@@ -33,7 +33,31 @@ import math
 import numpy as np
 
 from lfw.render.context import element_color, element_gain
+from lfw.render.elements._declare import COLOURED, GAIN, choice, integer, lens, number, seed
 from lfw.render.sprite import draw_sprite
+
+PROPERTIES = {
+    "aperture_blades": integer(6, 0, 32, "diaphragm blades: the ghosts' shape (3..10; others round)"),
+    "aperture_roundness": number(0.0, 0.0, 1.0, "from 0.5 on the ghosts are round"),
+    "f_number": number(0.0, 0.0, 64.0, "f-number; 0 = the lens's own", ui=(0.0, 32.0)),
+    "lens": lens("double-gauss", "built-in lens name or a prescription JSON file"),
+    "focal_length_mm": number(0.0, 0.0, 2000.0, "maps pixels to field angles; 0 = the lens's", unit="mm",
+                              ui=(0.0, 300.0)),
+    "sensor_width_mm": number(36.0, 1.0, 100.0, "sensor width (maps to the image width)", unit="mm"),
+    "coating_index": number(1.38, 0.0, 3.0, "anti-reflection coating index (MgF2 1.38); <= 1: none"),
+    "coating_design_nm": number(550.0, 300.0, 1000.0, "quarter-wave design wavelength", unit="nm"),
+    "coating_layers": choice(0, ("single layer", "multi layer"), "anti-reflection coating"),
+    "coating_spread_nm": number(0.0, 0.0, 200.0, "spread of each surface's design wavelength (colours vary "
+                                                 "between ghosts)", unit="nm"),
+    "coating_seed": seed("seed of the per-surface design wavelengths (with coating_spread_nm > 0)",
+                         needs={"coating_spread_nm": 60.0}),
+    "edge_softness": number(0.0, 0.0, 1.0, "edge feather of a 1-unit ghost, fraction of its radius; grows with "
+                                           "the ghost's size"),
+    "ghost_max_radius": number(40.0, 0.0, 100.0, "ghosts fade out from half this radius to it", unit="units"),
+}
+HONOURS = GAIN + COLOURED + ("rotation", "scale_x")
+DEFAULTS = {"intensity": 1.0, "use_global_color": 1.0}
+NOTES = {"scale_x": {"doc": "size of every ghost (1 = the lens's)"}, "rotation": {"doc": "turns every ghost"}}
 
 GHOST_GAIN = 3.0e3   # pixel value per unit of (energy / area in units^2)
 MIN_DENSITY = 1e-4   # ghosts fainter than this (linear light at intensity 1) are not drawn

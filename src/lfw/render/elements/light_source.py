@@ -26,7 +26,21 @@ import numpy as np
 
 from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale
 from lfw.render.elements._grid import add_rgb, box_region, offsets_units, rotate
-from lfw.render.elements._lamp import lamp_rgb
+from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
+from lfw.render.elements._lamp import LAMP, lamp_rgb
+
+_OVAL = {"scale_y": 0.015}  # a round disc does not show its rotation
+PROPERTIES = {
+    **LAMP,
+    "bloom": number(1.0, 0.0, 100.0, "brightness of the coloured bloom around the white core (fraction of the "
+                                     "core's peak)", ui=(0.0, 5.0)),
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("light_falloff",)
+DEFAULTS = {"scale_x": 0.03, "scale_y": 0.03, "intensity": 30.0, "light_falloff": 3.0}
+NOTES = {"scale_x": {"doc": "radius of the source disc in x (its angular size)"},
+         "scale_y": {"doc": "radius of the source disc in y"},
+         "light_falloff": {"doc": "power n of the bloom tail"},
+         "rotation": {"needs": tuple(_OVAL.items())}, "track_target": {"needs": tuple(_OVAL.items())}}
 
 TAIL_FLOOR = 1e-6  # the drawn box ends where halo(r) falls below this (then fades smoothly)
 MAX_REACH = 400.0  # ... but at most this many disc radii

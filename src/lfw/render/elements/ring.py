@@ -12,16 +12,36 @@ from __future__ import annotations
 COMPONENT = "scattering"  # light scattered around the source
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
 from lfw.noise import cell_noise
 from lfw.render.context import (
-    element_center, element_color, element_gain, element_rotation, element_scale, shape_curve, spectrum,
+    element_center, element_color, element_gain, element_rotation, element_scale, shape_curve,
 )
-from lfw.render.elements._grid import arc_mask, box_region, offsets_units, rotate
+from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
+from lfw.render.elements._grid import COMPLETION, arc_mask, box_region, offsets_units, rotate
+from lfw.render.elements._spectrum import SPECTRUM, add_tinted
 
-SPECTRUM_GAIN = 2.2  # keeps a rainbow ring about as bright as a white one
+PROPERTIES = {
+    "ring_ray_count": integer(120, 0, 1000, "dashes around the ring; 0 = continuous", ui=(0.0, 300.0)),
+    "ring_ray_length": number(0.4, 0.0, 1.0, "radial length of the dashes, fraction of the radius"),
+    "ring_random_length": number(0.0, 0.0, 1.0, "random radial length of each dash (0 all equal .. 1)"),
+    "ring_length_seed": seed("seed of the random dash lengths", needs={"ring_random_length": 0.8}),
+    "ring_ray_width": number(1.0, 0.0, 1.0, "dash width, fraction of the spacing"),
+    "ring_random_width": number(0.5, 0.0, 1.0, "random width of each dash (0 all equal .. 1)"),
+    "ring_width_seed": seed("seed of the random dash widths"),
+    "distortion": number(0.0, 0.0, 10.0, "noise warp of the radius", ui=(0.0, 2.0)),
+    "noise_scale": number(1.0, 0.0, 1000.0, "angular frequency of the warp", ui=(0.0, 20.0),
+                          needs={"distortion": 1.0}),
+    **SPECTRUM,
+    "use_spectrum": replace(SPECTRUM["use_spectrum"], default=1.0),
+    **COMPLETION,
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
+DEFAULTS = {"scale_x": 0.3, "scale_y": 0.3}
+NOTES = {"scale_x": {"doc": "radius in x"}, "scale_y": {"doc": "radius in y"}}
 
 
 def render(el: dict, ctx, canvas) -> None:
@@ -71,16 +91,4 @@ def render_ring(el: dict, ctx, canvas, center_units, rotation, gap_angle=None) -
     value = shape_curve(tri, el["interpolation"]) ** np.float32(max(el["light_falloff"], 1e-3)) * across
     gap = rotation - math.pi / 2 if gap_angle is None else gap_angle
     value = value * arc_mask(theta + rotation, el["circular_completion"], el["completion_feather"], gap)
-    rgb = element_color(el, ctx) * gain
-    if region.empty:
-        return
-    s = el["use_spectrum"]
-    if s > 0:
-        t = np.clip((rho - (1.0 - half)) / (2 * half), 0.0, 1.0)
-        t = (t * el["spectrum_offset"]) % 1.0 if el["spectrum_offset"] > 1 else t
-        t = shape_curve(t, el["spectrum_interpolation"])
-        rainbow = spectrum(1.0 - t) * np.float32(SPECTRUM_GAIN)
-        tint = (1 - s) + s * rainbow
-        region.pixels += (value[..., None] * tint) * rgb.astype(np.float32)
-    else:
-        region.pixels += value[..., None] * rgb.astype(np.float32)
+    add_tinted(region, value, element_color(el, ctx) * gain, el, lambda: (rho - (1.0 - half)) / (2 * half))

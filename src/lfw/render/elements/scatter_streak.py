@@ -32,7 +32,27 @@ import numpy as np
 
 from lfw.noise import cell_noise
 from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale
-from lfw.render.elements._lamp import lamp_rgb
+from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
+from lfw.render.elements._lamp import LAMP, lamp_rgb
+
+PROPERTIES = {
+    **LAMP,
+    "streak_count": integer(1, 1, 8, "streaks through the light"),
+    "streak_angle_spread": number(0.0, 0.0, 3.2, "random angle of the 2nd, 3rd.. streak around rotation",
+                                  unit="rad", needs={"streak_count": 3}),
+    "streak_seed": seed("seed of the streaks' random angles", needs={"streak_count": 3, "streak_angle_spread": 1.0}),
+    "streak_knee": number(0.05, 0.0, 1.0, "the fade along the streak starts at this fraction of its half length"),
+    "streak_balance": number(0.0, -1.0, 1.0, "the half towards rotation x (1 + b), the other half x (1 - b)"),
+    "streak_widening": number(1.0, 0.0, 20.0, "extra width near the light (1 = twice as wide)", ui=(0.0, 5.0)),
+    "streak_haze": number(0.0, 0.0, 10.0, "soft glow around the streak: brightness of a 5x wider profile "
+                                          "(fraction)", ui=(0.0, 2.0)),
+    "spectral_spread": number(0.0, 0.0, 2.0, "red and blue images shifted across the streak, in streak widths"),
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("light_falloff",)
+DEFAULTS = {"scale_x": 6.0, "scale_y": 0.015, "intensity": 1.0, "light_falloff": 1.0}
+NOTES = {"scale_x": {"doc": "half length of a streak"}, "scale_y": {"doc": "half width far from the light"},
+         "light_falloff": {"doc": "power of the fade along the streak"},
+         "rotation": {"doc": "angle of the first streak"}}
 
 TAPER = 0.3         # fraction of the half length over which the end fades
 NEAR = 0.25         # widening decays over this fraction of the half length

@@ -17,7 +17,20 @@ from lfw.noise import cell_noise
 from lfw.render.context import (
     element_center, element_color, element_gain, element_rotation, element_scale, shape_curve,
 )
-from lfw.render.elements._grid import add_rgb, arc_mask, box_region, offsets_units
+from lfw.render.elements._declare import COLOURED, CURVES, GAIN, PLACED, PROFILE, TURNED, choice, integer, number, seed
+from lfw.render.elements._grid import COMPLETION, add_rgb, arc_mask, box_region, offsets_units
+
+PROPERTIES = {
+    "shimmer_complexity": integer(16, 3, 1000, "rays per layer", ui=(3.0, 200.0)),
+    "shimmer_width": number(1.0, 1.0, 100.0, "ray sharpness", ui=(1.0, 20.0)),
+    "shimmer_length": number(0.5, 0.0, 1.0, "random ray length"),
+    "shimmer_length_seed": seed("seed of the random ray lengths"),
+    "shimmer_speed": number(0.0, doc="animation speed", ui=(0.0, 10.0), inert="animation only: a still image has no speed"),
+    "interpolation2": choice(0, CURVES, "ray profile curve across a ray"),
+    **COMPLETION,
+}
+HONOURS = GAIN + COLOURED + PLACED + TURNED + ("scale_x",) + PROFILE
+NOTES = {"scale_x": {"doc": "ray length"}}
 
 LAYER_GAINS = (1.0, 0.5)
 

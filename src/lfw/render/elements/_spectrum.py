@@ -1,0 +1,36 @@
+"""The rainbow tint of RING, HOOP, IRIS and CAUSTIC (``use_spectrum`` and friends)."""
+from __future__ import annotations
+
+import numpy as np
+
+from lfw.render.context import shape_curve, spectrum
+from lfw.render.elements._declare import CURVES, choice, number
+
+SPECTRUM_GAIN = 2.2  # keeps a rainbow element about as bright as a white one
+
+_ON = {"use_spectrum": 1.0}
+SPECTRUM = {
+    "use_spectrum": number(0.0, 0.0, 1.0, "blend towards a rainbow"),
+    "spectrum_offset": number(1.0, 0.0, 1000.0, "how often the rainbow repeats across the element (above 1)",
+                              ui=(0.0, 10.0), needs=_ON),
+    "spectrum_interpolation": choice(0, CURVES, "hue curve across the rainbow", needs=_ON),
+}
+
+
+def add_tinted(region, value: np.ndarray, rgb: np.ndarray, el: dict, across) -> None:
+    """``region += value * rgb``, blended by ``use_spectrum`` towards a rainbow.
+
+    ``across()`` gives the place (0..1, red .. violet reversed) of every
+    sample across the element; it is only evaluated with ``use_spectrum`` > 0.
+    """
+    rgb = rgb.astype(np.float32)
+    s = el["use_spectrum"]
+    if s <= 0:
+        region.pixels += value[..., None] * rgb
+        return
+    t = np.clip(across(), 0.0, 1.0)
+    if el["spectrum_offset"] > 1:
+        t = (t * np.float32(el["spectrum_offset"])) % 1.0
+    t = shape_curve(t, el["spectrum_interpolation"])
+    tint = np.float32(1 - s) + np.float32(s * SPECTRUM_GAIN) * spectrum(1.0 - t)
+    region.pixels += (value[..., None] * tint) * rgb

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 import socket
 
 import cv2
@@ -19,7 +20,8 @@ from lfw.cli.main import main  # noqa: E402
 from lfw.editor.server import MAX_UPLOAD_BYTES, create_app  # noqa: E402
 from lfw.presets import preset_path  # noqa: E402
 from lfw.render.elements import ELEMENT_RENDERERS  # noqa: E402
-from lfw.spec import ELEMENT_TYPES, element_props, load_spec, loads_spec  # noqa: E402
+from lfw.spec import ELEMENT_TYPES, load_spec, loads_spec  # noqa: E402
+from lfw.spec.properties import shown_props  # noqa: E402
 
 SMALL = {"format": "lfw-spec/1", "elements": [
     {"type": "GLOW", "scale_x": 0.6, "scale_y": 0.6, "intensity": 1.5},
@@ -125,10 +127,28 @@ def test_schema_is_the_property_table(env):
     schema = env[0].get("/api/schema").json()
     assert schema["renderable"] == [t for t in ELEMENT_TYPES if t in ELEMENT_RENDERERS]
     for etype in ELEMENT_TYPES:
-        assert [p["name"] for p in schema["elements"][etype]] == list(element_props(etype))
+        assert [p["name"] for p in schema["elements"][etype]] == list(shown_props(etype))
     ring = {p["name"]: p for p in schema["elements"]["STREAKS"]}
     assert ring["scale_x"]["default"] == 8.0 and ring["streaks_count"]["kind"] == "int"
     assert "Glow.jpg" in schema["textures"]
+
+
+def test_schema_shows_only_what_an_element_honours(env):
+    """Sliders that do nothing are not shown; slider ranges and enum labels come from the declarations."""
+    elements = {t: {p["name"]: p for p in props} for t, props in env[0].get("/api/schema").json()["elements"].items()}
+    for missing in ("position", "location_x", "lock_y", "track_target", "scale_y", "light_falloff", "interpolation"):
+        assert missing not in elements["LENS_GHOSTS"], missing
+    for etype in ("GHOSTS", "IMAGE", "DIFFRACTION"):
+        assert "light_falloff" not in elements[etype] and "interpolation" not in elements[etype], etype
+    assert "shimmer_speed" not in elements["SHIMMER"] and "scale_y" not in elements["SHIMMER"]
+    assert "use_global_color" in elements["LENS_GHOSTS"] and "light_falloff" in elements["GLOW"]
+    assert elements["GLOW"]["interpolation"]["options"] == [[0, "0 linear"], [1, "1 stepped"], [2, "2 smooth"],
+                                                            [3, "3 smoother"]]
+    assert elements["GLOW"]["rotation"]["ui"] == [-math.pi, math.pi] and elements["GLOW"]["rotation"]["unit"] == "rad"
+    assert elements["DIFFRACTION"]["light_spectrum"]["options"][1] == [1, "1 daylight D65"]
+    # a spec that sets a property its element ignores still loads and previews
+    spec = {"elements": [{"type": "LENS_GHOSTS", "position": 0.5, "light_falloff": 3}]}
+    assert env[0].post("/api/preview", json={"spec": spec}).status_code == 200
 
 
 def test_texture_paths_outside_builtins_and_uploads_are_refused(env, tmp_path):

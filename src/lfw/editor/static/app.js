@@ -441,7 +441,7 @@ function propRow(t, prop) {
   const reset = el("button", { class: "reset", text: "↺", title: "reset to default",
     onclick: () => { setProp(t, prop.name, undefined); rebuildProps(); } });
   return el("div", { class: "prop" + (raw !== undefined ? " set" : ""), "data-key": rowKey(t, prop.name), "data-prop": prop.name },
-    el("label", { text: prop.name, title: prop.doc || prop.name }),
+    el("label", { text: prop.name, title: (prop.doc || prop.name) + (prop.unit ? ` (${prop.unit})` : "") }),
     el("div", { class: "ctl" }, control),
     el("div", { class: "btns" }, rangeBtn, reset),
     el("div", { class: "err" }));

@@ -37,7 +37,9 @@ class Prop:
     int64); ``ui`` left out of a number whose bounds are at most ``UI_SPAN``
     apart is the bounds. ``labels``: an enum's label per value ``lo..hi``.
     ``needs``: ``((name, value), ...)`` settings that let a change show;
-    ``inert``: why a change never shows (then the editor hides it).
+    ``inert``: why a change never shows (then the editor hides it);
+    ``probe``: a changed value that shows, where a step along the slider
+    range would not (the registry test's; e.g. a threshold).
     """
 
     kind: str
@@ -50,6 +52,7 @@ class Prop:
     labels: tuple[str, ...] = ()
     needs: tuple[tuple[str, Any], ...] = field(default=())
     inert: str = ""
+    probe: Any = None
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -70,9 +73,9 @@ class Prop:
             object.__setattr__(self, "ui", (float(self.lo), float(self.hi)))
 
 
-def number(default, lo=None, hi=None, doc="", *, unit="", ui=None, needs=(), inert="") -> Prop:
+def number(default, lo=None, hi=None, doc="", *, unit="", ui=None, needs=(), inert="", probe=None) -> Prop:
     """A float property."""
-    return Prop("float", float(default), lo, hi, doc, unit, ui, (), needs, inert)
+    return Prop("float", float(default), lo, hi, doc, unit, ui, (), needs, inert, probe)
 
 
 def integer(default, lo=None, hi=None, doc="", *, unit="", ui=None, needs=()) -> Prop:

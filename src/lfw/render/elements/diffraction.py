@@ -49,7 +49,8 @@ PROPERTIES = {
 HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED
 DEFAULTS = {"scale_x": 4.0, "scale_y": 4.0, "intensity": 400.0}
 NOTES = {"scale_x": {"doc": "PSF grid half width at f/8"}, "scale_y": {"doc": "PSF grid half height at f/8"},
-         "intensity": {"doc": "peak of the core (linear light)", "ui": (0.0, 1000.0)}}
+         "intensity": {"doc": "peak of the core (linear light)", "ui": (0.0, 1000.0)},
+         "proximity_intensity": {"ui": (0.0, 1000.0)}}
 
 
 @lru_cache(maxsize=32)

@@ -46,7 +46,9 @@ PROPERTIES = {
     "ghosts_random_col_seed": seed("seed of each ghost's place on the colour ramp", needs=_RAMP),
     "ghosts_color_a": colour((0.02, 0.98, 0.115, 1.0), "colour ramp start (with use_global_color < 1)", needs=_RAMP),
     "ghosts_color_b": colour((0.002, 0.192, 1.0, 1.0), "colour ramp end (with use_global_color < 1)", needs=_RAMP),
-    "ghosts_softness": number(0.0, 0.0, 1.0, "edge feather, fraction of the ghost's radius; 0 = the texture's edge"),
+    "ghosts_softness": number(0.0, 0.0, 1.0, "edge feather, fraction of the ghost's radius; up to the texture's own "
+                                             "(smt1 0.18, smt2 0.5) = the texture's edge",
+                              needs={"image": "Poly_circle_smt0.png"}),
     "ghosts_rim": number(0.0, 0.0, 2.0, "extra brightness of a band inside the edge (built-in shapes; 1 doubles it)"),
     "ghosts_chroma": number(0.0, 0.0, 0.5, "red / blue images shifted along the axis, fraction of the ghost's "
                                            "distance from the centre"),

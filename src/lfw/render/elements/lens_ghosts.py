@@ -38,7 +38,7 @@ from lfw.render.sprite import draw_sprite
 
 PROPERTIES = {
     "aperture_blades": integer(6, 0, 32, "diaphragm blades: the ghosts' shape (3..10; others round)"),
-    "aperture_roundness": number(0.0, 0.0, 1.0, "from 0.5 on the ghosts are round"),
+    "aperture_roundness": number(0.0, 0.0, 1.0, "from 0.5 on the ghosts are round", probe=0.6),
     "f_number": number(0.0, 0.0, 64.0, "f-number; 0 = the lens's own", ui=(0.0, 32.0)),
     "lens": lens("double-gauss", "built-in lens name or a prescription JSON file"),
     "focal_length_mm": number(0.0, 0.0, 2000.0, "maps pixels to field angles; 0 = the lens's", unit="mm",
@@ -53,7 +53,8 @@ PROPERTIES = {
                          needs={"coating_spread_nm": 60.0}),
     "edge_softness": number(0.0, 0.0, 1.0, "edge feather of a 1-unit ghost, fraction of its radius; grows with "
                                            "the ghost's size"),
-    "ghost_max_radius": number(40.0, 0.0, 100.0, "ghosts fade out from half this radius to it", unit="units"),
+    "ghost_max_radius": number(40.0, 0.0, 100.0, "ghosts fade out from half this radius to it", unit="units",
+                               probe=2.0),
 }
 HONOURS = GAIN + COLOURED + ("rotation", "scale_x")
 DEFAULTS = {"intensity": 1.0, "use_global_color": 1.0}

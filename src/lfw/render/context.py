@@ -96,6 +96,20 @@ def gain_and_scale(el: dict, ctx: FlareContext) -> tuple[float, float, float] | 
     return gain, sx, sy
 
 
+def placement(el: dict, ctx: FlareContext, min_size_px: float = 0.0):
+    """(gain, scale_x, scale_y in units, pixels per unit, centre in pixels), or None when
+    the element adds no light: what most elements need first. Sizes below
+    ``min_size_px`` pixels are raised to it."""
+    visible = gain_and_scale(el, ctx)
+    if visible is None:
+        return None
+    gain, sx, sy = visible
+    unit = ctx.frame.unit
+    if min_size_px > 0:
+        sx, sy = max(sx, min_size_px / unit), max(sy, min_size_px / unit)
+    return gain, sx, sy, unit, ctx.frame.to_px(*element_center(el, ctx))
+
+
 def shape_curve(v: np.ndarray, mode: int) -> np.ndarray:
     """Falloff curve on 0..1: 0 linear, 1 stepped (8 levels), 2 smoothstep, 3 smootherstep."""
     if mode == 1:

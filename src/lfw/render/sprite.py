@@ -7,15 +7,39 @@ import cv2
 import numpy as np
 
 from lfw.textures import load_texture, texture_mip
-from lfw.textures.library import _poly_parts, ghost_texture, ghost_texture_mip
+from lfw.textures.library import poly_parts, ghost_texture, ghost_texture_mip
 from lfw.textures.procedural import SOFTNESS
 
 
 def _edge_softness(name: str) -> float:
-    parts = _poly_parts(name)
+    parts = poly_parts(name)
     if parts is None:
         return 0.3 if name.lower() == "glow.jpg" else 0.0
     return SOFTNESS.get(parts[1], 0.5)
+
+
+def warp_texture(tex: np.ndarray, region, center_px, rx_px: float, ry_px: float, rotation: float) -> np.ndarray:
+    """Texture mapped onto an ellipse (radii px, rotation radians) sampled on a region's grid.
+
+    The texture's square covers [-r, r] in both axes around ``center_px``
+    (continuous full-resolution pixels); bilinear, zero outside.
+    """
+    th, tw = tex.shape[:2]
+    f = float(region.factor)
+    c, s = math.cos(rotation), math.sin(rotation)
+    cx, cy = center_px
+    # continuous texture coords (u right, v down) -> continuous full-res pixels
+    a = np.array([[c * rx_px * 2 / tw, s * ry_px * 2 / th],
+                  [-s * rx_px * 2 / tw, c * ry_px * 2 / th]])
+    t = np.array([cx - c * rx_px - s * ry_px, cy + s * rx_px - c * ry_px])
+    # -> region sample indices: (px / f) - origin - 0.5
+    origin = np.array([region.xs[0] / f - 0.5, region.ys[0] / f - 0.5])
+    a_l = a / f
+    t_l = t / f - origin - 0.5
+    t_idx = a_l @ np.array([0.5, 0.5]) + t_l
+    m = np.hstack([a_l, t_idx[:, None]]).astype(np.float64)
+    h, w = region.pixels.shape[:2]
+    return cv2.warpAffine(tex, m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
 
 
 def draw_sprite(canvas, texture: str, center_px, radii_units, rotation: float, rgb: np.ndarray,
@@ -56,21 +80,7 @@ def draw_sprite(canvas, texture: str, center_px, radii_units, rotation: float, r
     while shape[0] / 2 ** (level + 1) >= 2 * target and level < 6:
         level += 1
     tex = texture_mip(texture, level) if base is None else ghost_texture_mip(texture, softness, rim, level)
-    th, tw = tex.shape[:2]
-    f = float(factor)
-    # continuous texture coords (u right, v down) -> continuous full-res pixels
-    a = np.array([[c * rx * 2 / tw, s * ry * 2 / th],
-                  [-s * rx * 2 / tw, c * ry * 2 / th]])
-    t = np.array([cx - c * rx - s * ry, cy + s * rx - c * ry])
-    # -> region sample indices: (px / f) - origin - 0.5
-    x0 = region.xs[0] / f - 0.5
-    y0 = region.ys[0] / f - 0.5
-    a_l = a / f
-    t_l = t / f - np.array([x0, y0]) - 0.5
-    t_idx = a_l @ np.array([0.5, 0.5]) + t_l
-    m = np.hstack([a_l, t_idx[:, None]]).astype(np.float64)
-    h, w = region.pixels.shape[:2]
-    warped = cv2.warpAffine(tex, m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    warped = warp_texture(tex, region, center_px, rx, ry, rotation)
     rgb = rgb.astype(np.float32)
     if warped.ndim == 2:
         for ch in np.flatnonzero(rgb):

@@ -109,9 +109,7 @@ def sample_value(value, rng: np.random.Generator):
         s = float(sample_value(value.s, rng))
         v = float(sample_value(value.v, rng))
         return hsv_to_linear_rgb(h, s, v)
-    if isinstance(value, tuple):
-        return value
-    return value
+    return value  # fixed: a number, a name or a tuple
 
 
 def _sample_hue(h, rng) -> float:

@@ -22,7 +22,8 @@ class TextureError(ValueError):
     """A texture could not be found or read."""
 
 
-def _poly_parts(name: str):
+def poly_parts(name: str):
+    """(sides, smoothness) of a built-in polygon texture name (``Poly_hexagon_smt1.png``), or None."""
     m = _POLY.match(name)
     if m and m.group(1).lower() in procedural.POLYGON_SIDES and int(m.group(2)) in procedural.SOFTNESS:
         return procedural.POLYGON_SIDES[m.group(1).lower()], int(m.group(2))
@@ -31,7 +32,7 @@ def _poly_parts(name: str):
 
 def is_builtin_texture(name: str) -> bool:
     """True for the add-on texture names we generate procedurally."""
-    return _poly_parts(name) is not None or name.lower() == "glow.jpg" or dirt.is_dirt_name(name)
+    return poly_parts(name) is not None or name.lower() == "glow.jpg" or dirt.is_dirt_name(name)
 
 
 @lru_cache(maxsize=64)
@@ -41,7 +42,7 @@ def load_texture(name: str) -> np.ndarray:
     Built-in names are generated; anything else is read as an image file
     (PNG/JPEG..., grey or colour, alpha multiplies the colour).
     """
-    poly = _poly_parts(name)
+    poly = poly_parts(name)
     if poly is not None:
         return procedural.polygon_disc(*poly)
     if name.lower() == "glow.jpg":
@@ -164,7 +165,7 @@ def ghost_texture(name: str, softness: float, rim: float) -> tuple[np.ndarray, f
     polygon: an image has no outline to brighten). ``extent``: half-size of
     the texture in ghost radii (a soft edge reaches past the radius).
     """
-    poly = _poly_parts(name)
+    poly = poly_parts(name)
     if poly is not None:
         return procedural.ghost_disc(poly[0], poly[1], softness, rim), procedural.ghost_extent(poly[1], softness)
     tex = load_texture(name)

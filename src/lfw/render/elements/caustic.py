@@ -16,7 +16,7 @@ COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
 
 import numpy as np
 
-from lfw.render.context import gain_and_scale, element_center, element_color, element_rotation, shape_curve
+from lfw.render.context import placement, element_color, element_rotation, shape_curve
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, number
 from lfw.render.elements._grid import box_region, offsets_units, rotate
 from lfw.render.elements._spectrum import SPECTRUM, add_tinted
@@ -47,17 +47,15 @@ def caustic_distance(x: np.ndarray, y: np.ndarray, shape: float) -> np.ndarray:
 
 
 def render(el: dict, ctx, canvas) -> None:
-    visible = gain_and_scale(el, ctx)
-    if visible is None:
+    placed = placement(el, ctx)
+    if placed is None:
         return
-    gain, sx, sy = visible
-    unit = ctx.frame.unit
+    gain, sx, sy, unit, center = placed
     r_px = min(sx, sy) * unit
     thick = el["caustic_thikness"]
     if r_px < 0.5 or thick <= 0:
         return
     factor = canvas.level_for(max(thick * r_px, 1.0), 3)
-    center = ctx.frame.to_px(*element_center(el, ctx))
     reach = 1.0 + thick + 2.0 / r_px
     region = box_region(canvas, factor, center, sx * unit * reach, sy * unit * reach)
     if region.empty:

@@ -22,7 +22,7 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
-from lfw.render.context import gain_and_scale, element_center, element_color, element_rotation
+from lfw.render.context import placement, element_color, element_rotation
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._lamp import LAMP, LAMPS
 
@@ -115,17 +115,16 @@ def psf_key(el: dict, lamp: str) -> tuple:
 
 
 def render(el: dict, ctx, canvas) -> None:
-    visible = gain_and_scale(el, ctx)
-    if visible is None:
+    placed = placement(el, ctx)
+    if placed is None:
         return
-    gain, sx, sy = visible
-    unit = ctx.frame.unit
+    gain, sx, sy, unit, center = placed
     reach = max(el["f_number"], 0.1) / 8.0
     rx, ry = sx * reach * unit, sy * reach * unit  # px from the centre to the grid's edge
     px_per_sample = 2 * min(rx, ry) / PSF_SIZE
     psf = element_psf(el, el["source_size"] / 2 * unit / px_per_sample)
     rgb = (element_color(el, ctx) * gain).astype(np.float32)
-    cx, cy = ctx.frame.to_px(*element_center(el, ctx))
+    cx, cy = center
     factor = canvas.level_for(px_per_sample * 4, 3)
     r = max(rx, ry)
     region = canvas.region(factor, cx - r, cy - r, cx + r, cy + r)

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from lfw.render.context import (
-    gain_and_scale, element_center, element_color, element_rotation, shape_curve,
+    placement, element_color, element_rotation, shape_curve,
 )
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED
 from lfw.render.elements._grid import add_rgb, box_region, offsets_units, rotate
@@ -24,12 +24,10 @@ NOTES = {"rotation": {"needs": (("scale_y", 0.5),)}, "track_target": {"needs": (
 
 
 def render(el: dict, ctx, canvas) -> None:
-    visible = gain_and_scale(el, ctx)
-    if visible is None:
+    placed = placement(el, ctx)
+    if placed is None:
         return
-    gain, sx, sy = visible
-    unit = ctx.frame.unit
-    center = ctx.frame.to_px(*element_center(el, ctx))
+    gain, sx, sy, unit, center = placed
     factor = canvas.level_for(min(sx, sy) * unit * 0.5, 4)
     rotation = element_rotation(el, ctx)
     c, s = math.cos(rotation), math.sin(rotation)

@@ -21,6 +21,7 @@ import numpy as np
 
 from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
+from lfw.render.sprite import warp_texture
 from lfw.textures import load_texture, texture_mip
 
 _OVAL = {"scale_y": 0.25}  # a round glow does not show its rotation
@@ -50,24 +51,6 @@ def feathered_texture(name: str, level: int, feather: float) -> tuple[np.ndarray
     padded = cv2.copyMakeBorder(tex, pad, pad, pad, pad, cv2.BORDER_CONSTANT, value=0)
     blurred = cv2.GaussianBlur(padded, (0, 0), sigma)
     return blurred, padded.shape[1] / tex.shape[1]
-
-
-def warp_texture(tex: np.ndarray, region, center_px, rx_px: float, ry_px: float, rotation: float) -> np.ndarray:
-    """Texture mapped onto an ellipse (radii px, rotation radians) sampled on a region's grid."""
-    th, tw = tex.shape[:2]
-    f = float(region.factor)
-    c, s = math.cos(rotation), math.sin(rotation)
-    cx, cy = center_px
-    a = np.array([[c * rx_px * 2 / tw, s * ry_px * 2 / th],
-                  [-s * rx_px * 2 / tw, c * ry_px * 2 / th]])
-    t = np.array([cx - c * rx_px - s * ry_px, cy + s * rx_px - c * ry_px])
-    origin = np.array([region.xs[0] / f - 0.5, region.ys[0] / f - 0.5])
-    a_l = a / f
-    t_l = t / f - origin - 0.5
-    t_idx = a_l @ np.array([0.5, 0.5]) + t_l
-    m = np.hstack([a_l, t_idx[:, None]]).astype(np.float64)
-    h, w = region.pixels.shape[:2]
-    return cv2.warpAffine(tex, m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
 
 
 def render(el: dict, ctx, canvas) -> None:

@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from lfw.render.context import gain_and_scale, element_center, element_color, element_rotation, shape_curve
+from lfw.render.context import placement, element_color, element_rotation, shape_curve
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number
 from lfw.render.elements._grid import COMPLETION, arc_mask, box_region, offsets_units, rotate
 from lfw.render.elements._spectrum import SPECTRUM, add_tinted
@@ -75,15 +75,14 @@ def iris_field(x: np.ndarray, y: np.ndarray, sides: int, roundness: float, blade
 
 
 def render(el: dict, ctx, canvas) -> None:
-    visible = gain_and_scale(el, ctx)
-    if visible is None:
+    placed = placement(el, ctx)
+    if placed is None:
         return
-    gain, sx, sy = visible
-    unit = ctx.frame.unit
+    gain, sx, sy, unit, center = placed
+    feather = el["iris_feather"]
     r_px = min(sx, sy) * unit
     if r_px < 0.25:
         return
-    feather = el["iris_feather"]
     outline = el["iris_outline_thikness"] * OUTLINE_WIDTH if el["iris_outline_opacity"] > 0 else 0.0
     rings = int(el["iris_rings_count"]) if el["iris_rings_opacity"] > 0 else 0
     feature = feather * r_px
@@ -92,7 +91,6 @@ def render(el: dict, ctx, canvas) -> None:
     if rings > 0:
         feature = min(feature, r_px / (rings + 1) / 2)
     factor = canvas.level_for(max(feature, 1.0), 3)
-    center = ctx.frame.to_px(*element_center(el, ctx))
     reach = 1.0 + max(0.0, el["iris_blades"]) + 0.05
     region = box_region(canvas, factor, center, sx * unit * reach, sy * unit * reach)
     if region.empty:

@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale
+from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._grid import add_rgb, box_region, offsets_units, rotate
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
 from lfw.render.elements._lamp import LAMP, lamp_rgb
@@ -89,13 +89,10 @@ def _draw(region, center, unit, sx, sy, rotation, falloff, white, colour, part) 
 
 
 def render(el: dict, ctx, canvas) -> None:
-    visible = gain_and_scale(el, ctx)
-    if visible is None:
+    placed = placement(el, ctx, MIN_RADIUS_PX)
+    if placed is None:
         return
-    gain, sx, sy = visible
-    unit = ctx.frame.unit
-    sx, sy = max(sx, MIN_RADIUS_PX / unit), max(sy, MIN_RADIUS_PX / unit)
-    center = ctx.frame.to_px(*element_center(el, ctx))
+    gain, sx, sy, unit, center = placed
     extent = reach(el["light_falloff"])
     rotation = element_rotation(el, ctx)
     c, s = math.cos(rotation), math.sin(rotation)

@@ -31,7 +31,7 @@ import cv2
 import numpy as np
 
 from lfw.noise import cell_noise
-from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale
+from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 
@@ -132,17 +132,16 @@ def bands(cx: float, cy: float, angle: float, half_u: float, half_v: float, fact
 
 
 def render(el: dict, ctx, canvas) -> None:
-    visible = gain_and_scale(el, ctx)
-    if visible is None:
+    placed = placement(el, ctx)
+    if placed is None:
         return
-    gain, sx, sy = visible
-    unit = ctx.frame.unit
+    gain, sx, sy, unit, center = placed
     length_px = sx * unit
     if length_px < 1.0:
         return  # shorter than a pixel: no streak
     width_px = max(sy * unit, MIN_WIDTH_PX)
     factor = canvas.level_for(width_px, 2.5)
-    cx, cy = ctx.frame.to_px(*element_center(el, ctx))
+    cx, cy = center
     if canvas.region(factor, cx - length_px, cy - length_px, cx + length_px, cy + length_px).empty:
         return
     rgb = (element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)).astype(np.float32)

@@ -3,10 +3,12 @@
 Streak i lies at angle ``pi/N*i + random_rot*pi*cell(rot_seed+10i) + rotation``
 and its length factor is ``lerp(1, |cell(scale_seed+20i)|, random_scale)``.
 Brightness is separable in polar coordinates, as measured on the add-on's
-render: along a ray it falls as ``(0.115 * length / d) ** light_falloff``
-(d in units) and across a ray as ``1 / (1 + (tan(angle) / w)**2)`` with
-``w = 1.5 * scale_y / scale_x``, so a ray widens with distance and leaves a
-faint haze between rays.
+render: along a ray it falls as ``(REACH * length / d) ** light_falloff``
+(d in units, REACH = 0.12, capped at CORE_CAP = 64 in the core) with the
+last TAPER = 15 % of the ray faded out by the ``interpolation`` curve, and
+across a ray as ``1 / (1 + (tan(angle) / w)**2)`` with
+``w = ANGULAR * scale_y / scale_x`` (ANGULAR = 1.2), so a ray widens with
+distance and leaves a faint haze between rays.
 """
 from __future__ import annotations
 

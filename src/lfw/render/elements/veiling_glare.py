@@ -15,7 +15,7 @@ COMPONENT = "scattering"  # light scattered around the source
 
 import numpy as np
 
-from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale
+from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._grid import offsets_units, rotate
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
 from lfw.render.elements._lamp import LAMP, lamp_rgb
@@ -41,14 +41,11 @@ def glare_profile(r: np.ndarray, falloff: float) -> np.ndarray:
 
 
 def render(el: dict, ctx, canvas) -> None:
-    visible = gain_and_scale(el, ctx)
-    if visible is None:
+    placed = placement(el, ctx, MIN_KNEE_PX)
+    if placed is None:
         return
-    gain, sx, sy = visible
-    unit = ctx.frame.unit
-    sx, sy = max(sx, MIN_KNEE_PX / unit), max(sy, MIN_KNEE_PX / unit)
-    center = ctx.frame.to_px(*element_center(el, ctx))
-    spread = float(el["chromatic_spread"])
+    gain, sx, sy, unit, center = placed
+    spread = el["chromatic_spread"]  # a float (sampling makes every float property one)
     knee_px = min(sx, sy) * unit * (1 - spread)
     region = canvas.whole(canvas.level_for(knee_px, 2.0))
     if region.empty:

@@ -1,14 +1,20 @@
 """The table of element types, built from one module per type.
 
-Each module defines ``render(element: dict, ctx: FlareContext, canvas: Canvas)``,
-which adds the element's linear light into the canvas, and ``COMPONENT``: which
-part of a real flare it models, one of :data:`COMPONENTS` —
+Each module declares its type completely:
 
-* ``source``: the light itself (its clipped core and bloom);
-* ``scattering``: light scattered around the source (glare, streaks, starburst);
-* ``reflective``: light reflected between lens surfaces (ghosts).
+* ``render(element: dict, ctx: FlareContext, canvas: Canvas)`` adds the
+  element's linear light into the canvas;
+* ``COMPONENT``: which part of a real flare it models, one of :data:`COMPONENTS` —
+  ``source``: the light itself (its clipped core and bloom);
+  ``scattering``: light scattered around the source (glare, streaks, starburst);
+  ``reflective``: light reflected between lens surfaces (ghosts);
+* ``PROPERTIES``: its own properties (:class:`lfw.render.elements._declare.Prop`);
+* ``HONOURS``: the shared properties (:data:`lfw.spec.properties.COMMON`) it uses;
+* optional ``DEFAULTS`` (its defaults for any of its properties) and ``NOTES``
+  (per-type changes to a shared property's declaration: doc, ``needs``, ``ui``).
 
-Adding a type is one new module and one line in :data:`ELEMENT_MODULES`.
+:mod:`lfw.spec.properties` builds the property table from these. Adding a
+type is one new module and one line in :data:`ELEMENT_MODULES`.
 """
 from lfw.render.elements import (
     caustic, diffraction, ghosts, glow, hoop, image, iris, lens_dirt, lens_ghosts, light_source, ring, scatter_streak,

@@ -26,7 +26,7 @@ def prop_json(name: str, prop: Prop) -> dict:
     elif prop.kind == "texture":
         default = default[0]
     out = {"name": name, "kind": prop.kind, "default": default, "lo": prop.lo, "hi": prop.hi, "doc": prop.doc,
-           "unit": prop.unit}
+           "unit": prop.unit, "needs": [[n, v] for n, v in prop.needs]}
     if prop.kind in ("float", "int"):
         lo, hi = prop.ui
         out["ui"] = [lo, hi]

@@ -72,6 +72,9 @@ const mid = (v) => { const r = rangeOf(v); return r ? (r[0] + r[1]) / 2 : v; };
 
 const GLOBAL_TARGET = -1;
 const targetObj = (t) => (t === GLOBAL_TARGET ? S.spec : S.spec.elements[t]);
+// tooltip: doc, unit and the settings under which the property shows
+const propTitle = (p) => (p.doc || p.name) + (p.unit ? ` (${p.unit})` : "") +
+  ((p.needs || []).length ? "; shows e.g. with " + p.needs.map(([n, v]) => `${n} = ${v}`).join(", ") : "");
 const propsFor = (t) => (t === GLOBAL_TARGET ? S.schema.global : S.schema.elements[S.spec.elements[t].type.toUpperCase()]);
 const rowKey = (t, name) => (t === GLOBAL_TARGET ? `g.${name}` : `e${t}.${name}`);
 const label = (e) => e.ui_name || e.name || e.type;
@@ -441,7 +444,7 @@ function propRow(t, prop) {
   const reset = el("button", { class: "reset", text: "↺", title: "reset to default",
     onclick: () => { setProp(t, prop.name, undefined); rebuildProps(); } });
   return el("div", { class: "prop" + (raw !== undefined ? " set" : ""), "data-key": rowKey(t, prop.name), "data-prop": prop.name },
-    el("label", { text: prop.name, title: (prop.doc || prop.name) + (prop.unit ? ` (${prop.unit})` : "") }),
+    el("label", { text: prop.name, title: propTitle(prop) }),
     el("div", { class: "ctl" }, control),
     el("div", { class: "btns" }, rangeBtn, reset),
     el("div", { class: "err" }));

@@ -32,5 +32,5 @@ def add_tinted(region, value: np.ndarray, rgb: np.ndarray, el: dict, across) -> 
     if el["spectrum_offset"] > 1:
         t = (t * np.float32(el["spectrum_offset"])) % 1.0
     t = shape_curve(t, el["spectrum_interpolation"])
-    tint = np.float32(1 - s) + np.float32(s * SPECTRUM_GAIN) * spectrum(1.0 - t)
+    tint = (1 - s) + s * (spectrum(1.0 - t) * np.float32(SPECTRUM_GAIN))
     region.pixels += (value[..., None] * tint) * rgb

@@ -108,8 +108,3 @@ def honoured_props(element_type: str) -> dict[str, Prop]:
 def shown_props(element_type: str) -> dict[str, Prop]:
     """What the editor shows: the honoured properties that can show in a still image."""
     return {n: p for n, p in honoured_props(element_type).items() if not p.inert}
-
-
-ALL_ELEMENT_PROPERTY_NAMES = frozenset(
-    n for t in ELEMENT_TYPES for n in element_props(t)
-) | frozenset(LABELS)

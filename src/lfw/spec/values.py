@@ -15,29 +15,34 @@ A template value is one of
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from lfw.colorspace import hsv_to_linear_rgb
 
 
+class _Range:
+    """A ``lo``..``hi`` range, written as ``{KEY: [lo, hi]}``."""
+
+    KEY: ClassVar[str]
+
+    def to_json(self):
+        return {self.KEY: [self.lo, self.hi]}
+
+
 @dataclass(frozen=True)
-class Uniform:
+class Uniform(_Range):
     lo: float
     hi: float
-
-    def to_json(self):
-        return {"uniform": [self.lo, self.hi]}
+    KEY: ClassVar[str] = "uniform"
 
 
 @dataclass(frozen=True)
-class RandInt:
+class RandInt(_Range):
     lo: int
     hi: int
-
-    def to_json(self):
-        return {"randint": [self.lo, self.hi]}
+    KEY: ClassVar[str] = "randint"
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ def cell_noise(n) -> np.ndarray | float:
     ``n ^= n << 13``; ``U = (n*(n*n*15731 + 789221) + 1376312589) / 2**32``
     in uint32 arithmetic; returns ``2U - 1``.
     """
-    arr = np.asarray(n, dtype=np.int64).astype(np.uint32)
+    arr = _as_uint32(n)
     with np.errstate(over="ignore"):
         x = arr ^ (arr << np.uint32(13))
         x = x * (x * x * np.uint32(15731) + np.uint32(789221)) + np.uint32(1376312589)
@@ -19,3 +19,13 @@ def cell_noise(n) -> np.ndarray | float:
     if np.ndim(n) == 0:
         return float(out)
     return out
+
+
+def _as_uint32(n) -> np.ndarray:
+    """Integer(s) modulo 2**32 as uint32 (any size: seeds reach 2**63 and beyond when offset)."""
+    if isinstance(n, (int, np.integer)):
+        return np.asarray(int(n) % 2 ** 32, dtype=np.uint32)
+    arr = np.asarray(n)
+    if arr.dtype == object:  # Python ints beyond int64
+        return np.array([int(v) % 2 ** 32 for v in arr.ravel()], dtype=np.uint32).reshape(arr.shape)
+    return arr.astype(np.int64).astype(np.uint32)

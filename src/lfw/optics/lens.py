@@ -24,6 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
+from lfw.spec.files import read_text_file
+from lfw.spec.model import SpecError
+
 D_LINE_NM = 587.6
 F_LINE_NM = 486.1
 C_LINE_NM = 656.3
@@ -119,38 +122,49 @@ def back_focal_distance(lens: Lens, wavelength_nm: float = D_LINE_NM) -> float:
 # ---------------------------------------------------------------- loading
 
 _FIELDS = ("radius", "thickness", "n_d", "abbe", "semi_aperture")
+MAX_MAGNITUDE = 1.0e6  # mm (or index, Abbe number): keeps the ray-transfer matrices finite
+MAX_SURFACES = 64  # C(64, 2) = 2016 ghosts: keeps a LENS_GHOSTS element's cost bounded
+
+
+class LensError(SpecError):
+    """A lens prescription is missing or invalid (a spec problem: the spec names the lens)."""
+
+    def __init__(self, message: str):
+        super().__init__([message])
 
 
 def _number(where: str, field: str, value, *, minimum=None, strict=False) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{where}: field '{field}' must be a number, got {value!r}")
+        raise LensError(f"{where}: field '{field}' must be a number, got {value!r}")
     value = float(value)
     if not math.isfinite(value):
-        raise ValueError(f"{where}: field '{field}' must be finite, got {value!r}")
+        raise LensError(f"{where}: field '{field}' must be finite, got {value!r}")
+    if abs(value) > MAX_MAGNITUDE:
+        raise LensError(f"{where}: field '{field}' must be within +-{MAX_MAGNITUDE:g}, got {value!r}")
     if minimum is not None and (value <= minimum if strict else value < minimum):
         op = ">" if strict else ">="
-        raise ValueError(f"{where}: field '{field}' must be {op} {minimum}, got {value!r}")
+        raise LensError(f"{where}: field '{field}' must be {op} {minimum}, got {value!r}")
     return value
 
 
 def parse_lens(data, origin: str = "<dict>") -> Lens:
     """Validate a decoded prescription; errors name `origin`, surface, field."""
     if not isinstance(data, dict):
-        raise ValueError(f"{origin}: top level must be a JSON object")
+        raise LensError(f"{origin}: top level must be a JSON object")
     for field in ("surfaces", "stop_surface", "focal_length_mm", "f_number"):
         if field not in data:
-            raise ValueError(f"{origin}: missing field '{field}'")
+            raise LensError(f"{origin}: missing field '{field}'")
     raw = data["surfaces"]
-    if not isinstance(raw, list) or len(raw) < 2:
-        raise ValueError(f"{origin}: field 'surfaces' must be a list of at least 2 surfaces")
+    if not isinstance(raw, list) or not 2 <= len(raw) <= MAX_SURFACES:
+        raise LensError(f"{origin}: field 'surfaces' must be a list of 2 to {MAX_SURFACES} surfaces")
     surfaces = []
     for i, s in enumerate(raw):
         where = f"{origin}: surface {i}"
         if not isinstance(s, dict):
-            raise ValueError(f"{where}: must be a JSON object")
+            raise LensError(f"{where}: must be a JSON object")
         for field in _FIELDS:
             if field not in s:
-                raise ValueError(f"{where}: missing field '{field}'")
+                raise LensError(f"{where}: missing field '{field}'")
         surfaces.append(Surface(
             radius=_number(where, "radius", s["radius"]),
             thickness=_number(where, "thickness", s["thickness"], minimum=0.0),
@@ -160,11 +174,11 @@ def parse_lens(data, origin: str = "<dict>") -> Lens:
                                   strict=True),
         ))
     if surfaces[-1].n_d != 1.0:
-        raise ValueError(f"{origin}: surface {len(surfaces) - 1}: field 'n_d' must be 1.0 "
+        raise LensError(f"{origin}: surface {len(surfaces) - 1}: field 'n_d' must be 1.0 "
                          "(the last surface must exit into air)")
     stop = data["stop_surface"]
     if isinstance(stop, bool) or not isinstance(stop, int) or not 0 <= stop < len(surfaces):
-        raise ValueError(f"{origin}: field 'stop_surface' must be a surface index "
+        raise LensError(f"{origin}: field 'stop_surface' must be a surface index "
                          f"0..{len(surfaces) - 1}, got {stop!r}")
     lens = Lens(
         name=str(data.get("name", Path(origin).stem)),
@@ -177,22 +191,24 @@ def parse_lens(data, origin: str = "<dict>") -> Lens:
         path=origin,
     )
     if system_matrix(lens)[1, 0] == 0.0:
-        raise ValueError(f"{origin}: lens is afocal (no focal length)")
+        raise LensError(f"{origin}: lens is afocal (no focal length)")
     return lens
 
 
 def load_lens_file(path) -> Lens:
     """Read and validate a prescription JSON file (str, Path or Traversable)."""
     origin = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8") if isinstance(path, str) else \
-            path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ValueError(f"{origin}: cannot read lens file ({exc})") from exc
+    if isinstance(path, (str, Path)):
+        text = read_text_file(path, what="lens", error=lambda problems, name: LensError(f"{name}: {problems[0]}"))
+    else:
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise LensError(f"{origin}: cannot read lens file ({exc})") from exc
     try:
         data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{origin}: invalid JSON ({exc})") from exc
+    except (ValueError, RecursionError) as exc:  # JSONDecodeError is a ValueError
+        raise LensError(f"{origin}: invalid JSON ({exc})") from None
     return parse_lens(data, origin)
 
 
@@ -225,7 +241,14 @@ def load_lens(name_or_path) -> Lens:
     key = ALIASES.get(key.lower(), key)
     if key in builtin_lenses():
         return _load_builtin(key)
-    if Path(key).is_file():
+    if _is_file(key):
         return load_lens_file(key)
     names = sorted(builtin_lenses()) + sorted(ALIASES)
-    raise ValueError(f"{name_or_path!r}: no such lens file or built-in lens ({', '.join(names)})")
+    raise LensError(f"{name_or_path!r}: no such lens file or built-in lens ({', '.join(names)})")
+
+
+def _is_file(name: str) -> bool:
+    try:
+        return Path(name).is_file()
+    except (OSError, ValueError):  # a name too long or with a NUL byte
+        return False

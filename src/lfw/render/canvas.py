@@ -57,6 +57,8 @@ class Canvas:
         Full-resolution windows are separate patches (no full-frame buffer is
         allocated for a few small sharp sprites); they are added in ``result``.
         """
+        if not all(math.isfinite(v) for v in (x0, y0, x1, y1)):  # never reached from a valid spec
+            x0 = y0 = x1 = y1 = 0.0
         if factor == 1:
             return self._patch(x0, y0, x1, y1)
         buf = self._buffer(factor)

@@ -55,9 +55,20 @@ def axis_point(ctx: FlareContext, position: float, el: dict) -> tuple[float, flo
             ly * (1 - position * (1 - el["lock_y"])) + el["location_y"])
 
 
+TAU = 2 * math.pi
+
+
+def reduce_angle(angle: float) -> float:
+    """An angle (radians) reduced into (-2 pi, 2 pi) in float64; unchanged if already there.
+
+    Kernels work in float32: a large angle would lose all precision there.
+    """
+    return math.fmod(angle, TAU)
+
+
 def element_rotation(el: dict, ctx: FlareContext) -> float:
     """Rotation in radians (counter-clockwise), plus the light angle if tracking."""
-    return el["rotation"] + (ctx.light_angle if el["track_target"] else 0.0)
+    return reduce_angle(el["rotation"] + (ctx.light_angle if el["track_target"] else 0.0))
 
 
 def element_color(el: dict, ctx: FlareContext, base=(1.0, 1.0, 1.0)) -> np.ndarray:

@@ -1,6 +1,7 @@
 """The flare renderer: a pure function of spec, size and light position."""
 from __future__ import annotations
 
+import math
 from typing import Sequence
 
 import numpy as np
@@ -9,7 +10,7 @@ from lfw.render.canvas import Canvas
 from lfw.render.context import FlareContext, border_fade
 from lfw.render.elements import ELEMENT_RENDERERS
 from lfw.render.frame import Frame
-from lfw.spec.model import FlareSpec
+from lfw.spec.model import FlareSpec, SpecError
 
 
 def render_flare(spec: FlareSpec, width: int, height: int, light_px: tuple[float, float]) -> np.ndarray:
@@ -36,8 +37,26 @@ def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width
     frame = Frame(int(width), int(height))
     canvas = Canvas(frame)
     for spec, light_px in flares:
+        if not all(math.isfinite(float(v)) for v in light_px[:2]):
+            raise ValueError(f"light position must be two finite pixel coordinates, got {tuple(light_px)}")
         _render_into(canvas, spec, frame, light_px)
-    return canvas.result()
+    out = canvas.result()
+    if not np.isfinite(out).all():  # last line of defence: validation bounds every number so kernels stay finite
+        raise SpecError([_non_finite_culprit(flares, frame)])
+    return out
+
+
+def _non_finite_culprit(flares, frame: Frame) -> str:
+    """Which element rendered NaN or infinity (rendered again one by one; only on this failure path)."""
+    for k, (spec, light_px) in enumerate(flares):
+        for i, element in enumerate(spec.elements):
+            canvas = Canvas(frame)
+            _render_into(canvas, FlareSpec(globals=spec.globals, elements=[element]), frame, light_px)
+            if not np.isfinite(canvas.result()).all():
+                where = f"light {k}: " if len(flares) > 1 else ""
+                return (f"{where}elements[{i}] ({element['type']}): the renderer produced NaN or infinite "
+                        "values; this is a bug in lfw's bounds, please report the spec")
+    return "the renderer produced NaN or infinite values (the sum overflowed); lower the intensities"
 
 
 def _render_into(canvas: Canvas, spec: FlareSpec, frame: Frame, light_px) -> None:

@@ -6,30 +6,44 @@ import os
 from pathlib import Path
 
 from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
-from lfw.spec.parse import parse_spec
+from lfw.spec.files import read_text_file
+from lfw.spec.parse import MAX_DEPTH, parse_spec
 from lfw.spec.values import HSV, RGB, Choice, RandInt, Uniform, to_json
 
 FORMAT_TAG = "lfw-spec/1"
 
 
 def load_spec(name_or_path: str | os.PathLike, *, strict: bool = False) -> FlareTemplate:
-    """A spec file path, or a built-in preset name -> :class:`FlareTemplate`."""
+    """A spec file path, or a built-in preset name -> :class:`FlareTemplate`.
+
+    Only regular files of at most 16 MB are read (see :mod:`lfw.spec.files`).
+    """
     from lfw.presets import preset_path
     path = Path(name_or_path)
-    if not path.exists():
-        preset = preset_path(str(name_or_path))
+    if not _exists(path):
+        preset = preset_path(str(name_or_path)) if _plain_name(str(name_or_path)) else None
         if preset is None:
             from lfw.presets import preset_names
             raise SpecError([f"no such file, and not a preset name (presets: {', '.join(preset_names())})"],
-                            str(name_or_path))
+                            _short(str(name_or_path)))
         path = preset
-    if path.is_dir():
-        raise SpecError(["is a folder, expected a JSON spec file"], str(path))
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError([f"cannot read: {exc}"], str(path)) from None
+    text = read_text_file(path, what="spec")
     return loads_spec(text, source=str(path), base_dir=path.resolve().parent, strict=strict)
+
+
+def _exists(path: Path) -> bool:
+    try:
+        return os.path.lexists(path)
+    except (OSError, ValueError):  # a name too long or with a NUL byte
+        return False
+
+
+def _plain_name(name: str) -> bool:
+    return 0 < len(name) <= 100 and "\0" not in name
+
+
+def _short(name: str, limit: int = 200) -> str:
+    return name if len(name) <= limit else name[:limit - 3] + "..."
 
 
 def loads_spec(text: str, *, source: str | None = None, base_dir: Path | None = None,
@@ -39,6 +53,11 @@ def loads_spec(text: str, *, source: str | None = None, base_dir: Path | None = 
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise SpecError([f"malformed JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"], source) from None
+    except RecursionError:
+        raise SpecError([f"nested too deeply (lists and objects inside each other; at most {MAX_DEPTH} levels)"],
+                        source) from None
+    except ValueError as exc:  # e.g. an integer literal of more than 4300 digits
+        raise SpecError([f"malformed JSON: {exc}"], source) from None
     return parse_spec(data, source=source, base_dir=base_dir, strict=strict)
 
 

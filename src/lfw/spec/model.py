@@ -6,17 +6,28 @@ from pathlib import Path
 from typing import Any
 
 
-class SpecError(ValueError):
-    """A spec is invalid. ``problems`` lists every ``path: message`` found."""
+MAX_PROBLEMS_SHOWN = 20
 
-    def __init__(self, problems: list[str], source: str | None = None):
-        self.problems = list(problems)
+
+class SpecError(ValueError):
+    """A spec is invalid. ``problems`` lists every ``path: message`` found.
+
+    ``problems`` may also be one message (a string). The text lists at most
+    :data:`MAX_PROBLEMS_SHOWN` problems (a hostile file can hold millions).
+    """
+
+    def __init__(self, problems: list[str] | str, source: str | None = None):
+        self.problems = [problems] if isinstance(problems, str) else list(problems)
         self.source = source
         where = f"{source}: " if source else ""
         if len(self.problems) == 1:
             text = where + self.problems[0]
         else:
-            text = where + f"{len(self.problems)} problems:\n  " + "\n  ".join(self.problems)
+            shown = self.problems[:MAX_PROBLEMS_SHOWN]
+            more = len(self.problems) - len(shown)
+            text = where + f"{len(self.problems)} problems:\n  " + "\n  ".join(shown)
+            if more:
+                text += f"\n  ... and {more} more"
         super().__init__(text)
 
 

@@ -11,10 +11,11 @@ from pathlib import Path
 from typing import Any
 
 from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
-from lfw.spec.properties import ELEMENT_TYPES, GLOBAL, LABELS, Prop, element_props
+from lfw.spec.properties import ELEMENT_TYPES, GLOBAL, LABELS, MAX_ELEMENTS, Prop, element_props
 from lfw.spec.values import HSV, RGB, Choice, RandInt, Uniform
 
 RANGE_KEYS = ("uniform", "randint", "choice", "hsv")
+MAX_DEPTH = 32  # nesting of JSON lists/objects; a spec needs about 6 (a choice of ranges in an element)
 
 
 class _Problems(list):
@@ -33,6 +34,8 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
     """
     problems = _Problems()
     unknown: list[str] = []
+    if exceeds_depth(data, MAX_DEPTH):
+        raise SpecError([f"nested more than {MAX_DEPTH} levels deep (lists and objects inside each other)"], source)
     legacy = isinstance(data, list)
     if legacy:
         raw_elements, raw_globals = data, {}
@@ -48,6 +51,8 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
     else:
         raise SpecError([f"expected a list of elements or an object with 'elements', got {_show(data)}"], source)
 
+    if len(raw_elements) > MAX_ELEMENTS:
+        raise SpecError([f"elements: {len(raw_elements)} elements, at most {MAX_ELEMENTS} are allowed"], source)
     globals_, global_order = {}, []
     for key, raw in raw_globals.items():
         if key in ("format", "name", "description"):
@@ -77,6 +82,18 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
         warnings.append((f"{source}: " if source else "") + text)
     return FlareTemplate(elements=elements, globals=globals_, global_order=global_order,
                          source=source, base_dir=base_dir, legacy=legacy, warnings=warnings)
+
+
+def exceeds_depth(data: Any, limit: int) -> bool:
+    """True if lists/objects nest deeper than ``limit`` (checked without recursion)."""
+    stack = [(data, 1)] if isinstance(data, (dict, list)) else []
+    while stack:
+        value, depth = stack.pop()
+        if depth > limit:
+            return True
+        children = value.values() if isinstance(value, dict) else value
+        stack.extend((c, depth + 1) for c in children if isinstance(c, (dict, list)))
+    return False
 
 
 def _parse_element(raw, index, problems: _Problems, unknown: list, base_dir):
@@ -181,8 +198,11 @@ def _number(raw, prop, path, problems):
     if isinstance(raw, float) and not math.isfinite(raw):
         problems.add(path, f"must be a finite number, got {raw}")
         return None
+    if isinstance(raw, int) and abs(raw) > 2 ** 64:  # an integer literal beyond any bound (float() overflows)
+        problems.add(path, f"out of range: an integer of {len(str(abs(raw)))} digits")
+        return None
     if kind in ("int", "bool", "enum"):
-        if float(raw) != int(raw):
+        if isinstance(raw, float) and not raw.is_integer():
             problems.add(path, f"expected an integer, got {raw}")
             return None
         value = int(raw)
@@ -192,12 +212,19 @@ def _number(raw, prop, path, problems):
         if prop.lo == 0:
             problems.add(path, f"must not be negative, got {value}")
         else:
-            problems.add(path, f"must be >= {prop.lo}, got {value}")
+            problems.add(path, f"must be >= {_bound(prop.lo)}, got {value}")
         return None
     if prop.hi is not None and value > prop.hi:
-        problems.add(path, f"must be <= {prop.hi}, got {value}")
+        problems.add(path, f"must be <= {_bound(prop.hi)}, got {value}")
         return None
     return value
+
+
+def _bound(b) -> str:
+    """A bound as written in a message: ``2**63 - 1`` rather than 19 digits."""
+    if isinstance(b, int) and abs(b) >= 2 ** 62:
+        return "2**63 - 1" if b > 0 else "-2**63"
+    return f"{b:g}" if isinstance(b, float) and abs(b) >= 1e5 else str(b)
 
 
 _COMPONENT = Prop("float", 0.0, 0.0, 1000.0)
@@ -264,15 +291,32 @@ def _parse_texture(raw, path, problems, base_dir):
         if is_builtin_texture(name):
             continue
         resolved = resolve_texture_path(name, base_dir)
+        sub = f"{path}[{i}]" if len(names) > 1 else path
         if resolved is None:
-            sub = f"{path}[{i}]" if len(names) > 1 else path
-            problems.add(sub, f"texture {name!r} is neither a built-in texture nor a readable image file")
+            problems.add(sub, f"texture {_short(name)} is neither a built-in texture nor a readable image file")
+            ok = False
+            continue
+        problem = _texture_problem(str(resolved))
+        if problem:
+            problems.add(sub, problem)
             ok = False
     if not ok:
         return None
     if len(names) == 1 and not as_choice:
         return (names[0],) if isinstance(raw, list) else names[0]
     return Choice(tuple(names))
+
+
+def _texture_problem(path: str) -> str | None:
+    """Why a user texture file cannot be used (decoded here, so render cannot fail on it), or None."""
+    from lfw.textures import load_texture
+    try:
+        load_texture(path)
+    except SpecError as exc:
+        return str(exc)
+    except Exception as exc:  # noqa: BLE001 - any failure to read a user's file is a spec problem
+        return f"texture {_short(path)} cannot be read: {exc}"
+    return None
 
 
 def _parse_lens(raw, path, problems, base_dir):
@@ -286,21 +330,33 @@ def _parse_lens(raw, path, problems, base_dir):
         candidate = resolve_texture_path(name, base_dir) if base_dir is not None else None
         try:
             load_lens(str(candidate) if candidate else name)
-        except (ValueError, OSError) as exc:
-            problems.add(path, f"lens {name!r}: {exc}")
+        except (ValueError, OSError, RecursionError) as exc:
+            problems.add(path, f"lens {_short(name)}: {exc}")
             return None
     return Choice(tuple(names)) if isinstance(raw, dict) else raw
 
 
 def resolve_texture_path(name: str, base_dir: Path | None) -> Path | None:
     """A user texture path, tried as given, then next to the spec file."""
-    candidates = [Path(name).expanduser()]
+    try:
+        candidates = [Path(name).expanduser()]
+    except RuntimeError:  # "~user" with no such user
+        candidates = [Path(name)]
     if base_dir is not None and not os.path.isabs(name):
         candidates.insert(0, Path(base_dir) / name)
     for c in candidates:
-        if c.is_file() and os.access(c, os.R_OK):
-            return c.resolve()
+        try:
+            if c.is_file() and os.access(c, os.R_OK):
+                return c.resolve()
+        except (OSError, ValueError):  # a name too long, with a NUL byte, or not encodable
+            continue
     return None
+
+
+def _short(name: str, limit: int = 80) -> str:
+    """A file or texture name for a message: quoted, cut to ``limit`` characters."""
+    text = repr(name)
+    return text if len(text) <= limit else text[:limit - 4] + "...'"
 
 
 def _is_number(v) -> bool:
@@ -308,6 +364,6 @@ def _is_number(v) -> bool:
 
 
 def _show(v) -> str:
-    text = repr(v) if not isinstance(v, str) else f"'{v}'"
+    text = repr(v)
     text = text if len(text) <= 60 else text[:57] + "..."
     return f"{type(v).__name__} {text}" if not isinstance(v, (dict, list)) else text

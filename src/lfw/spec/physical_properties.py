@@ -7,7 +7,7 @@ from __future__ import annotations
 from lfw.spec.properties import Prop
 
 _APERTURE = {
-    "aperture_blades": Prop("int", 6, 0, 32, "diaphragm blades; 0 = circular aperture"),
+    "aperture_blades": Prop("int", 6, 0, 32, "diaphragm blades; 0 (or 1, 2: no polygon) = circular aperture"),
     "aperture_roundness": Prop("float", 0.0, 0.0, 1.0, "0 straight blades .. 1 round"),
     "f_number": Prop("float", 8.0, 0.0, 64.0, "f-number; diffraction grows with it (LENS_GHOSTS: 0 = the lens's)"),
 }
@@ -22,7 +22,7 @@ PHYSICAL_SPECIAL = {
         "scratch_width": Prop("float", 0.01, 0.0, 0.2, "scratch width, fraction of the pupil radius"),
         "scratch_opacity": Prop("float", 0.5, 0.0, 1.0),
         "defocus": Prop("float", 0.0, 0.0, 20.0, "defocus, waves at the pupil edge"),
-        "aperture_seed": Prop("int", 0, 0, None, "seed of the dust and scratches"),
+        "aperture_seed": Prop("int", 0, 0, 2 ** 63 - 1, "seed of the dust and scratches"),
         "light_spectrum": Prop("enum", 0, 0, 4, "0 white, 1 daylight D65, 2 tungsten, 3 sodium, 4 white LED"),
         "temperature": Prop("float", 0.0, 0.0, 40000.0, "blackbody temperature K; 0 = use light_spectrum"),
     },

@@ -11,6 +11,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+# Finite bounds for every number, so no value can overflow a kernel (see the
+# README's "Reliability" section). A property that declares no bound gets these.
+FLOAT_LIMIT = 1.0e6          # |x| of any float property without declared bounds
+POSITION_LIMIT = 1000.0      # |x| of positions and offsets, units (frame width = 10)
+INT_MIN, INT_MAX = -(2 ** 63), 2 ** 63 - 1   # integers without declared bounds (int64)
+SEED_MAX = 2 ** 63 - 1       # seeds lie in [0, 2**63)
+MAX_ELEMENTS = 256           # elements in one spec
+
 ELEMENT_TYPES = (
     "GLOW", "STREAKS", "GHOSTS", "RING", "SHIMMER",
     "HOOP", "IRIS", "CAUSTIC", "IMAGE", "LENS_DIRT",
@@ -19,13 +27,29 @@ ELEMENT_TYPES = (
 
 @dataclass(frozen=True)
 class Prop:
-    """One property: kind, default and hard bounds (None = unbounded)."""
+    """One property: kind, default and hard bounds.
+
+    A float or int property that leaves ``lo`` / ``hi`` out gets the finite
+    default bounds above (``FLOAT_LIMIT``, int64), so every number is bounded.
+    """
 
     kind: str
     default: Any
     lo: float | None = None
     hi: float | None = None
     doc: str = ""
+
+    def __post_init__(self):
+        if self.kind == "float":
+            limits = (-FLOAT_LIMIT, FLOAT_LIMIT)
+        elif self.kind in ("int", "enum", "bool"):
+            limits = (INT_MIN, INT_MAX)
+        else:
+            return
+        if self.lo is None:
+            object.__setattr__(self, "lo", limits[0])
+        if self.hi is None:
+            object.__setattr__(self, "hi", limits[1])
 
 
 def _f(default, lo=None, hi=None, doc=""):
@@ -34,6 +58,14 @@ def _f(default, lo=None, hi=None, doc=""):
 
 def _i(default, lo=None, hi=None, doc=""):
     return Prop("int", int(default), lo, hi, doc)
+
+
+def _seed(doc="seed of the cell noise"):
+    return Prop("int", 0, 0, SEED_MAX, doc)
+
+
+def _pos(default, doc=""):
+    return Prop("float", float(default), -POSITION_LIMIT, POSITION_LIMIT, doc)
 
 
 def _b(default, doc=""):
@@ -48,9 +80,9 @@ COMMON = {
     "use_global_color": _f(1.0, 0.0, 1.0, "mix factor towards the flare's global colour"),
     "light_falloff": _f(1.0, 0.0, 100.0, "power of the brightness decrease"),
     "interpolation": Prop("enum", 0, 0, 3, "falloff curve: 0 linear, 1 stepped, 2 smooth, 3 smoother"),
-    "position": _f(0.0, doc="along the light-centre axis: 0 light, 1 centre, 2 mirrored"),
-    "location_x": _f(0.0, doc="offset, units"),
-    "location_y": _f(0.0, doc="offset, units"),
+    "position": _pos(0.0, doc="along the light-centre axis: 0 light, 1 centre, 2 mirrored"),
+    "location_x": _pos(0.0, doc="offset, units"),
+    "location_y": _pos(0.0, doc="offset, units"),
     "lock_x": _f(0.0, 0.0, 1.0, "how much the element ignores axis movement in x"),
     "lock_y": _f(0.0, 0.0, 1.0, "how much the element ignores axis movement in y"),
     "rotation": _f(0.0, doc="radians, counter-clockwise"),
@@ -73,18 +105,18 @@ _SPECTRUM = {
 }
 _RANDOM = {
     "random_rot": _f(0.0, doc="random rotation amount (x pi)"),
-    "random_rot_seed": _i(0),
-    "random_scale": _f(0.0, doc="random scale amount 0..1"),
-    "random_scale_seed": _i(0),
+    "random_rot_seed": _seed(),
+    "random_scale": _f(0.0, 0.0, 1.0, "random scale amount 0..1"),
+    "random_scale_seed": _seed(),
 }
 _RING = {
     "ring_ray_count": _i(120, 0, 1000, "dashes around the ring; 0 = continuous"),
     "ring_ray_length": _f(0.4, 0.0, 1.0, "radial length of the dashes, fraction of the radius"),
     "ring_random_length": _f(0.0, 0.0, 1.0),
-    "ring_length_seed": _i(0),
+    "ring_length_seed": _seed(),
     "ring_ray_width": _f(1.0, 0.0, 1.0, "dash width, fraction of the spacing"),
     "ring_random_width": _f(0.5, 0.0, 1.0),
-    "ring_width_seed": _i(0),
+    "ring_width_seed": _seed(),
     "distortion": _f(0.0, 0.0, 10.0, "noise warp of the radius"),
     "noise_scale": _f(1.0, 0.0, 1000.0),
     **{**_SPECTRUM, "use_spectrum": _f(1.0, 0.0, 1.0, "blend towards a rainbow")},
@@ -101,12 +133,12 @@ SPECIAL: dict[str, dict[str, Prop]] = {
     "GHOSTS": {
         "image": _TEXTURE,
         "ghosts_count": _i(10, 1, 30),
-        "ghosts_distance": _f(0.2, doc="spacing along the axis"),
-        "ghosts_random_distance": _f(0.0),
-        "ghosts_random_x": _f(0.0, doc="xy jitter, units"),
-        "ghosts_random_y": _f(0.0, doc="xy jitter, units"),
-        "ghosts_random_loc_seed": _i(0),
-        "ghosts_random_col_seed": _i(0),
+        "ghosts_distance": _pos(0.2, doc="spacing along the axis"),
+        "ghosts_random_distance": _pos(0.0),
+        "ghosts_random_x": _pos(0.0, doc="xy jitter, units"),
+        "ghosts_random_y": _pos(0.0, doc="xy jitter, units"),
+        "ghosts_random_loc_seed": _seed(),
+        "ghosts_random_col_seed": _seed(),
         "ghosts_color_a": Prop("color", (0.02, 0.98, 0.115, 1.0), doc="colour ramp start"),
         "ghosts_color_b": Prop("color", (0.002, 0.192, 1.0, 1.0), doc="colour ramp end"),
         **_RANDOM,
@@ -115,7 +147,7 @@ SPECIAL: dict[str, dict[str, Prop]] = {
         "shimmer_complexity": _i(16, 3, 1000, "rays per layer"),
         "shimmer_width": _f(1.0, 1.0, 100.0, "ray sharpness"),
         "shimmer_length": _f(0.5, 0.0, 1.0, "random ray length"),
-        "shimmer_length_seed": _i(0),
+        "shimmer_length_seed": _seed(),
         "shimmer_speed": _f(0.0, doc="animation only"),
         "interpolation2": Prop("enum", 0, 0, 3, "ray profile curve"),
         **_COMPLETION,

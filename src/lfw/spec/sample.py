@@ -13,7 +13,7 @@ import numpy as np
 from lfw.spec.model import FlareSpec, FlareTemplate
 from lfw.spec.parse import resolve_texture_path
 from lfw.spec.properties import GLOBAL, element_props
-from lfw.spec.values import RGB, is_random, sample_value
+from lfw.spec.values import HSV, RGB, is_random, sample_value
 
 _GLOBAL_SLOT = 1 << 20
 
@@ -27,6 +27,8 @@ def _concrete(value, seed, slot, name):
         return sample_value(value, _stream(seed, slot, name))
     if isinstance(value, RGB):
         return tuple(float(c) for c in value.components[:3])
+    if isinstance(value, HSV):  # a fixed HSV colour: converted, no draws
+        return sample_value(value, None)
     return value
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from lfw.spec.model import SpecError
 from lfw.textures import dirt, procedural
 
 _POLY = re.compile(r"^poly_([a-z]+)_smt(\d)\.png$", re.IGNORECASE)
@@ -18,8 +19,8 @@ BUILTIN_TEXTURES = tuple(
 )
 
 
-class TextureError(ValueError):
-    """A texture could not be found or read."""
+class TextureError(SpecError):
+    """A texture could not be found or read (a spec problem: the spec names it)."""
 
 
 def _poly_parts(name: str):
@@ -54,11 +55,15 @@ def load_texture(name: str) -> np.ndarray:
 def _read_user_texture(path: str) -> np.ndarray:
     from lfw.colorspace import srgb_to_linear
     p = Path(path)
-    if not p.is_file():
-        raise TextureError(f"texture {path!r} is neither a built-in texture nor a readable image file")
+    try:
+        found = p.is_file()
+    except (OSError, ValueError):  # a name too long, with a NUL byte, or not encodable
+        found = False
+    if not found:
+        raise TextureError(f"texture {_short(path)} is neither a built-in texture nor a readable image file")
     img = cv2.imdecode(np.fromfile(str(p), dtype=np.uint8), cv2.IMREAD_UNCHANGED)
     if img is None:
-        raise TextureError(f"texture {path!r} is not an image OpenCV can read")
+        raise TextureError(f"texture {_short(path)} is not an image OpenCV can read")
     scale = 255.0 if img.dtype == np.uint8 else 65535.0
     img = img.astype(np.float32) / scale
     if img.ndim == 2:
@@ -71,6 +76,11 @@ def _read_user_texture(path: str) -> np.ndarray:
     if np.allclose(rgb[..., 0], rgb[..., 1]) and np.allclose(rgb[..., 1], rgb[..., 2]):
         return np.ascontiguousarray(rgb[..., 0])
     return np.ascontiguousarray(rgb, dtype=np.float32)
+
+
+def _short(name: str, limit: int = 80) -> str:
+    text = repr(name)
+    return text if len(text) <= limit else text[:limit - 4] + "...'"
 
 
 @lru_cache(maxsize=256)

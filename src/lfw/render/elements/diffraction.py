@@ -54,7 +54,9 @@ def element_psf(el: dict) -> np.ndarray:
     FFT stack per sample.
     """
     lamp = LAMPS[int(el["light_spectrum"]) % len(LAMPS)]
-    return cached_psf(int(el["aperture_blades"]), round(el["aperture_roundness"] * 20) / 20, 0.0,
+    blades = int(el["aperture_blades"])
+    blades = blades if blades >= 3 else 0  # 1 or 2 blades cannot close a polygon: a circular aperture
+    return cached_psf(blades, round(el["aperture_roundness"] * 20) / 20, 0.0,
                       int(el["dust_count"]), round(el["dust_size"], 2), round(el["dust_opacity"], 2),
                       int(el["scratch_count"]), round(el["scratch_width"], 2), round(el["scratch_opacity"], 2),
                       round(el["defocus"] * 4) / 4, int(el["aperture_seed"]), lamp,

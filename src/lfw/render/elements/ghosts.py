@@ -16,7 +16,9 @@ import math
 import numpy as np
 
 from lfw.noise import cell_noise
-from lfw.render.context import axis_point, element_color, element_gain, element_rotation, element_scale
+from lfw.render.context import (
+    axis_point, element_color, element_gain, element_rotation, element_scale, reduce_angle,
+)
 from lfw.render.sprite import draw_sprite
 
 
@@ -39,7 +41,7 @@ def ghost_layout(el: dict, ctx) -> list[dict]:
         t = (cell_noise(el["ghosts_random_col_seed"] + i) + 1.0) / 2.0
         ghosts.append({
             "center": (cx, cy), "radius": (sx * k, sy * k),
-            "rotation": rot0 + el["random_rot"] * math.pi * cell_noise(el["random_rot_seed"] + i),
+            "rotation": reduce_angle(rot0 + el["random_rot"] * math.pi * cell_noise(el["random_rot_seed"] + i)),
             "base": ca * (1 - t) + cb * t,
         })
     return ghosts

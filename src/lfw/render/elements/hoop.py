@@ -14,7 +14,7 @@ COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
 
 import math
 
-from lfw.render.context import element_center, element_rotation
+from lfw.render.context import element_center, element_rotation, reduce_angle
 from lfw.render.elements.ring import render_ring
 
 
@@ -23,7 +23,7 @@ def hoop_gap_angle(el: dict, ctx, center_units) -> float:
     lx, ly = ctx.light
     cx, cy = center_units
     towards_light = math.atan2(ly - cy, lx - cx) if (lx, ly) != (cx, cy) else ctx.light_angle
-    return towards_light + el["rotation"]
+    return reduce_angle(towards_light + el["rotation"])
 
 
 def render(el: dict, ctx, canvas) -> None:

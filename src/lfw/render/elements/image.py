@@ -22,6 +22,8 @@ import numpy as np
 from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale
 from lfw.textures import load_texture, texture_mip
 
+MAX_BLUR_SIGMA = 8.0  # px: blurs wider than this run on a texture shrunk to match (same look, bounded cost)
+
 
 @lru_cache(maxsize=64)
 def feathered_texture(name: str, level: int, feather: float) -> tuple[np.ndarray, float]:
@@ -34,6 +36,12 @@ def feathered_texture(name: str, level: int, feather: float) -> tuple[np.ndarray
     sigma = feather / 100.0 * tex.shape[1]
     if sigma < 0.3:
         return tex, 1.0
+    if sigma > MAX_BLUR_SIGMA:  # a wide blur is smooth: blur a smaller copy (bounded cost), the warp upsamples
+        k = MAX_BLUR_SIGMA / sigma
+        h, w = tex.shape[:2]
+        small = cv2.resize(tex, (max(1, round(w * k)), max(1, round(h * k))), interpolation=cv2.INTER_AREA)
+        sigma *= small.shape[1] / w
+        tex = small
     pad = int(math.ceil(3 * sigma))
     padded = cv2.copyMakeBorder(tex, pad, pad, pad, pad, cv2.BORDER_CONSTANT, value=0)
     blurred = cv2.GaussianBlur(padded, (0, 0), sigma)

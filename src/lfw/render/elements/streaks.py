@@ -34,7 +34,8 @@ def streak_angles(el: dict, rotation: float) -> tuple[np.ndarray, np.ndarray]:
     i = np.arange(n)
     angles = math.pi / n * i + el["random_rot"] * math.pi * cell_noise(el["random_rot_seed"] + 10 * i) + rotation
     lengths = 1.0 + (np.abs(cell_noise(el["random_scale_seed"] + 20 * i)) - 1.0) * el["random_scale"]
-    return np.asarray(angles, float), np.asarray(lengths, float)
+    # float64 reduction keeps the float32 kernels exact; a length is never negative
+    return np.fmod(np.asarray(angles, float), 2 * math.pi), np.maximum(np.asarray(lengths, float), 0.0)
 
 
 def render(el: dict, ctx, canvas) -> None:
@@ -58,6 +59,10 @@ def render(el: dict, ctx, canvas) -> None:
     d = np.sqrt(np.maximum(d2, eps * eps)).astype(np.float32)
     p = el["light_falloff"]
     angles, lengths = streak_angles(el, element_rotation(el, ctx))
+    keep = lengths > 1e-6
+    if not keep.any():
+        return
+    angles, lengths = angles[keep], lengths[keep]
     if np.allclose(lengths, lengths[0]):
         # Separable: one angular profile (a table over the angle) times one radial profile.
         theta = np.arctan2(dy, dx)
@@ -91,6 +96,7 @@ def angular_table(angles: np.ndarray, w: float, bins: int = 8192) -> np.ndarray:
 
 def _radial(d: np.ndarray, length: float, falloff: float, interpolation: int) -> np.ndarray:
     """Brightness along a ray at distance d (units) for a streak of half-length ``length``."""
-    base = np.minimum((np.float32(REACH * length) / d) ** np.float32(falloff), np.float32(CORE_CAP))
+    ratio = np.maximum(np.float32(REACH * length) / d, np.float32(0.0))  # a power of a negative base is NaN
+    base = np.minimum(ratio ** np.float32(falloff), np.float32(CORE_CAP))
     t = np.clip((1.0 - d / np.float32(length)) / np.float32(TAPER), 0.0, 1.0)
     return base * shape_curve(t, interpolation if interpolation else 2)

@@ -67,7 +67,8 @@ def psf_mono(pupil_complex: np.ndarray, pad_factor: int = 2) -> np.ndarray:
     padded[o:o + n, o:o + n] = pupil
     field = scipy.fft.fftshift(scipy.fft.fft2(scipy.fft.ifftshift(padded), workers=-1))
     psf = field.real * field.real + field.imag * field.imag  # float32
-    return psf / np.float32(psf.sum(dtype=np.float64))
+    total = psf.sum(dtype=np.float64)
+    return psf / np.float32(total) if total > 0 else psf  # an opaque pupil (dust, scratches) passes no light
 
 
 def _magnify(psf: np.ndarray, k: float, out_size: int) -> np.ndarray:
@@ -129,8 +130,9 @@ def _psf_spectral(spec, wavelengths, spectrum, out_size, pad_factor, reference_n
     n, h, w = stack.shape
     img = (stack.reshape(n, h * w).T @ colours.astype(np.float32)).reshape(h, w, 3)
     lum = float(np.sum(img.astype(np.float64) @ SRGB_LUMINANCE))
-    if lum <= 0.0:
+    if lum <= 0.0 and stack.any():
         raise ValueError("spectrum has no visible energy at these wavelengths")
+    lum = lum if lum > 0.0 else 1.0  # an opaque pupil: a black PSF
     img = (img / lum).astype(np.float32)
     img.setflags(write=False)
     return img

@@ -10,6 +10,7 @@ from __future__ import annotations
 COMPONENT = "scattering"  # light scattered around the source
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -20,6 +21,14 @@ from lfw.render.context import (
 from lfw.render.elements._grid import add_rgb, arc_mask, box_region, offsets_units
 
 LAYER_GAINS = (1.0, 0.5)
+PROFILE_BINS = 16384  # profile tables over 0..1
+
+
+@lru_cache(maxsize=64)
+def profile_table(mode: int, power: float) -> np.ndarray:
+    """``shape_curve(v, mode) ** power`` at ``PROFILE_BINS`` points v = 0..1, float32."""
+    v = np.linspace(0.0, 1.0, PROFILE_BINS)
+    return (shape_curve(v, int(mode)) ** float(power)).astype(np.float32)
 
 
 def render(el: dict, ctx, canvas) -> None:
@@ -42,17 +51,21 @@ def render(el: dict, ctx, canvas) -> None:
     rotation = element_rotation(el, ctx)
     step = 2 * math.pi / n
     total = np.zeros(d.shape, np.float32)
+    # Both profiles are functions of one value in 0..1: looked up in tables (bounded cost at 1000 rays).
+    radial_table = profile_table(el["interpolation"], max(el["light_falloff"], 1e-3))
+    across_table = profile_table(el["interpolation2"], sharp)
+    last = np.float32(PROFILE_BINS - 1)
     for layer, layer_gain in enumerate(LAYER_GAINS):
         offset = rotation + layer * step / 2
-        k = (theta - offset) / step
+        k = (theta - np.float32(offset)) * np.float32(1 / step)
         nearest = np.round(k)
-        a = np.abs(k - nearest) * 2.0  # 0 on a ray, 1 half way to the next
-        index = nearest.astype(np.int64) % n
+        a = np.abs(k - nearest)  # 0 on a ray, 0.5 half way to the next
+        index = nearest.astype(np.int32) % n
         lengths = 1.0 - el["shimmer_length"] * np.abs(cell_noise(el["shimmer_length_seed"] + np.arange(n) + 1000 * layer))
-        reach = (sx * lengths).astype(np.float32)[index]
-        radial = shape_curve(np.clip(1.0 - d / reach, 0.0, 1.0), el["interpolation"])
-        radial = radial ** np.float32(max(el["light_falloff"], 1e-3))
-        across = shape_curve(np.clip(1.0 - a, 0.0, 1.0), el["interpolation2"]) ** np.float32(sharp)
+        inv_reach = (1.0 / np.maximum(sx * lengths, 1e-9)).astype(np.float32)[index]
+        v = np.clip(np.float32(1.0) - d * inv_reach, 0.0, 1.0)
+        radial = radial_table[(v * last + np.float32(0.5)).astype(np.int32)]
+        across = across_table[((np.float32(1.0) - np.float32(2.0) * a) * last + np.float32(0.5)).astype(np.int32)]
         total += np.float32(layer_gain) * radial * across
     total *= arc_mask(theta, el["circular_completion"], el["completion_feather"], rotation - math.pi / 2)
     add_rgb(region, total, element_color(el, ctx) * gain)

@@ -63,27 +63,46 @@ def render(el: dict, ctx, canvas) -> None:
     if not keep.any():
         return
     angles, lengths = angles[keep], lengths[keep]
+    theta = np.arctan2(dy, dx)
     if np.allclose(lengths, lengths[0]):
         # Separable: one angular profile (a table over the angle) times one radial profile.
-        theta = np.arctan2(dy, dx)
         table = angular_table(angles, w)
-        index = ((theta + np.float32(math.pi)) * np.float32(len(table) / (2 * math.pi)) + np.float32(0.5)).astype(np.int32)
-        index &= len(table) - 1  # the angle is periodic: -pi and +pi share a bin
-        total = table[index] * _radial(d, sx * lengths[0], p, el["interpolation"])
+        total = table[_angle_index(theta, len(table))] * _radial(d, sx * lengths[0], p, el["interpolation"])
     else:
-        inv_w2 = np.float32(1.0 / (w * w))
-        total = None
+        # A sum of separable terms, each one angular and one radial table lookup per pixel
+        # (the radial table is log-spaced in d): the cost stays bounded with 30 streaks.
+        a_index = _angle_index(theta, ANGLE_BINS)
+        d_index, d_grid = _log_distance_index(d, eps, float(d.max()))
+        total = np.zeros(d.shape, np.float32)
         for angle, length in zip(angles, lengths):
-            c, s = np.float32(math.cos(angle)), np.float32(math.sin(angle))
-            u = dx * c + dy * s
-            v = dy * c - dx * s
-            u2 = u * u
-            g = u2 / (u2 + v * v * inv_w2 + np.float32(1e-12)) * _radial(d, sx * length, p, el["interpolation"])
-            total = g if total is None else total + g
+            a_table = angular_table(np.array([angle]), w, ANGLE_BINS)
+            r_table = _radial(d_grid, sx * length, p, el["interpolation"]).astype(np.float32)
+            total += a_table[a_index] * r_table[d_index]
     add_rgb(region, total, rgb)
 
 
-def angular_table(angles: np.ndarray, w: float, bins: int = 8192) -> np.ndarray:
+ANGLE_BINS = 8192      # angular table resolution (a power of two)
+DISTANCE_BINS = 16384  # log-spaced radial table: neighbouring bins differ by < 0.1 % in distance
+
+
+def _angle_index(theta: np.ndarray, bins: int) -> np.ndarray:
+    """Table bin of each angle (radians, -pi..pi); -pi and +pi share a bin."""
+    index = ((theta + np.float32(math.pi)) * np.float32(bins / (2 * math.pi)) + np.float32(0.5)).astype(np.int32)
+    index &= bins - 1
+    return index
+
+
+def _log_distance_index(d: np.ndarray, d_min: float, d_max: float):
+    """(bin of each distance, bin centre distances): ``DISTANCE_BINS`` bins log-spaced over [d_min, d_max]."""
+    lo, hi = math.log(d_min), math.log(max(d_max, d_min * 1.0001))
+    k = (DISTANCE_BINS - 1) / (hi - lo)
+    index = ((np.log(d) - np.float32(lo)) * np.float32(k) + np.float32(0.5)).astype(np.int32)
+    np.clip(index, 0, DISTANCE_BINS - 1, out=index)
+    grid = np.exp(lo + np.arange(DISTANCE_BINS) / k).astype(np.float32)
+    return index, grid
+
+
+def angular_table(angles: np.ndarray, w: float, bins: int = ANGLE_BINS) -> np.ndarray:
     """Sum over streaks of ``1 / (1 + (tan(theta - angle) / w)**2)`` at ``bins``
     angles ``-pi + 2 pi k / bins`` (``bins`` a power of two)."""
     theta = -math.pi + 2 * math.pi * np.arange(bins) / bins
@@ -97,6 +116,7 @@ def angular_table(angles: np.ndarray, w: float, bins: int = 8192) -> np.ndarray:
 def _radial(d: np.ndarray, length: float, falloff: float, interpolation: int) -> np.ndarray:
     """Brightness along a ray at distance d (units) for a streak of half-length ``length``."""
     ratio = np.maximum(np.float32(REACH * length) / d, np.float32(0.0))  # a power of a negative base is NaN
-    base = np.minimum(ratio ** np.float32(falloff), np.float32(CORE_CAP))
+    with np.errstate(over="ignore"):  # the core overflows to inf before the cap
+        base = np.minimum(ratio ** np.float32(falloff), np.float32(CORE_CAP))
     t = np.clip((1.0 - d / np.float32(length)) / np.float32(TAPER), 0.0, 1.0)
     return base * shape_curve(t, interpolation if interpolation else 2)

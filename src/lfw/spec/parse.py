@@ -15,6 +15,7 @@ from lfw.spec.properties import ELEMENT_TYPES, GLOBAL, LABELS, MAX_ELEMENTS, Pro
 from lfw.spec.values import HSV, RGB, Choice, RandInt, Uniform
 
 RANGE_KEYS = ("uniform", "randint", "choice", "hsv")
+TINY = 1e-30  # floats smaller in magnitude read as 0
 MAX_DEPTH = 32  # nesting of JSON lists/objects; a spec needs about 6 (a choice of ranges in an element)
 
 
@@ -208,6 +209,8 @@ def _number(raw, prop, path, problems):
         value = int(raw)
     else:
         value = float(raw)
+        if abs(value) < TINY:  # below float32's range: read as 0 so no kernel divides by a zero it did not expect
+            value = 0.0
     if prop.lo is not None and value < prop.lo:
         if prop.lo == 0:
             problems.add(path, f"must not be negative, got {value}")

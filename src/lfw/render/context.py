@@ -118,13 +118,26 @@ def shape_curve(v: np.ndarray, mode: int) -> np.ndarray:
     return v
 
 
-def spectrum(t: np.ndarray) -> np.ndarray:
+SPECTRUM_BINS = 4096  # the rainbow is smooth: a table lookup is within 0.2 % of the formula
+
+
+def spectrum_exact(t: np.ndarray) -> np.ndarray:
     """Rainbow colour for t in 0..1 (red .. violet), linear RGB, shape t.shape + (3,)."""
     h = np.clip(t, 0.0, 1.0) * 0.8
     r = np.clip(np.abs(h * 6 - 3) - 1, 0, 1)
     g = np.clip(2 - np.abs(h * 6 - 2), 0, 1)
     b = np.clip(2 - np.abs(h * 6 - 4), 0, 1)
     return np.stack([r, g, b], axis=-1).astype(np.float32) ** 2.2
+
+
+_SPECTRUM_TABLE = spectrum_exact(np.linspace(0.0, 1.0, SPECTRUM_BINS))
+
+
+def spectrum(t: np.ndarray) -> np.ndarray:
+    """:func:`spectrum_exact` looked up in a table (a per-pixel ``pow`` of three channels costs
+    more than the rest of a RING), shape t.shape + (3,), float32."""
+    index = (np.clip(t, 0.0, 1.0) * np.float32(SPECTRUM_BINS - 1) + np.float32(0.5)).astype(np.int32)
+    return _SPECTRUM_TABLE[index]
 
 
 def border_fade(ctx: FlareContext, detect_borders: bool, border_distance: float) -> float:

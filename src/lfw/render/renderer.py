@@ -8,7 +8,7 @@ import numpy as np
 
 from lfw.render.canvas import Canvas
 from lfw.render.context import FlareContext, border_fade
-from lfw.render.elements import ELEMENT_RENDERERS
+from lfw.render.elements import COMPONENTS, ELEMENT_COMPONENTS, ELEMENT_RENDERERS
 from lfw.render.frame import Frame
 from lfw.spec.model import FlareSpec, SpecError
 
@@ -59,7 +59,54 @@ def _non_finite_culprit(flares, frame: Frame) -> str:
     return "the renderer produced NaN or infinite values (the sum overflowed); lower the intensities"
 
 
-def _render_into(canvas: Canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
+def render_flare_layers(spec: FlareSpec, width: int, height: int,
+                        light_px: tuple[float, float]) -> dict[str, np.ndarray]:
+    """One flare split by component: ``{"source", "scattering", "reflective"}`` ->
+    float32 (height, width, 3) linear-light HDR layers, >= 0, whose sum is
+    :func:`render_flare` (to float rounding). A component no element has is black."""
+    return render_flares_layers([(spec, light_px)], width, height)
+
+
+def render_flares_layers(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int,
+                         height: int) -> dict[str, np.ndarray]:
+    """Several flares added together, split by component (see :func:`render_flare_layers`).
+
+    Each element draws into the canvas of its module's ``COMPONENT``: one
+    render gives every layer, and the flare is their sum.
+    """
+    if width <= 0 or height <= 0:
+        raise ValueError(f"image size must be positive, got {width}x{height}")
+    frame = Frame(int(width), int(height))
+    canvases = _ComponentCanvases(frame)
+    for spec, light_px in flares:
+        _render_into(canvases, spec, frame, light_px)
+    return {name: canvases[name].result() if name in canvases.made else
+            np.zeros((frame.height, frame.width, 3), np.float32) for name in COMPONENTS}
+
+
+class _ComponentCanvases(dict):
+    """Component -> Canvas, each made when an element first draws into it."""
+
+    def __init__(self, frame: Frame):
+        super().__init__()
+        self.frame, self.made = frame, set()
+
+    def __missing__(self, name: str) -> Canvas:
+        self.made.add(name)
+        canvas = self[name] = Canvas(self.frame)
+        return canvas
+
+
+def sum_layers(layers: dict[str, np.ndarray]) -> np.ndarray:
+    """The whole flare from its layers: source + scattering + reflective, in that order."""
+    total = np.add(layers[COMPONENTS[0]], layers[COMPONENTS[1]])
+    for name in COMPONENTS[2:]:
+        total += layers[name]
+    return total
+
+
+def _render_into(canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
+    """Add one flare's elements into ``canvas`` (one Canvas, or a dict component -> Canvas)."""
     g = spec.globals
     ctx = FlareContext(frame=frame, light_px=(float(light_px[0]), float(light_px[1])),
                        color=tuple(g["color"][:3]), scale=g["scale"], intensity=g["intensity"])
@@ -75,4 +122,5 @@ def _render_into(canvas: Canvas, spec: FlareSpec, frame: Frame, light_px) -> Non
         renderer = ELEMENT_RENDERERS.get(element["type"])
         if renderer is None:
             raise NotImplementedError(f"element type {element['type']} has no renderer yet")
-        renderer(element, ctx, canvas)
+        target = canvas[ELEMENT_COMPONENTS[element["type"]]] if isinstance(canvas, dict) else canvas
+        renderer(element, ctx, target)

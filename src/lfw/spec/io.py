@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import os
+from itertools import islice
 from pathlib import Path
 
 from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
@@ -23,9 +24,7 @@ def load_spec(name_or_path: str | os.PathLike, *, strict: bool = False) -> Flare
     if not _exists(path):
         preset = preset_path(str(name_or_path)) if _plain_name(str(name_or_path)) else None
         if preset is None:
-            from lfw.presets import preset_names
-            raise SpecError([f"no such file, and not a preset name (presets: {', '.join(preset_names())})"],
-                            _short(str(name_or_path)))
+            raise SpecError([_not_found_message(path)], _short(str(name_or_path)))
         path = preset
     text = read_text_file(path, what="spec")
     return loads_spec(text, source=str(path), base_dir=path.resolve().parent, strict=strict)
@@ -44,6 +43,26 @@ def _plain_name(name: str) -> bool:
 
 def _short(name: str, limit: int = 200) -> str:
     return name if len(name) <= limit else name[:limit - 3] + "..."
+
+
+def _not_found_message(path: Path) -> str:
+    """'no such file' with the closest preset or sibling spec file, and the preset list."""
+    from lfw.presets import preset_names
+    from lfw.suggest import closest
+    names = preset_names()
+    if not _plain_name(path.name):  # a hostile name: no hints (and no file-system look-ups with it)
+        return f"no such file, and not a preset name (presets: {', '.join(names)})"
+    siblings = []
+    try:
+        if path.parent.is_dir():  # a misspelt file name next to real ones (first 1000 looked at)
+            siblings = [p.stem for p in islice(path.parent.glob("*.json"), 1000)]
+    except (OSError, ValueError):
+        pass
+    stem = path.name[:-5] if path.name.endswith(".json") else path.name
+    sibling = closest(stem, siblings)
+    match = str(path.parent / f"{sibling}.json") if sibling else closest(stem, names)
+    hint = f"; did you mean {match}?" if match else ""
+    return f"no such file, and not a preset name{hint} (presets: {', '.join(names)})"
 
 
 def loads_spec(text: str, *, source: str | None = None, base_dir: Path | None = None,

@@ -16,9 +16,10 @@ class SpecError(ValueError):
     :data:`MAX_PROBLEMS_SHOWN` problems (a hostile file can hold millions).
     """
 
-    def __init__(self, problems: list[str] | str, source: str | None = None):
+    def __init__(self, problems: list[str] | str, source: str | None = None, *, warnings=()):
         self.problems = [problems] if isinstance(problems, str) else list(problems)
         self.source = source
+        self.warnings = list(warnings)  # what would only have been a warning, shown with the errors
         where = f"{source}: " if source else ""
         if len(self.problems) == 1:
             text = where + self.problems[0]
@@ -28,6 +29,7 @@ class SpecError(ValueError):
             text = where + f"{len(self.problems)} problems:\n  " + "\n  ".join(shown)
             if more:
                 text += f"\n  ... and {more} more"
+        text += "".join(f"\n  warning: {w}" for w in self.warnings[:MAX_PROBLEMS_SHOWN])
         super().__init__(text)
 
 

@@ -141,6 +141,10 @@ SPECIAL: dict[str, dict[str, Prop]] = {
         "ghosts_random_col_seed": _seed(),
         "ghosts_color_a": Prop("color", (0.02, 0.98, 0.115, 1.0), doc="colour ramp start"),
         "ghosts_color_b": Prop("color", (0.002, 0.192, 1.0, 1.0), doc="colour ramp end"),
+        "ghosts_softness": _f(0.0, 0.0, 1.0, "edge feather, fraction of the ghost's radius; 0 = the texture's edge"),
+        "ghosts_rim": _f(0.0, 0.0, 2.0, "extra brightness of a band inside the edge (built-in shapes; 1 doubles it)"),
+        "ghosts_chroma": _f(0.0, 0.0, 0.5, "red / blue images shifted along the axis, fraction of the ghost's distance from the centre"),
+        "ghosts_coating": Prop("enum", 0, 0, 2, "ghost colours, the residual of an MgF2 single layer or a multi-layer coating: 0 colour ramp, 1 single layer, 2 multi layer"),
         **_RANDOM,
     },
     "SHIMMER": {
@@ -202,6 +206,13 @@ from lfw.spec.physical_properties import PHYSICAL_DEFAULTS, PHYSICAL_SPECIAL  # 
 ELEMENT_TYPES = ELEMENT_TYPES + tuple(PHYSICAL_SPECIAL)
 SPECIAL.update(PHYSICAL_SPECIAL)
 TYPE_DEFAULTS.update(PHYSICAL_DEFAULTS)
+
+# The types that model a real camera's flare (light source, veiling glare, smudge streaks).
+from lfw.spec.real_properties import REAL_DEFAULTS, REAL_SPECIAL  # noqa: E402
+
+ELEMENT_TYPES = ELEMENT_TYPES + tuple(REAL_SPECIAL)
+SPECIAL.update(REAL_SPECIAL)
+TYPE_DEFAULTS.update(REAL_DEFAULTS)
 
 # Labels and add-on properties that the renderer accepts and ignores.
 LABELS = ("name", "ui_name", "type", "flare")

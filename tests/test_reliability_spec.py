@@ -329,3 +329,11 @@ def test_the_cli_prints_one_line_and_exits_2(tmp_path, capsys, text, expected, c
     err = one_line_error(capsys, argv)
     assert err.startswith(f"lfw {command}: error: {spec}: ") and expected in err
     assert not (tmp_path / "o.png").exists()
+
+
+def test_a_large_light_disc_on_a_tiny_diffraction_element_stays_small():
+    # source_size in PSF samples grows as the element shrinks: 1e-3 units asked for a 61 GiB kernel
+    img = render([{"type": "DIFFRACTION", "source_size": 5.0, "scale_x": 1e-3, "scale_y": 1e-3}])
+    assert np.isfinite(img).all()
+    big = render([{"type": "DIFFRACTION", "source_size": 5.0, "scale_x": 2, "scale_y": 2}], light=(32.0, 24.0))
+    assert np.isfinite(big).all() and big[24, 32].max() > 0

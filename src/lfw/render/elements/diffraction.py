@@ -77,7 +77,8 @@ def element_psf(el: dict, source_radius: float = 0.0) -> np.ndarray:
     samples (quantised to 0.5).
     """
     lamp = LAMPS[int(el["light_spectrum"]) % len(LAMPS)]
-    return source_psf(psf_key(el, lamp), round(source_radius * 2) / 2)
+    # a disc wider than the PSF grid only blurs it into a blob: capped, so a tiny element's kernel stays small
+    return source_psf(psf_key(el, lamp), round(min(source_radius, PSF_SIZE) * 2) / 2)
 
 
 def psf_key(el: dict, lamp: str) -> tuple:

@@ -337,3 +337,18 @@ def test_a_large_light_disc_on_a_tiny_diffraction_element_stays_small():
     assert np.isfinite(img).all()
     big = render([{"type": "DIFFRACTION", "source_size": 5.0, "scale_x": 2, "scale_y": 2}], light=(32.0, 24.0))
     assert np.isfinite(big).all() and big[24, 32].max() > 0
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("[" * 10000 + "]" * 10000, "nested too deeply"),
+    ('[{"type": "GLOW", "intensity": ' + "9" * 5000 + "}]", "malformed JSON"),
+    ('[{"type": "GLOW", "color": {"hsv": [30, 0.5, 1.0]}}, {"type": "GLOW", "rotation": 1e300}]',
+     "elements[1] (GLOW).rotation"),
+])
+def test_the_editor_open_answers_422_for_hostile_spec_text(tmp_path, text, expected):
+    from fastapi.testclient import TestClient
+    from lfw.editor.server import create_app
+    client = TestClient(create_app(parse_spec([{"type": "GLOW"}]), save_path=tmp_path / "s.json",
+                                   upload_dir=tmp_path / "u"))
+    r = client.post("/api/open", json={"text": text})
+    assert r.status_code == 422 and expected in json.dumps(r.json())

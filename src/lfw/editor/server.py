@@ -29,6 +29,7 @@ from lfw.editor.safety import TexturePolicy, split_problem, trusted_textures, va
 from lfw.editor.schema import schema_json
 from lfw.imageio import atomic_write_bytes
 from lfw.spec import FlareTemplate, SpecError, template_to_json
+from lfw.spec.io import decode_json
 
 STATIC = Path(__file__).parent / "static"
 MAX_UPLOAD_BYTES = 8 * 1024 * 1024
@@ -176,11 +177,7 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
 
     @app.post("/api/open")
     def open_spec(req: OpenRequest):
-        try:
-            data = json.loads(req.text)
-        except json.JSONDecodeError as exc:
-            raise SpecError([f"malformed JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"]) from None
-        t = validated(data)
+        t = validated(decode_json(req.text))
         return {"spec": template_to_json(t), "warnings": t.warnings, "legacy": t.legacy}
 
     @app.post("/api/export")

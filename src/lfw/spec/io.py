@@ -68,8 +68,13 @@ def _not_found_message(path: Path) -> str:
 def loads_spec(text: str, *, source: str | None = None, base_dir: Path | None = None,
                strict: bool = False) -> FlareTemplate:
     """Spec JSON text -> template; malformed JSON names line and column."""
+    return parse_spec(decode_json(text, source), source=source, base_dir=base_dir, strict=strict)
+
+
+def decode_json(text: str, source: str | None = None):
+    """JSON text -> data; any failure (malformed, nested too deeply, a 5000-digit number) is a SpecError."""
     try:
-        data = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError as exc:
         raise SpecError([f"malformed JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"], source) from None
     except RecursionError:
@@ -77,7 +82,6 @@ def loads_spec(text: str, *, source: str | None = None, base_dir: Path | None = 
                         source) from None
     except ValueError as exc:  # e.g. an integer literal of more than 4300 digits
         raise SpecError([f"malformed JSON: {exc}"], source) from None
-    return parse_spec(data, source=source, base_dir=base_dir, strict=strict)
 
 
 def template_to_json(template: FlareTemplate, *, legacy: bool = False):

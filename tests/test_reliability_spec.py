@@ -352,3 +352,13 @@ def test_the_editor_open_answers_422_for_hostile_spec_text(tmp_path, text, expec
                                    upload_dir=tmp_path / "u"))
     r = client.post("/api/open", json={"text": text})
     assert r.status_code == 422 and expected in json.dumps(r.json())
+
+
+def test_a_million_unknown_keys_give_one_short_warning():
+    el = {"type": "GLOW", **{f"k{i}x": 1 for i in range(5000)}, "intensty": 2}
+    warning, = parse_spec([el], source="s.json").warnings
+    assert "(GLOW).k0x" in warning and "(GLOW).k19x" in warning and "(GLOW).k20x" not in warning
+    assert warning.endswith("... and 4981 more")
+    with pytest.raises(SpecError) as err:
+        parse_spec([{"type": "GLOW", "intensty": 2, "x" * 5000: 1}], source="s.json", strict=True)
+    assert "did you mean intensity?" in str(err.value) and len(str(err.value)) < 1000

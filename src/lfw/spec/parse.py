@@ -10,7 +10,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
+from lfw.spec.model import MAX_PROBLEMS_SHOWN, ElementTemplate, FlareTemplate, SpecError
 from lfw.spec.properties import ELEMENT_TYPES, GLOBAL, LABELS, MAX_ELEMENTS, Prop, element_props
 from lfw.spec.values import HSV, RGB, Choice, RandInt, Uniform
 from lfw.suggest import closest, did_you_mean
@@ -76,12 +76,14 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
             elements.append(element)
 
     if strict:  # unknown keys are errors, reported with the other problems
-        problems.extend(f"{path}: unknown property{did_you_mean(key, known)} (strict: unknown properties "
-                        "are errors)" for path, key, known in unknown)
+        problems.extend(f"{_cut(path)}: unknown property{_hint(key, known, i)} (strict: unknown properties "
+                        "are errors)" for i, (path, key, known) in enumerate(unknown))
         unknown = []
     warnings = []
     if unknown:
-        warnings.append("unknown properties ignored: " + ", ".join(_with_hint(*u) for u in unknown))
+        shown = ", ".join(_with_hint(*u) for u in unknown[:MAX_PROBLEMS_SHOWN])
+        more = len(unknown) - MAX_PROBLEMS_SHOWN
+        warnings.append("unknown properties ignored: " + shown + (f" ... and {more} more" if more > 0 else ""))
     if problems:
         raise SpecError(problems, source, warnings=warnings)
     warnings = [(f"{source}: " if source else "") + w for w in warnings]
@@ -103,8 +105,17 @@ def exceeds_depth(data: Any, limit: int) -> bool:
 
 def _with_hint(path: str, key: str, known) -> str:
     """``path (did you mean NAME?)`` with the closest known key, or ``path`` alone."""
-    match = closest(key, known)
-    return f"{path} (did you mean {match}?)" if match else path
+    match = closest(key, known) if len(key) <= 100 else None
+    return f"{_cut(path)} (did you mean {match}?)" if match else _cut(path)
+
+
+def _hint(key: str, known, index: int) -> str:
+    """A did-you-mean hint for the first few unknown keys (a hostile file can hold a million)."""
+    return did_you_mean(key, known) if index < MAX_PROBLEMS_SHOWN and len(key) <= 100 else ""
+
+
+def _cut(text: str, limit: int = 200) -> str:
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def _parse_element(raw, index, problems: _Problems, unknown: list, base_dir):
@@ -116,9 +127,9 @@ def _parse_element(raw, index, problems: _Problems, unknown: list, base_dir):
         problems.add(f"elements[{index}].type", "missing; one of " + ", ".join(ELEMENT_TYPES))
         return None
     if not isinstance(etype, str) or etype.upper() not in ELEMENT_TYPES:
-        hint = did_you_mean(etype, ELEMENT_TYPES) if isinstance(etype, str) else ""
+        hint = did_you_mean(etype, ELEMENT_TYPES) if isinstance(etype, str) and len(etype) <= 100 else ""
         problems.add(f"elements[{index}].type",
-                     f"unknown element type {etype!r}{hint} (expected one of {', '.join(ELEMENT_TYPES)})")
+                     f"unknown element type {_cut(repr(etype), 80)}{hint} (expected one of {', '.join(ELEMENT_TYPES)})")
         return None
     etype = etype.upper()
     props = element_props(etype)

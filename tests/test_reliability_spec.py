@@ -362,3 +362,11 @@ def test_a_million_unknown_keys_give_one_short_warning():
     with pytest.raises(SpecError) as err:
         parse_spec([{"type": "GLOW", "intensty": 2, "x" * 5000: 1}], source="s.json", strict=True)
     assert "did you mean intensity?" in str(err.value) and len(str(err.value)) < 1000
+
+
+def test_a_choice_has_at_most_1000_options():
+    assert "intensity.choice: 1001 options; a choice may have at most 1000" in problem(
+        [{"type": "GLOW", "intensity": {"choice": [1.0] * 1001}}])
+    assert "image.choice: 1001 options" in problem([{"type": "IMAGE", "image": {"choice": ["Glow.jpg"] * 1001}}])
+    spec = sample_spec(parse_spec([{"type": "GLOW", "intensity": {"choice": [1.0] * 999 + [2.0]}}]), 0)
+    assert spec.elements[0]["intensity"] in (1.0, 2.0)

@@ -17,6 +17,7 @@ from lfw.suggest import closest, did_you_mean
 
 RANGE_KEYS = ("uniform", "randint", "choice", "hsv")
 TINY = 1e-30  # floats smaller in magnitude read as 0
+MAX_CHOICES = 1000  # options of one choice (textures included)
 MAX_DEPTH = 32  # nesting of JSON lists/objects; a spec needs about 6 (a choice of ranges in an element)
 
 
@@ -184,6 +185,8 @@ def _parse_range_object(raw: dict, prop, path, problems, base_dir):
         if not isinstance(body, list) or not body:
             problems.add(path + ".choice", f"expected a non-empty list of options, got {_show(body)}")
             return None
+        if _too_many(body, path, problems):
+            return None
         options = [parse_value(v, prop, f"{path}.choice[{i}]", problems, base_dir) for i, v in enumerate(body)]
         if any(o is None for o in options):
             return None
@@ -263,6 +266,8 @@ def _parse_color(raw, path, problems):
         if not isinstance(body, list) or not body:
             problems.add(path + ".choice", f"expected a non-empty list of colours, got {_show(body)}")
             return None
+        if _too_many(body, path, problems):
+            return None
         options = [_parse_color(v, f"{path}.choice[{i}]", problems) for i, v in enumerate(body)]
         return None if any(o is None for o in options) else Choice(tuple(options))
     if isinstance(raw, dict) and set(raw) == {"hsv"}:
@@ -311,6 +316,8 @@ def _parse_texture(raw, path, problems, base_dir):
     if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
         problems.add(path, f"expected a texture name or a list of names, got {_show(raw)}")
         return None
+    if _too_many(names, path, problems):
+        return None
     ok = True
     for i, name in enumerate(names):
         if is_builtin_texture(name):
@@ -351,6 +358,8 @@ def _parse_lens(raw, path, problems, base_dir):
     if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
         problems.add(path, f"expected a lens name or file, got {_show(raw)}")
         return None
+    if _too_many(names, path, problems):
+        return None
     for name in names:
         candidate = resolve_texture_path(name, base_dir) if base_dir is not None else None
         try:
@@ -376,6 +385,14 @@ def resolve_texture_path(name: str, base_dir: Path | None) -> Path | None:
         except (OSError, ValueError):  # a name too long, with a NUL byte, or not encodable
             continue
     return None
+
+
+def _too_many(options: list, path: str, problems) -> bool:
+    """True (and a problem) if a choice has more than ``MAX_CHOICES`` options."""
+    if len(options) <= MAX_CHOICES:
+        return False
+    problems.add(path + ".choice", f"{len(options)} options; a choice may have at most {MAX_CHOICES}")
+    return True
 
 
 def _short(name: str, limit: int = 80) -> str:

@@ -93,3 +93,13 @@ def lfw_env() -> dict:
     src = str(Path(lfw.__file__).resolve().parents[1])
     rest = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
     return {**os.environ, "PYTHONPATH": os.pathsep.join([src] + rest)}
+
+
+# Hypothesis keeps its cache in the system's temp folder: the suite never writes into the checkout.
+try:
+    import tempfile
+
+    from hypothesis.configuration import set_hypothesis_home_dir
+    set_hypothesis_home_dir(Path(tempfile.gettempdir()) / "lfw-tests-hypothesis")
+except ImportError:  # pragma: no cover - hypothesis is a test dependency
+    pass

@@ -74,7 +74,8 @@ def test_a_fixed_hsv_colour_previews_in_the_editor(tmp_path):
     from fastapi.testclient import TestClient
     from lfw.editor.server import create_app
     spec = {"elements": [{"type": "GLOW", "color": ORANGE}]}
-    client = TestClient(create_app(parse_spec(spec), save_path=tmp_path / "s.json", upload_dir=tmp_path / "u"))
+    client = TestClient(create_app(parse_spec(spec), save_path=tmp_path / "s.json", upload_dir=tmp_path / "u"),
+                        base_url="http://127.0.0.1:8765")
     r = client.post("/api/preview", json={"spec": spec})
     assert r.status_code == 200 and r.content[:3] == b"\xff\xd8\xff"
 
@@ -193,7 +194,15 @@ def test_a_texture_that_is_not_an_image_fails_validation_not_render(tmp_path):
     junk = tmp_path / "notes.png"
     junk.write_text("not an image")
     spec = write_json(tmp_path / "s.json", [{"type": "GHOSTS", "image": "notes.png"}])
-    with pytest.raises(SpecError, match=r"elements\[0\] \(GHOSTS\)\.image: texture .*notes\.png.* not an image"):
+    with pytest.raises(SpecError, match=r"elements\[0\] \(GHOSTS\)\.image: texture .*notes\.png.*not a readable image"):
+        load_spec(spec)
+
+
+def test_a_truncated_texture_with_a_good_header_fails_validation_not_render(tmp_path):
+    ok, buf = cv2.imencode(".png", (np.random.default_rng(0).random((256, 256, 3)) * 255).astype(np.uint8))
+    (tmp_path / "cut.png").write_bytes(buf.tobytes()[: len(buf) // 2])  # the header is intact, the data is not
+    spec = write_json(tmp_path / "s.json", [{"type": "IMAGE", "image": "cut.png"}])
+    with pytest.raises(SpecError, match=r"elements\[0\] \(IMAGE\)\.image: texture .*cut\.png"):
         load_spec(spec)
 
 
@@ -349,7 +358,7 @@ def test_the_editor_open_answers_422_for_hostile_spec_text(tmp_path, text, expec
     from fastapi.testclient import TestClient
     from lfw.editor.server import create_app
     client = TestClient(create_app(parse_spec([{"type": "GLOW"}]), save_path=tmp_path / "s.json",
-                                   upload_dir=tmp_path / "u"))
+                                   upload_dir=tmp_path / "u"), base_url="http://127.0.0.1:8765")
     r = client.post("/api/open", json={"text": text})
     assert r.status_code == 422 and expected in json.dumps(r.json())
 

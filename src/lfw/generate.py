@@ -24,6 +24,7 @@ from lfw.composite import composite
 from lfw.imageio import IMAGE_SUFFIXES, ImageReadError, read_rgb8
 from lfw.origins import centre_origin, random_origin
 from lfw.render import render_flares, render_flares_layers, sum_layers
+from lfw.render.renderer import light_fade
 from lfw.spec import FlareTemplate, sample_seed, sample_spec
 
 ORIGIN_MODES = ("random", "fixed", "auto", "centre")
@@ -46,6 +47,8 @@ class GenOptions:
     light source in gt/. ``color_mode``: ``spec`` (the spec's global colour) or
     ``auto`` (a light on a detected lamp takes the lamp's halo colour as its
     global colour).
+    ``max_pixels``: the image-size limit in the workers (None: their own
+    default, see :mod:`lfw.imagelimits`).
     """
 
     output: Path | None = None
@@ -61,6 +64,7 @@ class GenOptions:
     lights: tuple[int, int] = (1, 1)
     pairs: bool = False
     color_mode: str = "spec"
+    max_pixels: int | None = None
     layout: str = "paper"
     hdr: bool = False
     components: bool = False
@@ -131,9 +135,16 @@ def render_sample_flare(flares, width: int, height: int, layered: bool = False):
     return sum_layers(layers), layers
 
 
-def list_source_images(folder: Path) -> list[Path]:
-    """Images in ``folder`` (.png/.jpg/.jpeg/.bmp, any letter case), sorted by name."""
-    return sorted(p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES)
+def list_source_images(folder: Path, regular_only: bool = True) -> list[Path]:
+    """Images in ``folder`` (.png/.jpg/.jpeg/.bmp, any letter case), sorted by name.
+
+    ``regular_only=False`` also lists entries with an image suffix that are
+    not regular files (a folder ``x.jpg``, a FIFO, a link to a device), so
+    that ``lfw gen`` can report them as skipped instead of ignoring them;
+    reading one fails with :class:`~lfw.imageio.ImageReadError` (it never blocks).
+    """
+    entries = (p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
+    return sorted(p for p in entries if not regular_only or p.is_file())
 
 
 def plan_folder(images: list[Path], fmt: str, pairs: bool = False) -> list[Sample]:
@@ -237,6 +248,8 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
     record = {"seed": int(seed), "width": int(width), "height": int(height), "lights": len(lights),
               "light_seeds": [int(ls) for ls, _, _ in lights],
               "origins": [[float(o[0]), float(o[1])] for _, o, _ in lights],
+              "fades": [round(light_fade(spec, width, height, origin), 4)
+                        for spec, (_, origin, _) in zip(specs, lights)],
               "specs": [s.to_json() for s in specs],
               "composite": options.mode if clean is not None else None}
     if options.origin_mode == "auto":  # the lamp under each light (None: no lamp, random origin)
@@ -267,15 +280,18 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     from lfw import __version__
     from lfw.dataset.outputs import sample_files, write_sample
 
+    from lfw.imagelimits import pixel_limit
+
     try:
-        rendered = render_sample(template, sample, options, size)
+        with pixel_limit(options.max_pixels):
+            rendered = render_sample(template, sample, options, size)
     except ImageReadError as exc:
         return SampleResult(sample, False, str(exc), error="unreadable")
     files = sample_files(sample, options)
     try:
         write_sample(Path(options.output), files, rendered, options)
-    except OSError as exc:
-        where = Path(options.output) / files["input"]
+    except OSError as exc:  # FileWriteError names the file that failed
+        where = getattr(exc, "filename", None) or Path(options.output) / files["input"]
         return SampleResult(sample, False, f"cannot write {where}: {exc.strerror or exc}", error="write")
     record = {"file_name": files["input"]}
     for role, rel in files.items():

@@ -37,8 +37,9 @@ from pathlib import Path
 
 import numpy as np
 
+from lfw.atomicio import write_file_set
 from lfw.colorspace import encode_srgb8, encode_srgb16
-from lfw.imageio import atomic_write_bytes, encode_image
+from lfw.imageio import encode_image
 
 PAIR_FOLDERS = ("input", "gt", "flare", "mask")
 HDR_FOLDER = "flare_hdr"
@@ -114,9 +115,12 @@ def _encoders(rendered, options) -> dict:
 
 
 def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:
-    """Write a sample's files, each atomically, the flared ``input`` last."""
-    for path, encode in sample_payloads(Path(output), files, rendered, options):
-        atomic_write_bytes(path, encode())
+    """Write a sample's files as one atomic set: all present, or none.
+
+    Raises :class:`~lfw.atomicio.FileWriteError` (an OSError) naming the
+    file whose write failed; nothing of the sample is left behind.
+    """
+    write_file_set(sample_payloads(Path(output), files, rendered, options))
 
 
 def record_files(record: dict) -> list:

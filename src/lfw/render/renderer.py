@@ -6,6 +6,7 @@ from typing import Sequence
 
 import numpy as np
 
+from lfw.imagelimits import check_output_size
 from lfw.render.canvas import Canvas
 from lfw.render.context import FlareContext, border_fade
 from lfw.render.elements import COMPONENTS, ELEMENT_COMPONENTS, ELEMENT_RENDERERS
@@ -34,6 +35,7 @@ def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width
     """Several flares (each a concrete spec and its light position) added together."""
     if width <= 0 or height <= 0:
         raise ValueError(f"image size must be positive, got {width}x{height}")
+    check_output_size(width, height)
     frame = Frame(int(width), int(height))
     canvas = Canvas(frame)
     for spec, light_px in flares:
@@ -57,6 +59,20 @@ def _non_finite_culprit(flares, frame: Frame) -> str:
                 return (f"{where}elements[{i}] ({element['type']}): the renderer produced NaN or infinite "
                         "values; this is a bug in lfw's bounds, please report the spec")
     return "the renderer produced NaN or infinite values (the sum overflowed); lower the intensities"
+
+
+def _context(spec: FlareSpec, frame: Frame, light_px) -> FlareContext:
+    g = spec.globals
+    return FlareContext(frame=frame, light_px=(float(light_px[0]), float(light_px[1])),
+                        color=tuple(g["color"][:3]), scale=g["scale"], intensity=g["intensity"])
+
+
+def light_fade(spec: FlareSpec, width: int, height: int, light_px: tuple[float, float]) -> float:
+    """Brightness factor of a flare from its light's place: 1 inside the frame, falling
+    to 0 ``border_distance`` units outside it (the add-on's border fade, ``detect_borders``)."""
+    g = spec.globals
+    ctx = _context(spec, Frame(int(width), int(height)), light_px)
+    return border_fade(ctx, bool(g["detect_borders"]), g["border_distance"])
 
 
 def render_flare_layers(spec: FlareSpec, width: int, height: int,
@@ -108,8 +124,7 @@ def sum_layers(layers: dict[str, np.ndarray]) -> np.ndarray:
 def _render_into(canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
     """Add one flare's elements into ``canvas`` (one Canvas, or a dict component -> Canvas)."""
     g = spec.globals
-    ctx = FlareContext(frame=frame, light_px=(float(light_px[0]), float(light_px[1])),
-                       color=tuple(g["color"][:3]), scale=g["scale"], intensity=g["intensity"])
+    ctx = _context(spec, frame, light_px)
     fade = border_fade(ctx, bool(g["detect_borders"]), g["border_distance"])
     if fade <= 0:
         return

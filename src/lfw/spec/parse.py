@@ -307,6 +307,7 @@ def _component(raw, prop, path, problems, wrap=False):
 
 def _parse_texture(raw, path, problems, base_dir):
     from lfw.textures import is_builtin_texture
+    from lfw.textures.library import texture_file_problem
     if isinstance(raw, dict) and set(raw) == {"choice"}:
         raw = raw["choice"]
         as_choice = True
@@ -328,7 +329,8 @@ def _parse_texture(raw, path, problems, base_dir):
             problems.add(sub, f"texture {_short(name)} is neither a built-in texture nor a readable image file")
             ok = False
             continue
-        problem = _texture_problem(str(resolved))
+        # the header first (no decoding past the pixel limit), then a decode: render cannot fail on it
+        problem = texture_file_problem(resolved, name) or _texture_problem(str(resolved))
         if problem:
             problems.add(sub, problem)
             ok = False

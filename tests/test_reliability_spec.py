@@ -379,3 +379,11 @@ def test_a_choice_has_at_most_1000_options():
     assert "image.choice: 1001 options" in problem([{"type": "IMAGE", "image": {"choice": ["Glow.jpg"] * 1001}}])
     spec = sample_spec(parse_spec([{"type": "GLOW", "intensity": {"choice": [1.0] * 999 + [2.0]}}]), 0)
     assert spec.elements[0]["intensity"] in (1.0, 2.0)
+
+
+def test_a_huge_scatter_streak_is_cut_to_the_frame():
+    # half its strip was 8 million px across (a 26 GiB array at 1920x1080): now only what reaches the frame
+    el = {"type": "SCATTER_STREAK", "scale_x": 50, "scale_y": 50, "streak_widening": 20, "spectral_spread": 2,
+          "streak_haze": 10, "streak_count": 8, "streak_angle_spread": 3.2}
+    img = render({"scale": 100, "detect_borders": 0, "elements": [el]}, light=(5.0, 5.0))
+    assert np.isfinite(img).all() and img.min() > 0  # the streak's core covers the whole frame

@@ -61,12 +61,17 @@ def along(a: np.ndarray, length: float, falloff: float, knee: float = 0.05) -> n
 
 def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,
           step_u: float, step_v: float, haze: float = 0.0, knee: float = 0.05,
-          balance: float = 0.0) -> tuple[np.ndarray, float, float]:
-    """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px)."""
-    half_v = SIGMAS * width_px * max((1 + widening) * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0)
-    nu = max(2, int(math.ceil(2 * length_px / step_u)))
+          balance: float = 0.0, max_half: float = math.inf) -> tuple[np.ndarray, float, float]:
+    """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px).
+
+    ``max_half`` (px) cuts both extents to what can reach the frame, so a huge streak costs
+    no more than one that spans the frame.
+    """
+    half_v = min(SIGMAS * width_px * max((1 + widening) * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0), max_half)
+    half_u = min(length_px, max_half)
+    nu = max(2, int(math.ceil(2 * half_u / step_u)))
     nv = max(2, int(math.ceil(2 * half_v / step_v)))
-    a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * length_px / nu) - length_px
+    a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * half_u / nu) - half_u
     v = (np.arange(nv, dtype=np.float32) + 0.5) * (2 * half_v / nv) - half_v
     width = width_px * (1 + widening * np.exp(-np.abs(a) / (NEAR * length_px)))
     amp = along(a, length_px, falloff, knee) * (1.0 + np.float32(balance) * np.sign(a))
@@ -81,7 +86,7 @@ def strip(length_px: float, width_px: float, widening: float, falloff: float, sp
     if haze > 0:
         z = v[:, None] / np.float32(HAZE_WIDTH * width_px)  # the haze does not widen near the light
         out += (np.float32(haze) * amp[None, :] * np.exp(-0.5 * z * z))[..., None]
-    return out, length_px, half_v
+    return out, half_u, half_v
 
 
 def bands(cx: float, cy: float, angle: float, half_u: float, half_v: float, factor: int) -> list[tuple]:
@@ -111,6 +116,11 @@ def bands(cx: float, cy: float, angle: float, half_u: float, half_v: float, fact
     return boxes
 
 
+def _frame_reach(frame, cx: float, cy: float) -> float:
+    """Farthest distance (px) from (cx, cy) to any point of the frame, plus a margin."""
+    return math.hypot(abs(cx - frame.width / 2) + frame.width / 2, abs(cy - frame.height / 2) + frame.height / 2) + 4.0
+
+
 def render(el: dict, ctx, canvas) -> None:
     visible = gain_and_scale(el, ctx)
     if visible is None:
@@ -131,7 +141,8 @@ def render(el: dict, ctx, canvas) -> None:
     image, half_u, half_v = strip(length_px, width_px, float(el["streak_widening"]), float(el["light_falloff"]),
                                   float(el["spectral_spread"]), step_u=f, step_v=step_v,
                                   haze=float(el["streak_haze"]), knee=float(el["streak_knee"]),
-                                  balance=float(el["streak_balance"]))
+                                  balance=float(el["streak_balance"]),
+                                  max_half=_frame_reach(ctx.frame, cx, cy))
     nv, nu = image.shape[:2]
     for angle in streak_angles(el, element_rotation(el, ctx)):
         c, s = math.cos(angle), math.sin(angle)

@@ -4,7 +4,8 @@ Property-aware generation: real element types and property names (taken
 from the registry, so new types are covered once they are declared) with
 values from edge cases — bounds and just past them, huge, tiny, negative,
 NaN and infinity literals, integers beyond float range, wrong types, nested
-ranges and choices, HSV colours — plus raw malformed bytes. Every spec goes
+ranges and choices, HSV colours; one spec in five has every number at its upper bound
+(cost and memory bombs) — plus raw malformed bytes. Every spec goes
 through ``load_spec -> sample_spec -> render_flare`` (48x32) and must either
 be rejected with :class:`lfw.SpecError` or render finite, non-negative light.
 Hypothesis' per-example ``deadline`` (2 s) is the time bound. A few specs go
@@ -161,7 +162,21 @@ def elements(draw, gentle=False):
 
 
 @st.composite
+def extreme_element(draw):
+    """Every number of an element at its upper bound (or its default): catches cost and memory bombs."""
+    etype = draw(st.sampled_from(ELEMENT_TYPES))
+    el = {"type": etype}
+    for name, prop in element_props(etype).items():
+        if prop.kind in ("float", "int", "enum") and name != "hide":
+            el[name] = draw(st.sampled_from([prop.hi, prop.hi, prop.hi, prop.default]))
+    return el
+
+
+@st.composite
 def spec_data(draw):
+    if draw(st.integers(0, 4)) == 0:  # one spec in five: everything at its bounds, global scale too
+        scale = draw(st.sampled_from([1.0, GLOBAL["scale"].hi]))
+        return {"scale": scale, "detect_borders": 0, "elements": draw(st.lists(extreme_element(), min_size=1, max_size=2))}
     gentle = draw(st.booleans())  # half the specs valid-ish, half hostile
     els = draw(st.lists(elements(gentle), min_size=0, max_size=4))
     form = draw(st.integers(0, 9 if not gentle else 8))

@@ -146,7 +146,8 @@ def test_seeds_lie_in_0_to_2_63():
     assert "random_rot_seed: must not be negative" in problem([{"type": "STREAKS", "random_rot_seed": -1}])
     for el in ({"type": "STREAKS", "random_rot": 0.5, "random_rot_seed": SEED_MAX, "random_scale_seed": SEED_MAX},
                {"type": "GHOSTS", "ghosts_random_loc_seed": SEED_MAX, "random_rot_seed": SEED_MAX, "random_rot": 1},
-               {"type": "SHIMMER", "shimmer_length_seed": SEED_MAX}, {"type": "RING", "ring_width_seed": SEED_MAX}):
+               {"type": "SHIMMER", "shimmer_length_seed": SEED_MAX}, {"type": "RING", "ring_width_seed": SEED_MAX},
+               {"type": "SCATTER_STREAK", "streak_seed": SEED_MAX, "streak_count": 3, "streak_angle_spread": 1}):
         img = render([el])
         assert np.isfinite(img).all() and img.max() > 0
 
@@ -387,3 +388,10 @@ def test_a_huge_scatter_streak_is_cut_to_the_frame():
           "streak_haze": 10, "streak_count": 8, "streak_angle_spread": 3.2}
     img = render({"scale": 100, "detect_borders": 0, "elements": [el]}, light=(5.0, 5.0))
     assert np.isfinite(img).all() and img.min() > 0  # the streak's core covers the whole frame
+
+
+def test_a_long_thin_scatter_streak_has_a_bounded_strip():
+    from lfw.render.elements.scatter_streak import MAX_STRIP_SAMPLES, strip
+    image, half_u, half_v = strip(24000.0, 7.2, 1.0, 2.0, 2.0, step_u=1.0, step_v=1.0, haze=10.0)
+    assert image.shape[0] * image.shape[1] <= MAX_STRIP_SAMPLES and np.isfinite(image).all()
+    assert half_u == 24000.0 and image[:, image.shape[1] // 2].max() > 0.5  # still the whole streak, bright at the light

@@ -39,13 +39,15 @@ NEAR = 0.25         # widening decays over this fraction of the half length
 SIGMAS = 4.0        # strip half height, in (widest) streak widths
 MIN_WIDTH_PX = 0.7  # thinner streaks are drawn this wide (no aliasing)
 HAZE_WIDTH = 5.0    # the haze profile is this many times wider than the streak
+MAX_STRIP_SAMPLES = 2_000_000  # samples of one streak's strip (x 3 colours, float32: 24 MB)
 
 
 def streak_angles(el: dict, rotation: float) -> np.ndarray:
     """Angles of the streaks, radians counter-clockwise; the first is ``rotation``."""
     n = int(el["streak_count"])
     i = np.arange(n)
-    jitter = el["streak_angle_spread"] * cell_noise(int(el["streak_seed"]) * 31 + 7 * i + 1)
+    seed = int(el["streak_seed"]) % 2 ** 32  # the noise hashes modulo 2**32: same draws, no int64 overflow
+    jitter = el["streak_angle_spread"] * cell_noise(seed * 31 + 7 * i + 1)
     return rotation + np.where(i == 0, 0.0, jitter)
 
 
@@ -69,8 +71,9 @@ def strip(length_px: float, width_px: float, widening: float, falloff: float, sp
     """
     half_v = min(SIGMAS * width_px * max((1 + widening) * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0), max_half)
     half_u = min(length_px, max_half)
-    nu = max(2, int(math.ceil(2 * half_u / step_u)))
-    nv = max(2, int(math.ceil(2 * half_v / step_v)))
+    nv = min(max(2, int(math.ceil(2 * half_v / step_v))), MAX_STRIP_SAMPLES // 2)
+    # along the streak every feature scales with its length: a long one is sampled more coarsely (bounded cost)
+    nu = min(max(2, int(math.ceil(2 * half_u / step_u))), max(2, MAX_STRIP_SAMPLES // nv))
     a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * half_u / nu) - half_u
     v = (np.arange(nv, dtype=np.float32) + 0.5) * (2 * half_v / nv) - half_v
     width = width_px * (1 + widening * np.exp(-np.abs(a) / (NEAR * length_px)))

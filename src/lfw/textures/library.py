@@ -8,6 +8,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from lfw.spec.model import SpecError
 from lfw.textures import dirt, procedural
 
 _POLY = re.compile(r"^poly_([a-z]+)_smt(\d)\.png$", re.IGNORECASE)
@@ -18,8 +19,8 @@ BUILTIN_TEXTURES = tuple(
 )
 
 
-class TextureError(ValueError):
-    """A texture could not be found or read."""
+class TextureError(SpecError):
+    """A texture could not be found or read (a spec problem: the spec names it)."""
 
 
 def poly_parts(name: str):

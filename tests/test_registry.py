@@ -10,8 +10,14 @@ from __future__ import annotations
 import json
 import math
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import lfw.render.elements as elements_package
 
 from lfw.colorspace import linear_to_srgb
 from lfw.optics.lens import ALIASES, builtin_lenses
@@ -84,6 +90,9 @@ def test_every_declared_property_changes_the_pixels(etype, name):
 
 def test_every_module_is_in_the_table_and_declares_itself():
     assert ELEMENT_TYPES == tuple(ELEMENT_MODULES)
+    folder = Path(elements_package.__file__).parent
+    files = {p.stem for p in folder.glob("*.py") if not p.stem.startswith("_")}
+    assert files == {m.__name__.rsplit(".", 1)[-1] for m in ELEMENT_MODULES.values()}, "a module not in the table"
     for etype, module in ELEMENT_MODULES.items():
         assert callable(module.render) and module.COMPONENT in COMPONENTS, etype
         assert SPECIAL[etype] == module.PROPERTIES, etype
@@ -113,6 +122,22 @@ def test_a_spec_that_sets_properties_an_element_ignores_still_loads():
     assert template.elements[0].values["position"] == 0.7
     assert "position" not in shown_props("LENS_GHOSTS") and "shimmer_speed" not in shown_props("SHIMMER")
     assert "scale_y" not in shown_props("SHIMMER")
+
+
+NUMERIC = [(t, n) for t in ELEMENT_TYPES for n, p in shown_props(t).items() if p.kind in ("float", "int")]
+
+
+@settings(max_examples=60, deadline=None)
+@given(case=st.sampled_from(NUMERIC), where=st.floats(0.0, 1.0))
+def test_any_value_on_a_slider_loads_and_renders_finite_light(case, where):
+    """Whatever a slider can be set to is a valid spec and renders finite, non-negative light."""
+    etype, name = case
+    prop = element_props(etype)[name]
+    value = prop.ui[0] + where * (prop.ui[1] - prop.ui[0])
+    value = round(value) if prop.kind == "int" else value
+    template = parse_spec({"elements": [{"type": etype, name: value}]}, strict=True)
+    flare = render_flare(sample_spec(template, 0), 48, 32, (LIGHT_PX[0] / 2, LIGHT_PX[1] / 2))
+    assert np.isfinite(flare).all() and flare.min() >= 0
 
 
 def _changed_everything(etype: str) -> dict:

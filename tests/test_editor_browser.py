@@ -35,10 +35,14 @@ def _free_port() -> int:
 
 @pytest.fixture
 def server(tmp_path):
+    yield from _serve(tmp_path, "lf_delta")
+
+
+def _serve(tmp_path, spec: str):
     port = _free_port()
     save = tmp_path / "saved.json"
     proc = subprocess.Popen([sys.executable, "-m", "lfw.cli.main", "setup", "--no-browser", "--port", str(port),
-                             "--save", str(save), "--res_x", "800", "--res_y", "450", "-lf", "lf_delta"],
+                             "--save", str(save), "--res_x", "800", "--res_y", "450", "-lf", spec],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, cwd=tmp_path, env=lfw_env())
     url = f"http://127.0.0.1:{port}/"
     deadline = time.time() + 30
@@ -51,12 +55,14 @@ def server(tmp_path):
                 proc.kill()
                 pytest.fail("lfw setup did not start: " + proc.stdout.read().decode(errors="replace"))
             time.sleep(0.2)
-    yield url, save
-    proc.terminate()
     try:
-        proc.wait(10)
-    except subprocess.TimeoutExpired:
-        proc.kill()
+        yield url, save
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
 
 
 def test_edit_range_sample_save_and_render(server, tmp_path):
@@ -190,11 +196,37 @@ def test_property_rows_do_not_overlap_or_cut_their_labels(server, tmp_path, widt
         page.click('#element-props [data-prop="rotation"] button.rng')  # a float range: -0.3142 .. 0.3142
         page.wait_for_function(IDLE)
         assert page.input_value('#element-props [data-prop="rotation"] .slider.min input.num') == "-0.3142"
+        schema = json.loads(urllib.request.urlopen(url + "api/schema", timeout=5).read())
         for i in range(page.locator("#element-list li").count()):  # every element's panel
             page.click(f'#element-list li[data-index="{i}"] .name')
             kind = page.inner_text("#element-head .badge")
             problems += [f"{kind} element: {m}" for m in page.evaluate(LAYOUT_PROBLEMS, "#element-props")]
+            rows = page.locator("#element-props .prop").evaluate_all("rs => rs.map((r) => r.dataset.prop)")
+            assert rows == [p["name"] for p in schema["elements"][kind]], kind  # only what the element honours
         assert len({k.upper() for k in page.locator("#element-list li small").all_inner_texts()}) >= 10
         page.screenshot(path=str(tmp_path / f"layout-{width}.png"))
         browser.close()
     assert not problems, "\n".join(problems)
+
+
+def test_properties_an_element_ignores_are_kept_and_named_not_shown(tmp_path):
+    """A file that sets shared keys LENS_GHOSTS ignores: no slider for them, a note names them, saving keeps them."""
+    sync_api = pytest.importorskip("playwright.sync_api")
+    spec = tmp_path / "ghosts.json"
+    spec.write_text(json.dumps({"elements": [{"type": "LENS_GHOSTS", "position": 0.5, "light_falloff": 3}]}))
+    for url, save in _serve(tmp_path, str(spec)):
+        with sync_api.sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+            page = browser.new_page(viewport={"width": 1400, "height": 900})
+            page.goto(url)
+            page.wait_for_selector("#preview[data-seq]")
+            rows = page.locator("#element-props .prop").evaluate_all("rs => rs.map((r) => r.dataset.prop)")
+            assert "position" not in rows and "light_falloff" not in rows and "use_global_color" in rows
+            assert page.inner_text("#element-props .ignored").endswith("LENS_GHOSTS: position, light_falloff")
+            page.wait_for_function(IDLE)
+            page.click("#save-btn")
+            page.wait_for_selector("#status.ok")
+            browser.close()
+        saved = json.loads(save.read_text())
+        element = (saved if isinstance(saved, list) else saved["elements"])[0]
+        assert element["position"] == 0.5 and element["light_falloff"] == 3

@@ -75,6 +75,7 @@ const targetObj = (t) => (t === GLOBAL_TARGET ? S.spec : S.spec.elements[t]);
 // tooltip: doc, unit and the settings under which the property shows
 const propTitle = (p) => (p.doc || p.name) + (p.unit ? ` (${p.unit})` : "") +
   ((p.needs || []).length ? "; shows e.g. with " + p.needs.map(([n, v]) => `${n} = ${v}`).join(", ") : "");
+const LABEL_KEYS = ["type", "name", "ui_name", "flare"];  // not property rows
 const propsFor = (t) => (t === GLOBAL_TARGET ? S.schema.global : S.schema.elements[S.spec.elements[t].type.toUpperCase()]);
 const rowKey = (t, name) => (t === GLOBAL_TARGET ? `g.${name}` : `e${t}.${name}`);
 const label = (e) => e.ui_name || e.name || e.type;
@@ -507,7 +508,10 @@ function rebuildProps() {
     head.replaceChildren(el("h2", {}, el("span", { class: "badge", text: type }), " element ", String(t + 1)),
       el("label", { class: "rename" }, "Name ", nameBox),
       ...(S.schema.renderable.includes(type) ? [] : [el("p", { class: "warn", text: `${type} has no renderer yet: hide or remove it to preview.` })]));
-    box.replaceChildren(...propsFor(t).map((p) => propRow(t, p)));
+    const shown = new Set(propsFor(t).map((p) => p.name));
+    const ignored = Object.keys(e).filter((k) => !shown.has(k) && !LABEL_KEYS.includes(k));
+    box.replaceChildren(...propsFor(t).map((p) => propRow(t, p)),
+      ...(ignored.length ? [el("p", { class: "hint ignored", text: `Kept in the file, ignored by ${type}: ${ignored.join(", ")}` })] : []));
   }
   markProblems();
 }

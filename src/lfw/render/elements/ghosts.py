@@ -41,7 +41,8 @@ PROPERTIES = {
     "image": texture("Poly_circle_smt1.png", "texture of every ghost: a built-in name or an image path"),
     "ghosts_count": integer(10, 1, 30, "ghosts in the chain"),
     "ghosts_distance": offset(0.2, "spacing along the axis, in axis positions", unit="", ui=(-1.0, 1.0)),
-    "ghosts_random_distance": offset(0.0, "random shift along the axis, in axis positions", unit="", ui=(0.0, 2.0)),
+    "ghosts_random_distance": offset(0.0, "random shift along the axis, in axis positions", unit="",
+                                     ui=(0.0, 2.0)),
     "ghosts_random_x": offset(0.0, "random x jitter", ui=(0.0, 2.0)),
     "ghosts_random_y": offset(0.0, "random y jitter", ui=(0.0, 2.0)),
     "ghosts_random_loc_seed": seed("seed of the position jitter", needs={"ghosts_random_distance": 0.5}),
@@ -55,7 +56,8 @@ PROPERTIES = {
     "ghosts_chroma": number(0.0, 0.0, 0.5, "red / blue images shifted along the axis, fraction of the ghost's "
                                            "distance from the centre"),
     "ghosts_coating": choice(0, ("colour ramp", "single layer", "multi layer"),
-                             "ghost colours: the ramp, or the residual of an MgF2 single layer or a multi-layer coating"),
+                             "ghost colours: the ramp, or the residual of an MgF2 single layer or a "
+                             "multi-layer coating"),
     "random_rot": number(0.0, doc="random rotation of each ghost, times pi", ui=(0.0, 1.0), needs=_POLYGON),
     "random_rot_seed": seed("seed of the random rotations", needs={**_POLYGON, "random_rot": 0.5}),
     "random_scale": number(0.0, 0.0, 1.0, "random size of each ghost (0 all equal .. 1)"),

@@ -26,7 +26,8 @@ PROPERTIES = {
     "shimmer_width": number(1.0, 1.0, 100.0, "ray sharpness", ui=(1.0, 20.0)),
     "shimmer_length": number(0.5, 0.0, 1.0, "random ray length"),
     "shimmer_length_seed": seed("seed of the random ray lengths"),
-    "shimmer_speed": number(0.0, doc="animation speed", ui=(0.0, 10.0), inert="animation only: a still image has no speed"),
+    "shimmer_speed": number(0.0, doc="animation speed", ui=(0.0, 10.0),
+                            inert="animation only: a still image has no speed"),
     "interpolation2": choice(0, CURVES, "ray profile curve across a ray"),
     **COMPLETION,
 }

@@ -65,7 +65,7 @@ PROPERTIES = {
 }
 HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED
 DEFAULTS = {"scale_x": 0.15, "scale_y": 0.15, "position": 1.25, "intensity": 0.1}
-NOTES = {"rotation": {"needs": tuple(_POLYGON.items())}, "track_target": {"needs": tuple(_POLYGON.items())},
+NOTES = {"rotation": {"needs": _POLYGON}, "track_target": {"needs": _POLYGON},
          "position": {"doc": "axis position of the first ghost"}}
 
 

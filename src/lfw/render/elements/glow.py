@@ -20,7 +20,7 @@ from lfw.render.elements._grid import add_rgb, box_region, offsets_units, rotate
 PROPERTIES = {}
 HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
 DEFAULTS = {"light_falloff": 2.0}
-NOTES = {"rotation": {"needs": (("scale_y", 0.5),)}, "track_target": {"needs": (("scale_y", 0.5),)}}
+NOTES = {"rotation": {"needs": {"scale_y": 0.5}}, "track_target": {"needs": {"scale_y": 0.5}}}
 
 
 def render(el: dict, ctx, canvas) -> None:

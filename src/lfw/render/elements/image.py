@@ -35,7 +35,7 @@ PROPERTIES = {
 }
 HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED
 DEFAULTS = {"scale_x": 0.5, "scale_y": 0.5}
-NOTES = {"rotation": {"needs": tuple(_OVAL.items())}, "track_target": {"needs": tuple(_OVAL.items())}}
+NOTES = {"rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL}}
 
 
 @lru_cache(maxsize=64)

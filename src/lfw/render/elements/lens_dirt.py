@@ -34,7 +34,7 @@ PROPERTIES = {
 }
 HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("interpolation",)
 NOTES = {"scale_x": {"doc": "stretch of the mask in x"}, "scale_y": {"doc": "stretch of the mask in y"},
-         "rotation": {"needs": tuple(_OVAL.items())}, "track_target": {"needs": tuple(_OVAL.items())},
+         "rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL},
          "interpolation": {"doc": "curve of the mask's fade (0 = smooth here)"}}
 
 

@@ -40,7 +40,7 @@ DEFAULTS = {"scale_x": 0.03, "scale_y": 0.03, "intensity": 30.0, "light_falloff"
 NOTES = {"scale_x": {"doc": "radius of the source disc in x (its angular size)"},
          "scale_y": {"doc": "radius of the source disc in y"},
          "light_falloff": {"doc": "power n of the bloom tail"},
-         "rotation": {"needs": tuple(_OVAL.items())}, "track_target": {"needs": tuple(_OVAL.items())}}
+         "rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL}}
 
 TAIL_FLOOR = 1e-6  # the drawn box ends where halo(r) falls below this (then fades smoothly)
 MAX_REACH = 400.0  # ... but at most this many disc radii

@@ -35,7 +35,7 @@ PROPERTIES = {
 HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
 DEFAULTS = {"scale_x": 8.0, "scale_y": 0.4, "light_falloff": 2.0}
 NOTES = {"scale_x": {"doc": "ray length"}, "scale_y": {"doc": "ray width (relative to scale_x)"},
-         "interpolation": {"doc": "curve of the ray's end fade (0 = smooth here)", "needs": (("scale_x", 2.0),)}}
+         "interpolation": {"doc": "curve of the ray's end fade (0 = smooth here)", "needs": {"scale_x": 2.0}}}
 
 REACH = 0.12      # (REACH * length / d) = 1 at d = 0.96 units for the default length 8
 ANGULAR = 1.2     # angular half width (tan) per unit of scale_y / scale_x

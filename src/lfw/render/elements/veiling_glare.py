@@ -29,7 +29,7 @@ HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("light_falloff",)
 DEFAULTS = {"scale_x": 0.2, "scale_y": 0.2, "intensity": 1.0, "light_falloff": 2.5}
 NOTES = {"scale_x": {"doc": "knee radius r0 in x"}, "scale_y": {"doc": "knee radius r0 in y"},
          "light_falloff": {"doc": "power n of the tail (real lenses 2-3)"},
-         "rotation": {"needs": tuple(_OVAL.items())}, "track_target": {"needs": tuple(_OVAL.items())}}
+         "rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL}}
 
 MIN_KNEE_PX = 0.05  # smaller knees are drawn this size
 

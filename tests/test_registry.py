@@ -127,16 +127,29 @@ def test_a_spec_that_sets_properties_an_element_ignores_still_loads():
 NUMERIC = [(t, n) for t in ELEMENT_TYPES for n, p in shown_props(t).items() if p.kind in ("float", "int")]
 
 
-@settings(max_examples=60, deadline=None)
-@given(case=st.sampled_from(NUMERIC), where=st.floats(0.0, 1.0))
-def test_any_value_on_a_slider_loads_and_renders_finite_light(case, where):
-    """Whatever a slider can be set to is a valid spec and renders finite, non-negative light."""
-    etype, name = case
+def _slider_render(etype: str, name: str, where: float) -> np.ndarray:
+    """The element with one property at ``where`` (0..1) along its slider, 48 x 32."""
     prop = element_props(etype)[name]
     value = prop.ui[0] + where * (prop.ui[1] - prop.ui[0])
     value = round(value) if prop.kind == "int" else value
     template = parse_spec({"elements": [{"type": etype, name: value}]}, strict=True)
-    flare = render_flare(sample_spec(template, 0), 48, 32, (LIGHT_PX[0] / 2, LIGHT_PX[1] / 2))
+    return render_flare(sample_spec(template, 0), 48, 32, (LIGHT_PX[0] / 2, LIGHT_PX[1] / 2))
+
+
+@pytest.mark.parametrize("etype", ELEMENT_TYPES)
+def test_both_ends_and_the_middle_of_every_slider_render_finite_light(etype):
+    """Found DIFFRACTION's source_size leaving values of -1e-16 (a DFT filter's rounding)."""
+    for name in [n for t, n in NUMERIC if t == etype]:
+        for where in (0.0, 0.5, 1.0):
+            flare = _slider_render(etype, name, where)
+            assert np.isfinite(flare).all() and flare.min() >= 0, f"{etype}.{name} at {where} of its slider"
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(case=st.sampled_from(NUMERIC), where=st.floats(0.0, 1.0))
+def test_any_value_on_a_slider_loads_and_renders_finite_light(case, where):
+    """Whatever a slider can be set to is a valid spec and renders finite, non-negative light."""
+    flare = _slider_render(*case, where)
     assert np.isfinite(flare).all() and flare.min() >= 0
 
 

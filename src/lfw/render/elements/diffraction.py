@@ -88,6 +88,7 @@ def source_psf(key: tuple, radius: float) -> np.ndarray:
     if radius < 0.5:
         return psf
     out = cv2.filter2D(psf, -1, disc_kernel(radius), borderType=cv2.BORDER_CONSTANT)
+    np.maximum(out, 0.0, out=out)  # filter2D filters large kernels by DFT: rounding leaves values of -1e-16
     out.setflags(write=False)
     return out
 

@@ -38,47 +38,87 @@ def decode_srgb8(image_u8: np.ndarray) -> np.ndarray:
 
 
 def encode_srgb8(linear: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """Linear-light float32 image -> 8-bit sRGB (clipped, rounded).
+    """Linear-light image -> 8-bit sRGB, exactly :func:`srgb8_reference_codes` of it.
 
-    Works in row bands with one reused scratch buffer, so the arithmetic
-    stays in cache and no memory is allocated per band.
+    Clipped to 0..1 (NaN counts as 0), encoded as if in float64 and rounded
+    half up, via the threshold table of :func:`srgb8_code_tables`. Uses the
+    compiled kernel when Numba is available.
     """
-    linear = np.asarray(linear, dtype=np.float32)
+    from lfw.render import kernels
+
+    linear = np.asarray(linear)
+    if linear.dtype not in (np.float32, np.float64):
+        linear = linear.astype(np.float32)
     if out is None:
         out = np.empty(linear.shape, dtype=np.uint8)
-    rows = linear.shape[0]
-    row_size = max(1, linear[0].size) if rows else 1
-    band = max(1, min(rows, 32768 // row_size)) if rows else 1
-    scratch = np.empty((band,) + linear.shape[1:], np.float32)
-    for y0 in range(0, rows, band):
-        chunk = linear[y0:y0 + band]
-        out[y0:y0 + band] = _encode_chunk(chunk, scratch[:chunk.shape[0]])
+    kernels.encode_srgb8(linear, out)
     return out
 
 
-_DARK_CODE = 10  # 8-bit codes up to here come from the linear segment (x < 0.0031308)
-_CURVE_FLOOR = np.float32(0.00083)  # below this the curve 1.055 x^(1/2.4) - 0.055 is negative
+def srgb8_reference_codes(linear: np.ndarray) -> np.ndarray:
+    """The definition of the 8-bit encode (slow, float64): clip to 0..1, sRGB
+    curve (IEC 61966-2-1), ``floor(255 s + 0.5)``. int64 codes."""
+    x = np.clip(np.asarray(linear, np.float64), 0.0, 1.0)
+    s = np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+    return np.floor(s * 255.0 + 0.5).astype(np.int64)
 
 
-def _encode_chunk(chunk: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """sRGB encode of one band (``v``: scratch of the same shape).
+def srgb8_reference_decode() -> np.ndarray:
+    """256-entry float64 table: 8-bit sRGB code -> linear light (the definition)."""
+    v = np.arange(256, dtype=np.float64) / 255.0
+    return np.where(v <= 0.04045, v / 12.92, ((v + 0.055) / 1.055) ** 2.4)
 
-    The curve for every value (rounded and saturated by OpenCV), then the
-    linear segment for the codes <= 10 where linear light is below 0.0031308.
-    Negative input counts as 0.
+
+#: The exact encode looks the code up by the float64's sign, exponent and 7 top
+#: mantissa bits (a bucket 1/128 of an octave wide: never wider than the gap
+#: between two 8-bit thresholds), then compares once with the next threshold.
+CODE_SHIFT = 45
+_CODE_BASE = int(np.float64(2.0 ** -13).view(np.int64)) >> CODE_SHIFT  # below it every code is 0
+_CODE_TABLES = None
+
+
+def srgb8_code_tables() -> tuple[np.ndarray, np.ndarray, int]:
+    """(thresholds, bucket table, base) of the exact 8-bit encode.
+
+    ``thresholds[k]`` (float64, k = 1..255) is the smallest linear value the
+    reference encodes to code k or above; ``thresholds[0] = -inf`` and
+    ``thresholds[256] = inf``. For x >= 0 (float64):
+    ``i = clip((bits(x) >> CODE_SHIFT) - base, 0, len(table) - 1)``,
+    ``code = table[i] + (x >= thresholds[table[i] + 1])``.
     """
-    np.clip(chunk, _CURVE_FLOOR, np.float32(1.0), out=v)
-    np.power(v, np.float32(1 / 2.4), out=v)
-    out = cv2.convertScaleAbs(v, alpha=1.055 * 255.0, beta=-0.055 * 255.0)
-    dark = out <= _DARK_CODE
-    count = int(np.count_nonzero(dark))
-    if count == 0:
-        return out
-    if count * 4 > out.size:  # mostly dark (a flare on black): one pass over everything
-        np.clip(chunk, np.float32(0.0), np.float32(1.0), out=v)
-        return np.where(dark, cv2.convertScaleAbs(v, alpha=12.92 * 255.0), out)
-    out[dark] = cv2.convertScaleAbs(np.clip(chunk[dark], 0.0, 1.0), alpha=12.92 * 255.0).ravel()
-    return out
+    global _CODE_TABLES
+    if _CODE_TABLES is None:
+        _CODE_TABLES = _build_code_tables()
+    return _CODE_TABLES
+
+
+def _build_code_tables():
+    k = np.arange(1, 256)
+    lo = np.zeros(255, np.int64)                      # bit patterns: code(lo) < k
+    hi = np.full(255, np.float64(1.0).view(np.int64))  # code(hi) >= k
+    while np.any(hi - lo > 1):
+        mid = (lo + hi) // 2
+        up = srgb8_reference_codes(mid.view(np.float64)) >= k
+        hi, lo = np.where(up, mid, hi), np.where(up, lo, mid)
+    thresholds = np.concatenate([[-np.inf], hi.view(np.float64), [np.inf]])
+    top = int(np.float64(1.0).view(np.int64)) >> CODE_SHIFT
+    starts = (np.arange(_CODE_BASE, top + 1, dtype=np.int64) << CODE_SHIFT).view(np.float64)
+    table = np.searchsorted(thresholds[1:256], starts, side="right").astype(np.uint8)
+    buckets = hi >> CODE_SHIFT
+    if np.unique(buckets).size != 255 or buckets.min() <= _CODE_BASE:
+        raise AssertionError("sRGB code buckets must hold at most one threshold each")
+    return thresholds, table, _CODE_BASE
+
+
+def srgb8_codes(x: np.ndarray) -> np.ndarray:
+    """Exact 8-bit codes (uint8) of float64 linear values, NumPy (see srgb8_code_tables)."""
+    thresholds, table, base = srgb8_code_tables()
+    x = np.fmax(np.asarray(x, np.float64), 0.0)  # NaN -> 0
+    i = (x.view(np.int64) >> CODE_SHIFT) - base
+    np.clip(i, 0, table.size - 1, out=i)
+    code = table[i]
+    code += x >= thresholds[code.astype(np.intp) + 1]
+    return code
 
 
 def encode_srgb16(linear: np.ndarray) -> np.ndarray:

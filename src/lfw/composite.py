@@ -1,7 +1,8 @@
 """Compositing a flare onto an image, and the paper's other blend modes.
 
-``linear`` (default): sRGB -> linear light, add the flare, clip, -> sRGB.
-Flare is additive light, so this is the physically right mode.
+``linear`` (default): sRGB -> linear light, add the flare, clip, -> sRGB,
+exactly as in float64 with rounding half up. Flare is additive light, so this
+is the physically right mode.
 ``max``: per-pixel maximum of the sRGB images (the paper's recommendation).
 ``screen``: 1 - (1 - a)(1 - b) in sRGB. ``add``: saturating sRGB sum.
 ``alpha``: alpha = flare intensity (max channel of the sRGB flare).
@@ -10,9 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-import cv2
-
-from lfw.colorspace import _encode_chunk, decode_srgb8, encode_srgb8, srgb8_to_linear_lut
+from lfw.colorspace import decode_srgb8, encode_srgb8
+from lfw.render import kernels
 
 MODES = ("linear", "max", "screen", "add", "alpha")
 
@@ -29,57 +29,10 @@ def composite(target_u8: np.ndarray, flare_linear: np.ndarray, mode: str = "line
     return composite_srgb(target_u8, encode_srgb8(flare_linear), mode)
 
 
-# Linear light below which adding to any 8-bit sRGB code cannot change it: the sRGB
-# curve's steepest slope is 12.92, so the shift stays under 0.45 of a code.
-NO_VISIBLE_CHANGE = 0.45 / (12.92 * 255.0)
-BAND_VALUES = 98304  # values per row band (about 400 kB of float32: stays in L2)
-_BLOCK = 64  # columns per block when looking for flare-free parts of a band
-
-
 def _linear_add(target_u8: np.ndarray, flare: np.ndarray) -> np.ndarray:
-    """sRGB -> linear, + flare, clip, -> sRGB, in row bands that stay in cache.
-
-    Within each band only the columns where the flare can change a code are
-    computed; elsewhere the output is the target itself (exactly what the
-    full computation would give).
-    """
-    out = np.empty(target_u8.shape, np.uint8)
-    rows, width = target_u8.shape[:2]
-    band = max(1, BAND_VALUES // max(1, target_u8[0].size))
-    blocks = width // _BLOCK
-    lut = srgb8_to_linear_lut()
-    scratch = np.empty((band,) + target_u8.shape[1:], np.float32)
-    work = np.empty_like(scratch)
-    for y0 in range(0, rows, band):
-        y1 = min(rows, y0 + band)
-        f = flare[y0:y1]
-        c0, c1 = _active_columns(f, blocks)
-        if c0 >= c1:
-            out[y0:y1] = target_u8[y0:y1]
-            continue
-        if c0 > 0:
-            out[y0:y1, :c0] = target_u8[y0:y1, :c0]
-        if c1 < width:
-            out[y0:y1, c1:] = target_u8[y0:y1, c1:]
-        lin = work[:y1 - y0, :c1 - c0]
-        lin[...] = lut[target_u8[y0:y1, c0:c1]] if c1 - c0 < width else cv2.LUT(target_u8[y0:y1], lut)
-        lin += f[:, c0:c1]
-        out[y0:y1, c0:c1] = _encode_chunk(lin, scratch[:y1 - y0, :c1 - c0])
-    return out
-
-
-def _active_columns(f: np.ndarray, blocks: int) -> tuple[int, int]:
-    """Column span [c0, c1) of a band where the flare reaches NO_VISIBLE_CHANGE."""
-    width = f.shape[1]
-    if blocks == 0:
-        return (0, width) if f.max() >= NO_VISIBLE_CHANGE else (0, 0)
-    peaks = f[:, :blocks * _BLOCK].reshape(f.shape[0], blocks, -1).max(axis=(0, 2))
-    active = np.flatnonzero(peaks >= NO_VISIBLE_CHANGE)
-    tail = blocks * _BLOCK < width and f[:, blocks * _BLOCK:].max() >= NO_VISIBLE_CHANGE
-    if active.size == 0:
-        return (blocks * _BLOCK, width) if tail else (0, 0)
-    c1 = width if tail else (int(active[-1]) + 1) * _BLOCK
-    return int(active[0]) * _BLOCK, c1
+    """sRGB -> linear, + flare, clip, -> sRGB: exactly the float64 reference
+    (:func:`lfw.colorspace.srgb8_reference_codes` of ``decode + flare``)."""
+    return kernels.composite_linear(target_u8, flare)
 
 
 def composite_srgb(target_u8: np.ndarray, flare_u8: np.ndarray, mode: str = "linear") -> np.ndarray:

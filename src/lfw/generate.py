@@ -23,7 +23,7 @@ from lfw.colorspace import encode_srgb8
 from lfw.composite import composite
 from lfw.imageio import IMAGE_SUFFIXES, ImageReadError, read_rgb8
 from lfw.origins import random_origin
-from lfw.render import render_flares
+from lfw.render import render_canvas
 from lfw.spec import FlareTemplate, sample_seed, sample_spec
 
 ORIGIN_MODES = ("random", "fixed", "auto")
@@ -82,11 +82,11 @@ class SampleResult:
 class Rendered:
     """One sample's arrays: ``image`` flared (flare-only on black) uint8 RGB,
     ``clean`` the source uint8 RGB (None on black), ``flare`` the linear
-    float32 flare layer, ``record`` the sample's parameters."""
+    float32 flare layer (None when not asked for), ``record`` the sample's parameters."""
 
     image: np.ndarray
     clean: np.ndarray | None
-    flare: np.ndarray
+    flare: np.ndarray | None
     record: dict
 
 
@@ -156,12 +156,21 @@ def plan_lights(seed: int, options: GenOptions, width: int, height: int,
 
 
 def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int, height: int,
-                  seed: int, options: GenOptions) -> Rendered:
-    """Render one sample from an already-loaded source (or None for black)."""
+                  seed: int, options: GenOptions, keep_flare: bool = True) -> Rendered:
+    """Render one sample from an already-loaded source (or None for black).
+
+    Without ``keep_flare`` a linear composite (or a flare on black) comes
+    straight from the canvas in one pass, and ``flare`` is None: the same bytes.
+    """
     lights = plan_lights(seed, options, width, height, clean)
     specs = [sample_spec(template, ls) for ls, _ in lights]
-    flare = render_flares([(spec, origin) for spec, (_, origin) in zip(specs, lights)], width, height)
-    image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
+    canvas = render_canvas([(spec, origin) for spec, (_, origin) in zip(specs, lights)], width, height)
+    if keep_flare or (clean is not None and options.mode != "linear"):
+        flare = canvas.result()
+        image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
+    else:
+        flare = None
+        image = canvas.encode_srgb8() if clean is None else canvas.composite_onto(clean)
     record = {"seed": int(seed), "width": int(width), "height": int(height), "lights": len(lights),
               "light_seeds": [int(ls) for ls, _ in lights],
               "origins": [[float(o[0]), float(o[1])] for _, o in lights],
@@ -179,7 +188,7 @@ def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, 
         h, w = clean.shape[:2]
     else:
         w, h = size or (options.res_x, options.res_y)
-    return render_arrays(template, clean, w, h, seed, options)
+    return render_arrays(template, clean, w, h, seed, options, keep_flare=options.pairs)
 
 
 def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> SampleResult:

@@ -2,7 +2,10 @@
 
 Smooth components are rendered on coarse grids (every f-th pixel) and
 upsampled once at the end; sharp ones go to the full-resolution buffer, each
-only inside its bounding box.
+only inside its bounding box. The last step (upsample to full resolution, add
+the patches, and optionally composite or encode) is one pass per output row
+(:func:`lfw.render.kernels.canvas_pass`), only over the rows and columns the
+flare reaches.
 """
 from __future__ import annotations
 
@@ -34,6 +37,7 @@ class Canvas:
         self.frame = frame
         self._buffers: dict[int, np.ndarray] = {}
         self._patches: list[tuple[int, int, np.ndarray]] = []  # full-resolution (row, col, pixels)
+        self._boxes: dict[int, list[int]] = {}  # level -> [i0, i1, j0, j1] touched (level pixels)
 
     def _buffer(self, factor: int) -> np.ndarray:
         buf = self._buffers.get(factor)
@@ -66,6 +70,9 @@ class Canvas:
         i0 = max(0, int(math.floor(y0 / factor)))
         i1 = min(h, int(math.ceil(y1 / factor)))
         j1, i1 = max(j0, j1), max(i0, i1)
+        if j1 > j0 and i1 > i0:
+            box = self._boxes.setdefault(factor, [i0, i1, j0, j1])
+            box[:] = min(box[0], i0), max(box[1], i1), min(box[2], j0), max(box[3], j1)
         xs = (np.arange(j0, j1, dtype=np.float32) + 0.5) * factor
         ys = (np.arange(i0, i1, dtype=np.float32) + 0.5) * factor
         return Region(buf[i0:i1, j0:j1], xs, ys, factor)
@@ -86,31 +93,58 @@ class Canvas:
         return self.region(factor, 0, 0, self.frame.width, self.frame.height)
 
     def result(self) -> np.ndarray:
-        """Sum of all levels at full resolution, float32 (H, W, 3).
+        """Sum of all levels at full resolution, float32 (H, W, 3), linear light.
 
         Coarse levels are upsampled step by step (bilinear, pixel centres
-        aligned) and added to the next finer level; full-resolution patches
-        are added last, each in its own box.
+        aligned, edges repeated) and added to the next finer level; the
+        full-resolution patches are added last, each in its own box.
         """
-        H, W = self.frame.height, self.frame.width
-        acc, acc_factor = None, None
+        return self._final_pass("layer")
+
+    def composite_onto(self, target_u8: np.ndarray) -> np.ndarray:
+        """The flare added in linear light to an 8-bit sRGB image (uint8, same
+        shape): bit for bit ``composite(target_u8, self.result(), "linear")``
+        without the float layer in memory."""
+        if target_u8.shape != (self.frame.height, self.frame.width, 3):
+            raise ValueError(f"target {target_u8.shape[1]}x{target_u8.shape[0]} does not match "
+                             f"the {self.frame.width}x{self.frame.height} canvas")
+        return self._final_pass("composite", target_u8)
+
+    def encode_srgb8(self) -> np.ndarray:
+        """The flare on black as 8-bit sRGB: ``encode_srgb8(self.result())``."""
+        return self._final_pass("encode")
+
+    def _final_pass(self, mode: str, target: np.ndarray | None = None) -> np.ndarray:
+        from lfw.render.kernels import canvas_pass
+
+        coarse, factor = self._coarse_sum()
+        return canvas_pass(coarse, factor, self._coarse_box(), self._patches,
+                           self.frame.width, self.frame.height, mode, target)
+
+    def _coarse_sum(self) -> tuple[np.ndarray | None, int]:
+        """All coarse levels added into the finest one present, and its factor."""
+        acc, acc_factor = None, 1
         for factor in sorted(self._buffers, reverse=True):
             buf = self._buffers[factor]
             if acc is not None:
-                acc = self._upsample(acc, acc_factor, factor)
-                acc = cv2.add(acc, buf)
+                acc = cv2.add(self._upsample(acc, acc_factor, factor), buf)
             else:
                 acc = buf
             acc_factor = factor
-        if acc is None:
-            out = np.zeros((H, W, 3), np.float32)
-        else:
-            out = self._upsample(acc, acc_factor, 1)
-        for i0, j0, pixels in self._patches:
-            h, w = pixels.shape[:2]
-            view = out[i0:i0 + h, j0:j0 + w]
-            np.add(view, pixels, out=view)
-        return out
+        return acc, acc_factor
+
+    def _coarse_box(self) -> tuple[int, int, int, int]:
+        """Full-resolution (y0, y1, x0, x1) outside which the coarse levels
+        upsample to exactly 0: the touched windows, grown by 2 coarse pixels
+        (each bilinear step spreads by less than one source pixel)."""
+        y0 = x0 = 1 << 30
+        y1 = x1 = -1
+        for factor, (i0, i1, j0, j1) in self._boxes.items():
+            y0, y1 = min(y0, (i0 - 2) * factor), max(y1, (i1 + 2) * factor)
+            x0, x1 = min(x0, (j0 - 2) * factor), max(x1, (j1 + 2) * factor)
+        if y1 < 0:
+            return 0, 0, 0, 0
+        return (max(0, y0), min(self.frame.height, y1), max(0, x0), min(self.frame.width, x1))
 
     def _upsample(self, acc: np.ndarray, src: int, dst: int) -> np.ndarray:
         h = math.ceil(self.frame.height / dst)

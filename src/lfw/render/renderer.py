@@ -31,13 +31,19 @@ def render_flare(spec: FlareSpec, width: int, height: int, light_px: tuple[float
 
 def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int, height: int) -> np.ndarray:
     """Several flares (each a concrete spec and its light position) added together."""
+    return render_canvas(flares, width, height).result()
+
+
+def render_canvas(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int, height: int) -> Canvas:
+    """The flares drawn into a :class:`Canvas`, before the last pass: then
+    ``result()`` (float32 layer), ``composite_onto(image)`` or ``encode_srgb8()``."""
     if width <= 0 or height <= 0:
         raise ValueError(f"image size must be positive, got {width}x{height}")
     frame = Frame(int(width), int(height))
     canvas = Canvas(frame)
     for spec, light_px in flares:
         _render_into(canvas, spec, frame, light_px)
-    return canvas.result()
+    return canvas
 
 
 def _render_into(canvas: Canvas, spec: FlareSpec, frame: Frame, light_px) -> None:

@@ -1,0 +1,130 @@
+"""Numba kernels behind :mod:`lfw.render.kernels` (imported only through it).
+
+Single-threaded (``parallel=False``: safe to fork), cached on disk. Every
+kernel has a NumPy twin in ``kernels`` doing the same float32 arithmetic in
+the same order; the encode is the exact table look-up of
+:func:`lfw.colorspace.srgb8_code_tables`.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+
+import numba
+import numpy as np
+from llvmlite import ir
+from numba.core import types
+from numba.core.extending import intrinsic
+
+
+def _jit(fn):
+    """``njit(cache=True)``; when no cache folder is writable, a private temporary one."""
+    try:
+        return numba.njit(cache=True, nogil=True)(fn)
+    except RuntimeError:  # numba: "no locator available" (read-only install, no writable home)
+        numba.config.CACHE_DIR = os.path.join(tempfile.gettempdir(), f"lfw-numba-{os.getuid()}")
+        return numba.njit(cache=True, nogil=True)(fn)
+
+
+@intrinsic
+def _bits(typingctx, x):
+    """The IEEE bit pattern of a float64, as int64."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.IntType(64))
+    return types.int64(types.float64), codegen
+
+
+def _code(x, table, thresholds, base, shift):
+    """Exact 8-bit sRGB code of linear ``x`` (float64; negative and NaN -> 0)."""
+    x = max(x, 0.0) if x == x else 0.0
+    b = min(max((_bits(x) >> shift) - base, 0), table.size - 1)
+    c = np.int64(table[b])
+    return c + np.int64(x >= thresholds[c + 1])  # branch-free: the outcome is unpredictable
+
+
+_code = _jit(_code)
+
+
+def encode_flat(values, out, table, thresholds, base, shift):
+    """8-bit sRGB codes of linear values (1-D float32/float64)."""
+    for i in range(values.size):
+        out[i] = _code(np.float64(values[i]), table, thresholds, base, shift)
+
+
+encode_flat = _jit(encode_flat)
+
+
+def composite_flat(target, flare, out, decode, table, thresholds, base, shift):
+    """out = code(decode[target] + flare) (1-D uint8, float32 -> uint8)."""
+    for i in range(target.size):
+        out[i] = _code(decode[target[i]] + np.float64(flare[i]), table, thresholds, base, shift)
+
+
+composite_flat = _jit(composite_flat)
+
+
+def canvas_rows(coarse, rows, cols, box, patch_data, patch_index, mode, target,
+                decode, table, thresholds, base, shift, out_f, out_u8):
+    """One pass per output row: upsample ``coarse``, add the patches, then
+    mode 0: write the float32 layer to ``out_f`` (left as is outside the flare);
+    mode 1: composite onto ``target`` into ``out_u8``; mode 2: encode (black
+    outside the flare: ``out_u8`` starts zeroed).
+
+    Images are 2-D (rows, columns * 3). ``rows``/``cols``: (index0, index1,
+    weight0, weight1) per output row / column of the bilinear upsample (see
+    kernels.upsample_weights). ``box``: full-resolution (y0, y1, x0, x1)
+    where ``coarse`` can be non-zero. ``patch_index``: (row0, col0, h, w,
+    offset into patch_data) per full-resolution patch, added in order.
+    """
+    H = out_f.shape[0] if mode == 0 else out_u8.shape[0]
+    W3 = out_f.shape[1] if mode == 0 else out_u8.shape[1]
+    f = np.zeros(W3, np.float32)
+    v = np.zeros(coarse.shape[1], np.float32)
+    ci0, ci1, cw0, cw1 = cols
+    ri0, ri1, rw0, rw1 = rows
+    y0, y1, x0, x1 = box[0], box[1], box[2], box[3]
+    for y in range(H):
+        lo, hi = W3, 0
+        if y0 <= y < y1 and x0 < x1:
+            i0, i1 = ri0[y], ri1[y]
+            b0, b1 = rw0[y], rw1[y]
+            for k in range(ci0[x0] * 3, ci1[x1 - 1] * 3 + 3):
+                v[k] = b0 * coarse[i0, k] + b1 * coarse[i1, k]
+            for x in range(x0, x1):
+                a0, a1 = cw0[x], cw1[x]
+                k0, k1 = ci0[x] * 3, ci1[x] * 3
+                for c in range(3):
+                    f[x * 3 + c] = a0 * v[k0 + c] + a1 * v[k1 + c]
+            lo, hi = x0 * 3, x1 * 3
+        for p in range(patch_index.shape[0]):
+            pr, pc, ph, pw, off = (patch_index[p, 0], patch_index[p, 1], patch_index[p, 2],
+                                   patch_index[p, 3], patch_index[p, 4])
+            if pr <= y < pr + ph:
+                start = off + (y - pr) * pw * 3
+                for k in range(pw * 3):
+                    f[pc * 3 + k] += patch_data[start + k]
+                lo, hi = min(lo, pc * 3), max(hi, (pc + pw) * 3)
+        if lo >= hi:
+            if mode == 1:
+                out_u8[y] = target[y]
+            continue
+        if mode == 0:
+            for k in range(lo, hi):
+                out_f[y, k] = f[k]
+        else:
+            if mode == 1:
+                for k in range(lo):
+                    out_u8[y, k] = target[y, k]
+                for k in range(lo, hi):
+                    out_u8[y, k] = _code(decode[target[y, k]] + np.float64(f[k]),
+                                         table, thresholds, base, shift)
+                for k in range(hi, W3):
+                    out_u8[y, k] = target[y, k]
+            else:
+                for k in range(lo, hi):
+                    out_u8[y, k] = _code(np.float64(f[k]), table, thresholds, base, shift)
+        for k in range(lo, hi):
+            f[k] = 0.0
+
+
+canvas_rows = _jit(canvas_rows)

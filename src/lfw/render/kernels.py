@@ -1,0 +1,195 @@
+"""The last pixel steps of a render, compiled (Numba) or in NumPy.
+
+* :func:`canvas_pass` - one pass per output row: bilinear upsample of the
+  canvas's finest coarse level, plus the full-resolution patches, then either
+  the float32 layer, or the flare composited onto an image, or encoded on black;
+* :func:`encode_srgb8` / :func:`composite_linear` - the same encode and
+  composite for a flare already at full resolution.
+
+The encode is exact: it equals :func:`lfw.colorspace.srgb8_reference_codes`
+(float64, round half up) of ``decode(target) + flare`` bit for bit, via
+:func:`lfw.colorspace.srgb8_code_tables`. The compiled kernels
+(``lfw.render._compiled``, single-threaded, cached on disk) and the NumPy
+twins below do the same float32 arithmetic in the same order, so both give
+identical bytes. NumPy is used when Numba cannot be imported or the
+environment variable ``LFW_NO_NUMBA`` is set (to anything but ``0``).
+"""
+from __future__ import annotations
+
+import math
+import os
+
+import cv2
+import numpy as np
+
+from lfw.colorspace import CODE_SHIFT, srgb8_code_tables, srgb8_codes, srgb8_reference_decode
+
+BAND_VALUES = 1 << 16  # values per band of the NumPy twins (stays in cache)
+
+_MODULE = None  # the compiled module, or False when Numba is unusable
+
+
+def compiled():
+    """The compiled kernel module, or None (no Numba, or ``LFW_NO_NUMBA`` set)."""
+    global _MODULE
+    if os.environ.get("LFW_NO_NUMBA", "0") not in ("", "0"):
+        return None
+    if _MODULE is None:
+        try:
+            from lfw.render import _compiled
+            _MODULE = _compiled
+        except Exception:  # noqa: BLE001 - ImportError, or Numba broken on this platform
+            _MODULE = False
+    return _MODULE or None
+
+
+def _tables():
+    thresholds, table, base = srgb8_code_tables()
+    return table, thresholds, base, CODE_SHIFT
+
+
+def decode_table() -> np.ndarray:
+    """float64 linear value of each 8-bit sRGB code (the reference decode)."""
+    global _DECODE
+    if _DECODE is None:
+        _DECODE = srgb8_reference_decode()
+    return _DECODE
+
+
+_DECODE = None
+
+
+def warm() -> bool:
+    """Load (or compile, on the first run after install) every kernel now:
+    call before forking workers so each does not pay it. True if compiled."""
+    k = compiled()
+    if k is None:
+        return False
+    f = np.zeros((2, 2, 3), np.float32)
+    encode_srgb8(f, np.empty(f.shape, np.uint8))
+    encode_srgb8(f.astype(np.float64), np.empty(f.shape, np.uint8))
+    composite_linear(np.zeros(f.shape, np.uint8), f)
+    for mode in ("layer", "composite", "encode"):
+        canvas_pass(f[::1, ::1].copy(), 2, (0, 2, 0, 2), [(0, 0, f)], 2, 2, mode,
+                    np.zeros(f.shape, np.uint8) if mode == "composite" else None)
+    return True
+
+
+def encode_srgb8(linear: np.ndarray, out: np.ndarray) -> None:
+    """out[...] = exact 8-bit sRGB codes of ``linear`` (float32 or float64)."""
+    flat_out = out.reshape(-1)
+    k = compiled()
+    if k is not None:
+        values = np.ascontiguousarray(linear).reshape(-1)
+        k.encode_flat(values, flat_out, *_tables())
+        return
+    values = np.asarray(linear).reshape(-1)
+    for s in range(0, values.size, BAND_VALUES):
+        flat_out[s:s + BAND_VALUES] = srgb8_codes(values[s:s + BAND_VALUES])
+
+
+def composite_linear(target_u8: np.ndarray, flare: np.ndarray) -> np.ndarray:
+    """``code(decode(target) + flare)``: the exact linear composite (uint8)."""
+    target = np.ascontiguousarray(target_u8)
+    out = np.empty(target.shape, np.uint8)
+    k = compiled()
+    if k is not None:
+        k.composite_flat(target.reshape(-1), np.ascontiguousarray(flare, np.float32).reshape(-1),
+                         out.reshape(-1), decode_table(), *_tables())
+        return out
+    t, f, o = target.reshape(-1), np.asarray(flare, np.float32).reshape(-1), out.reshape(-1)
+    lut = decode_table()
+    for s in range(0, t.size, BAND_VALUES):
+        x = cv2.LUT(t[s:s + BAND_VALUES], lut).reshape(-1)
+        x += f[s:s + BAND_VALUES]
+        o[s:s + BAND_VALUES] = srgb8_codes(x)
+    return out
+
+
+def upsample_weights(n_out: int, n_in: int, r: int):
+    """Bilinear upsample by ``r`` with pixel centres aligned and edges
+    repeated (as cv2.INTER_LINEAR): (index0, index1, weight0, weight1) per
+    output index; int64 indices, float32 weights."""
+    s = (np.arange(n_out, dtype=np.float64) + 0.5) / r - 0.5
+    i0 = np.floor(s).astype(np.int64)
+    w1 = s - i0
+    low, high = i0 < 0, i0 >= n_in - 1
+    i0[low], w1[low] = 0, 0.0
+    i0[high], w1[high] = n_in - 1, 0.0
+    i1 = np.minimum(i0 + 1, n_in - 1)
+    return i0, i1, (1.0 - w1).astype(np.float32), w1.astype(np.float32)
+
+
+MODES = ("layer", "composite", "encode")
+
+
+def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, height: int,
+                mode: str = "layer", target: np.ndarray | None = None) -> np.ndarray:
+    """Full-resolution flare from a coarse level and patches, in one pass.
+
+    ``coarse``: (h, w, 3) float32 at ``r`` times coarser (None: none);
+    ``box``: full-resolution (y0, y1, x0, x1) outside which ``coarse``
+    upsamples to 0; ``patches``: (row0, col0, pixels) added in order.
+    ``mode``: ``layer`` -> float32 (H, W, 3); ``composite`` -> uint8
+    linear composite onto ``target``; ``encode`` -> uint8 flare on black.
+    """
+    if mode not in MODES:
+        raise ValueError(f"unknown canvas pass {mode!r}")
+    H, W = int(height), int(width)
+    if coarse is None:
+        coarse, r, box = np.zeros((1, 1, 3), np.float32), 1, (0, 0, 0, 0)
+    y0, y1, x0, x1 = (int(v) for v in box)
+    y0, y1, x0, x1 = max(0, y0), min(H, y1), max(0, x0), min(W, x1)
+    if y1 <= y0 or x1 <= x0:
+        y0 = y1 = x0 = x1 = 0
+    rows = upsample_weights(H, coarse.shape[0], r)
+    cols = upsample_weights(W, coarse.shape[1], r)
+    k = compiled()
+    if k is None:
+        return _canvas_pass_numpy(coarse, rows, cols, (y0, y1, x0, x1), patches, W, H, mode, target)
+    index = np.zeros((len(patches), 5), np.int64)
+    offset = 0
+    for n, (pr, pc, pixels) in enumerate(patches):
+        index[n] = (pr, pc, pixels.shape[0], pixels.shape[1], offset)
+        offset += pixels.size
+    data = (np.concatenate([np.ascontiguousarray(p, np.float32).reshape(-1) for _, _, p in patches])
+            if patches else np.zeros(1, np.float32))
+    out_f = np.zeros((H, W * 3) if mode == "layer" else (1, 3), np.float32)
+    if mode == "composite":
+        target2 = np.ascontiguousarray(target).reshape(H, W * 3)
+        out_u8 = np.empty((H, W * 3), np.uint8)
+    else:
+        target2 = np.zeros((1, 3), np.uint8)
+        out_u8 = np.zeros((H, W * 3) if mode == "encode" else (1, 3), np.uint8)
+    k.canvas_rows(np.ascontiguousarray(coarse, np.float32).reshape(coarse.shape[0], -1),
+                  rows, cols, np.array((y0, y1, x0, x1), np.int64), data, index,
+                  MODES.index(mode), target2, decode_table(), *_tables(), out_f, out_u8)
+    return (out_f if mode == "layer" else out_u8).reshape(H, W, 3)
+
+
+def _canvas_pass_numpy(coarse, rows, cols, box, patches, W, H, mode, target):
+    """NumPy twin of ``_compiled.canvas_rows`` (same float32 operations, same order)."""
+    out = np.zeros((H, W, 3), np.float32)
+    y0, y1, x0, x1 = box
+    if y1 > y0:
+        ri0, ri1, rw0, rw1 = rows
+        ci0, ci1, cw0, cw1 = cols
+        j_lo, j_hi = int(ci0[x0]), int(ci1[x1 - 1]) + 1
+        c0, c1 = ci0[x0:x1] - j_lo, ci1[x0:x1] - j_lo
+        a0, a1 = cw0[x0:x1, None], cw1[x0:x1, None]
+        src = coarse[:, j_lo:j_hi]
+        band = max(1, BAND_VALUES // max(1, (j_hi - j_lo) * 3))
+        for s in range(y0, y1, band):
+            e = min(y1, s + band)
+            v = rw0[s:e, None, None] * src[ri0[s:e]] + rw1[s:e, None, None] * src[ri1[s:e]]
+            out[s:e, x0:x1] = a0 * v[:, c0] + a1 * v[:, c1]
+    for pr, pc, pixels in patches:
+        view = out[pr:pr + pixels.shape[0], pc:pc + pixels.shape[1]]
+        np.add(view, pixels, out=view)
+    if mode == "layer":
+        return out
+    if mode == "composite":
+        return composite_linear(target, out)
+    codes = np.empty(out.shape, np.uint8)
+    encode_srgb8(out, codes)
+    return codes

@@ -113,7 +113,7 @@ def _build_code_tables():
 def srgb8_codes(x: np.ndarray) -> np.ndarray:
     """Exact 8-bit codes (uint8) of float64 linear values, NumPy (see srgb8_code_tables)."""
     thresholds, table, base = srgb8_code_tables()
-    x = np.fmax(np.asarray(x, np.float64), 0.0)  # NaN -> 0
+    x = np.fmin(np.fmax(np.asarray(x, np.float64), 0.0), 1.0)  # clipped; NaN -> 0
     i = (x.view(np.int64) >> CODE_SHIFT) - base
     np.clip(i, 0, table.size - 1, out=i)
     code = table[i]

@@ -16,6 +16,11 @@ from llvmlite import ir
 from numba.core import types
 from numba.core.extending import intrinsic
 
+#: Linear light below which adding to any 8-bit sRGB code cannot change it: the
+#: curve's steepest slope is 12.92, so the shift stays under 0.45 of a code
+#: (checked for every code in the tests).
+NO_VISIBLE_CHANGE = np.float32(0.45 / (12.92 * 255.0))
+
 
 def _jit(fn):
     """``njit(cache=True)``; when no cache folder is writable, a private temporary one."""
@@ -35,8 +40,8 @@ def _bits(typingctx, x):
 
 
 def _code(x, table, thresholds, base, shift):
-    """Exact 8-bit sRGB code of linear ``x`` (float64; negative and NaN -> 0)."""
-    x = max(x, 0.0) if x == x else 0.0
+    """Exact 8-bit sRGB code of linear ``x`` (float64; clipped to 0..1, NaN -> 0)."""
+    x = min(max(x, 0.0), 1.0) if x == x else 0.0
     b = min(max((_bits(x) >> shift) - base, 0), table.size - 1)
     c = np.int64(table[b])
     return c + np.int64(x >= thresholds[c + 1])  # branch-free: the outcome is unpredictable
@@ -54,19 +59,72 @@ def encode_flat(values, out, table, thresholds, base, shift):
 encode_flat = _jit(encode_flat)
 
 
+def _add_code(t, f, decode, table, thresholds, base, shift):
+    """code(decode[t] + f); ``t`` itself where ``f`` is too faint to change any code."""
+    if 0.0 <= f < NO_VISIBLE_CHANGE:
+        return t
+    return _code(decode[t] + np.float64(f), table, thresholds, base, shift)
+
+
+_add_code = _jit(_add_code)
+
+
 def composite_flat(target, flare, out, decode, table, thresholds, base, shift):
     """out = code(decode[target] + flare) (1-D uint8, float32 -> uint8)."""
     for i in range(target.size):
-        out[i] = _code(decode[target[i]] + np.float64(flare[i]), table, thresholds, base, shift)
+        out[i] = _add_code(target[i], flare[i], decode, table, thresholds, base, shift)
 
 
 composite_flat = _jit(composite_flat)
 
 
-def canvas_rows(coarse, rows, cols, box, patch_data, patch_index, mode, target,
+def _upsample_cols(f, v, x0, x1, ci0, ci1, cw0, cw1):
+    """f[x] = w0[x] v[i0[x]] + w1[x] v[i1[x]] (RGB) for x in [x0, x1)."""
+    for x in range(x0, x1):
+        a0, a1 = cw0[x], cw1[x]
+        k0, k1 = ci0[x] * 3, ci1[x] * 3
+        for c in range(3):
+            f[x * 3 + c] = a0 * v[k0 + c] + a1 * v[k1 + c]
+
+
+_upsample_cols = _jit(_upsample_cols)
+
+
+def _upsample_row(f, v, x0, x1, r, w, ci0, ci1, cw0, cw1):
+    """One row of the horizontal bilinear upsample by ``r`` over [x0, x1).
+
+    Blocks of ``r`` output pixels away from the edges share the ``r`` phase
+    weights (the same float32 numbers as ``cw0``/``cw1`` there), so they run
+    without index look-ups; the rest goes pixel by pixel.
+    """
+    ja = max(1, (x0 + r - 1) // r)
+    jb = min(w - 1, x1 // r)
+    if r < 2 or r > 8 or jb <= ja:
+        _upsample_cols(f, v, x0, x1, ci0, ci1, cw0, cw1)
+        return
+    _upsample_cols(f, v, x0, ja * r, ci0, ci1, cw0, cw1)
+    p0 = np.empty(8, np.float32)
+    p1 = np.empty(8, np.float32)
+    d = np.empty(8, np.int64)
+    for q in range(r):
+        p0[q], p1[q], d[q] = cw0[ja * r + q], cw1[ja * r + q], ci0[ja * r + q] - ja
+    for j in range(ja, jb):
+        for q in range(r):
+            a0, a1 = p0[q], p1[q]
+            k0 = (j + d[q]) * 3
+            o = (j * r + q) * 3
+            for c in range(3):
+                f[o + c] = a0 * v[k0 + c] + a1 * v[k0 + 3 + c]
+    _upsample_cols(f, v, jb * r, x1, ci0, ci1, cw0, cw1)
+
+
+_upsample_row = _jit(_upsample_row)
+
+
+def canvas_rows(coarse, r, rows, cols, box, patch_data, patch_index, mode, target,
                 decode, table, thresholds, base, shift, out_f, out_u8):
     """One pass per output row: upsample ``coarse``, add the patches, then
-    mode 0: write the float32 layer to ``out_f`` (left as is outside the flare);
+    mode 0: add the float32 layer into ``out_f`` (zeroed by the caller);
     mode 1: composite onto ``target`` into ``out_u8``; mode 2: encode (black
     outside the flare: ``out_u8`` starts zeroed).
 
@@ -84,17 +142,14 @@ def canvas_rows(coarse, rows, cols, box, patch_data, patch_index, mode, target,
     ri0, ri1, rw0, rw1 = rows
     y0, y1, x0, x1 = box[0], box[1], box[2], box[3]
     for y in range(H):
+        row = out_f[y] if mode == 0 else f  # the layer is written in place
         lo, hi = W3, 0
         if y0 <= y < y1 and x0 < x1:
             i0, i1 = ri0[y], ri1[y]
             b0, b1 = rw0[y], rw1[y]
             for k in range(ci0[x0] * 3, ci1[x1 - 1] * 3 + 3):
                 v[k] = b0 * coarse[i0, k] + b1 * coarse[i1, k]
-            for x in range(x0, x1):
-                a0, a1 = cw0[x], cw1[x]
-                k0, k1 = ci0[x] * 3, ci1[x] * 3
-                for c in range(3):
-                    f[x * 3 + c] = a0 * v[k0 + c] + a1 * v[k1 + c]
+            _upsample_row(row, v, x0, x1, r, coarse.shape[1] // 3, ci0, ci1, cw0, cw1)
             lo, hi = x0 * 3, x1 * 3
         for p in range(patch_index.shape[0]):
             pr, pc, ph, pw, off = (patch_index[p, 0], patch_index[p, 1], patch_index[p, 2],
@@ -102,27 +157,24 @@ def canvas_rows(coarse, rows, cols, box, patch_data, patch_index, mode, target,
             if pr <= y < pr + ph:
                 start = off + (y - pr) * pw * 3
                 for k in range(pw * 3):
-                    f[pc * 3 + k] += patch_data[start + k]
+                    row[pc * 3 + k] += patch_data[start + k]
                 lo, hi = min(lo, pc * 3), max(hi, (pc + pw) * 3)
+        if mode == 0:
+            continue
         if lo >= hi:
             if mode == 1:
                 out_u8[y] = target[y]
             continue
-        if mode == 0:
+        if mode == 1:
+            for k in range(lo):
+                out_u8[y, k] = target[y, k]
             for k in range(lo, hi):
-                out_f[y, k] = f[k]
+                out_u8[y, k] = _add_code(target[y, k], f[k], decode, table, thresholds, base, shift)
+            for k in range(hi, W3):
+                out_u8[y, k] = target[y, k]
         else:
-            if mode == 1:
-                for k in range(lo):
-                    out_u8[y, k] = target[y, k]
-                for k in range(lo, hi):
-                    out_u8[y, k] = _code(decode[target[y, k]] + np.float64(f[k]),
-                                         table, thresholds, base, shift)
-                for k in range(hi, W3):
-                    out_u8[y, k] = target[y, k]
-            else:
-                for k in range(lo, hi):
-                    out_u8[y, k] = _code(np.float64(f[k]), table, thresholds, base, shift)
+            for k in range(lo, hi):
+                out_u8[y, k] = _code(np.float64(f[k]), table, thresholds, base, shift)
         for k in range(lo, hi):
             f[k] = 0.0
 

@@ -161,7 +161,7 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     else:
         target2 = np.zeros((1, 3), np.uint8)
         out_u8 = np.zeros((H, W * 3) if mode == "encode" else (1, 3), np.uint8)
-    k.canvas_rows(np.ascontiguousarray(coarse, np.float32).reshape(coarse.shape[0], -1),
+    k.canvas_rows(np.ascontiguousarray(coarse, np.float32).reshape(coarse.shape[0], -1), int(r),
                   rows, cols, np.array((y0, y1, x0, x1), np.int64), data, index,
                   MODES.index(mode), target2, decode_table(), *_tables(), out_f, out_u8)
     return (out_f if mode == "layer" else out_u8).reshape(H, W, 3)

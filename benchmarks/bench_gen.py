@@ -1,0 +1,145 @@
+"""`lfw gen` throughput as a ratio of the I/O floor, all measured in one run.
+
+Makes N grainy 1920x1080 JPEG sources, then, in each of R rounds (to see the
+noise of a shared machine), times one worker on the same files:
+
+  floor     bare cv2.imread + cv2.imencode(JPEG q95) + write (one process)
+  lf_spark  lfw gen -lf lf_spark            target >= 50 % of the floor
+  default   lfw gen -lf default             target >= 40 % of the floor
+  pairs     lfw gen -lf default --pairs     target >= 50 % of `default`
+
+and prints each ratio's min / median / max over the rounds. With
+``--startup`` it also times ``lfw gen -s 2`` (whole command, 1920x1080 on
+black, warm caches) for this tree and for the trees given with ``--baseline``.
+
+    python benchmarks/bench_gen.py [--count 12] [--rounds 3] [--startup] [--baseline OLD/src]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+
+def grainy_photo(width: int, height: int, seed: int) -> np.ndarray:
+    """Sky gradient, ground and per-pixel sensor grain (what makes PNGs expensive)."""
+    rng = np.random.default_rng(seed)
+    y = np.linspace(0, 1, height, dtype=np.float32)[:, None, None]
+    sky = np.array([210, 140, 90], np.float32) * (1 - y) + np.array([170, 190, 200], np.float32) * y
+    img = np.broadcast_to(sky, (height, width, 3)).copy()
+    img[int(height * 0.65):] = np.array([60, 90, 70], np.float32)
+    img += cv2.GaussianBlur(rng.normal(0, 25, (height, width, 3)).astype(np.float32), (0, 0), 3)
+    img += rng.normal(0, 4, (height, width, 3)).astype(np.float32)
+    return np.clip(img, 0, 255).astype(np.uint8)
+
+
+def floor_rate(files: list[Path], out: Path) -> float:
+    t0 = time.perf_counter()
+    for f in files:
+        img = cv2.imread(str(f))
+        ok, buf = cv2.imencode(".jpg", img, [cv2.IMWRITE_JPEG_QUALITY, 95])
+        (out / f.name).write_bytes(buf.tobytes())
+    return len(files) / (time.perf_counter() - t0)
+
+
+def gen_rate(src: Path, out: Path, spec: str, pairs: bool = False) -> float:
+    from lfw.dataset import generate
+    shutil.rmtree(out, ignore_errors=True)
+    report = generate(src, out, spec, seed=1, workers=1, pairs=pairs)
+    return report.written / report.elapsed
+
+
+def startup_seconds(src_dir: str, out: Path, repeats: int) -> list[float]:
+    """Wall time of the whole `lfw gen -s 2` command (fresh output each time)."""
+    env = {**os.environ, "PYTHONPATH": src_dir}
+    times = []
+    for i in range(repeats):
+        target = out / f"s{i}"
+        shutil.rmtree(target, ignore_errors=True)
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "lfw.cli.main", "gen", "-s", "2", "-o", str(target),
+                        "--seed", "1"], env=env, check=True, capture_output=True)
+        times.append(time.perf_counter() - t0)
+    return times
+
+
+def summary(values: list[float], digits: int = 1) -> str:
+    return (f"min {min(values):6.{digits}f}  median {statistics.median(values):6.{digits}f}  "
+            f"max {max(values):6.{digits}f}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--count", type=int, default=12, help="source images (default 12)")
+    ap.add_argument("--rounds", type=int, default=3, help="repeats of the whole comparison (default 3)")
+    ap.add_argument("--startup", action="store_true", help="also time `lfw gen -s 2` start-up")
+    ap.add_argument("--baseline", action="append", default=[], metavar="SRC",
+                    help="another tree's src/ folder to time start-up for (repeatable)")
+    args = ap.parse_args()
+    cv2.setNumThreads(1)
+    import lfw
+    try:
+        from lfw.render import kernels
+        compiled = kernels.compiled() is not None
+    except ImportError:  # a tree from before the compiled kernels
+        compiled = False
+    print(f"lfw from {Path(lfw.__file__).parent}; compiled kernels: {compiled}")
+    with tempfile.TemporaryDirectory(prefix="lfw-bench-gen-") as tmp:
+        root = Path(tmp)
+        src, bare = root / "src", root / "bare"
+        src.mkdir()
+        bare.mkdir()
+        for i in range(args.count):
+            cv2.imwrite(str(src / f"img{i:03d}.jpg"), grainy_photo(1920, 1080, i), [cv2.IMWRITE_JPEG_QUALITY, 95])
+        files = sorted(src.iterdir())
+        warm = root / "warm"
+        warm.mkdir()
+        shutil.copy(files[0], warm / files[0].name)
+        for spec in ("lf_spark", "default"):  # texture caches, kernels, page cache
+            gen_rate(warm, root / "warm_out", spec, pairs=True)
+        floor_rate(files, bare)
+        ratios: dict[str, list[float]] = {"lf_spark / floor": [], "default / floor": [],
+                                          "pairs / default": [], "pairs / floor": []}
+        rates: dict[str, list[float]] = {"floor": [], "lf_spark": [], "default": [], "pairs": []}
+        for r in range(args.rounds):
+            f = floor_rate(files, bare)
+            spark = gen_rate(src, root / "spark", "lf_spark")
+            default = gen_rate(src, root / "default", "default")
+            pairs = gen_rate(src, root / "pairs", "default", pairs=True)
+            for k, v in (("floor", f), ("lf_spark", spark), ("default", default), ("pairs", pairs)):
+                rates[k].append(v)
+            ratios["lf_spark / floor"].append(100 * spark / f)
+            ratios["default / floor"].append(100 * default / f)
+            ratios["pairs / default"].append(100 * pairs / default)
+            ratios["pairs / floor"].append(100 * pairs / f)
+            print(f"round {r + 1}: floor {f:5.1f} img/s  lf_spark {spark:5.1f}  default {default:5.1f}  "
+                  f"pairs {pairs:5.1f}")
+        print(f"{args.count} sources 1920x1080 JPEG q95, one worker, {args.rounds} rounds")
+        for k, v in rates.items():
+            print(f"  {k:<18} img/s  {summary(v)}")
+        for k, v in ratios.items():
+            print(f"  {k:<18} %      {summary(v)}")
+        if args.startup or args.baseline:
+            trees = [str(Path(lfw.__file__).parent.parent)] + args.baseline
+            for tree in trees:  # warm each tree's caches (numba kernels, .pyc) once
+                startup_seconds(tree, root, 1)
+            results = {tree: [] for tree in trees}
+            for _ in range(3):
+                for tree in trees:
+                    results[tree] += startup_seconds(tree, root, 2)
+            print("`lfw gen -s 2` (1920x1080 on black, default workers), whole command, s:")
+            for tree, v in results.items():
+                print(f"  {tree}: {summary(v, 2)}")
+
+
+if __name__ == "__main__":
+    main()

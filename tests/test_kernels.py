@@ -1,0 +1,176 @@
+"""The exact sRGB encode and linear composite, and the compiled kernels against their NumPy twins."""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+from hypothesis.extra import numpy as hnp
+
+from lfw.colorspace import encode_srgb8, srgb8_code_tables, srgb8_reference_codes, srgb8_reference_decode
+from lfw.composite import composite
+from lfw.render import kernels, render_canvas
+from lfw.render.canvas import Canvas
+from lfw.render.frame import Frame
+from lfw.spec import load_spec, sample_spec
+
+SRC = Path(__file__).parent.parent / "src"
+DECODE = srgb8_reference_decode()
+
+
+def reference_composite(target_u8, flare_f32):
+    """Decode sRGB in float64, add the float32 flare, clip, encode in float64, round half up."""
+    return srgb8_reference_codes(DECODE[target_u8] + flare_f32.astype(np.float64)).astype(np.uint8)
+
+
+@pytest.fixture(params=["numba", "numpy"])
+def path(request, monkeypatch):
+    """Run a test on the compiled kernels and on the NumPy fallback."""
+    if request.param == "numba":
+        if kernels.compiled() is None:
+            pytest.skip("numba not importable")
+    else:
+        monkeypatch.setenv("LFW_NO_NUMBA", "1")
+        assert kernels.compiled() is None
+    return request.param
+
+
+def test_every_threshold_is_the_exact_decision_point_of_the_reference():
+    thresholds, _, _ = srgb8_code_tables()
+    t = thresholds[1:256]
+    below = np.nextafter(t, -np.inf)
+    assert np.array_equal(srgb8_reference_codes(t), np.arange(1, 256))
+    assert np.array_equal(srgb8_reference_codes(below), np.arange(0, 255))
+
+
+def test_encode_is_exact_at_every_threshold_in_float64_and_float32(path):
+    thresholds, _, _ = srgb8_code_tables()
+    t = thresholds[1:256]
+    steps = np.arange(-3, 4)
+    near64 = (t.view(np.int64)[:, None] + steps).view(np.float64)   # 3 float64 ulps either side
+    t32 = t.astype(np.float32)
+    near32 = (t32.view(np.int32)[:, None] + steps.astype(np.int32)).view(np.float32)
+    for values in (near64, near32, np.array([[0.0, -0.0, -1.0, 1.0, 2.0, np.inf, -np.inf]])):
+        assert np.array_equal(encode_srgb8(values), srgb8_reference_codes(values)), values.dtype
+
+
+def test_encode_round_trips_every_code_and_maps_nan_to_black(path):
+    codes = np.arange(256, dtype=np.uint8)
+    assert np.array_equal(encode_srgb8(DECODE[codes]), codes)
+    assert encode_srgb8(np.array([np.nan], np.float32)).tolist() == [0]
+
+
+def test_composite_is_exact_where_the_float64_sum_meets_a_threshold(path):
+    """For each source code c and each higher threshold, flares that put
+    decode(c) + flare within a few float32 steps of the decision point."""
+    thresholds, _, _ = srgb8_code_tables()
+    c, k = np.meshgrid(np.arange(256), np.arange(1, 256), indexing="ij")
+    keep = k > c
+    c, k = c[keep], k[keep]
+    edge = (thresholds[k] - DECODE[c]).astype(np.float32)
+    steps = np.arange(-2, 3, dtype=np.int32)
+    flare = (edge.view(np.int32)[:, None] + steps).view(np.float32)
+    target = np.repeat(c.astype(np.uint8)[:, None], steps.size, 1).reshape(-1)
+    n = target.size // 3 * 3  # as an image: one column of RGB pixels
+    flare, target = flare.reshape(-1)[:n].reshape(-1, 1, 3), target[:n].reshape(-1, 1, 3)
+    assert np.array_equal(composite(target, flare, "linear"), reference_composite(target, flare))
+
+
+def test_composite_of_a_1080p_frame_equals_the_reference_bit_for_bit(path):
+    rng = np.random.default_rng(9)
+    target = rng.integers(0, 256, (1080, 1920, 3), dtype=np.uint8)
+    flare = (rng.random((1080, 1920, 3), dtype=np.float32) ** 3 * 0.6)
+    flare[:, :600] = 0  # flare-free columns, as beside a real flare
+    assert np.array_equal(composite(target, flare, "linear"), reference_composite(target, flare))
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(target=hnp.arrays(np.uint8, (5, 7, 3)),
+       flare=hnp.arrays(np.float32, (5, 7, 3),
+                        elements=st.floats(-1.0, 4.0, width=32, allow_nan=False)))
+def test_composite_equals_the_reference_for_any_image_and_flare(target, flare):
+    assert np.array_equal(composite(target, flare, "linear"), reference_composite(target, flare))
+
+
+def _random_canvas(rng, width, height):
+    """A canvas with random windows on random coarse levels and full-resolution patches."""
+    canvas = Canvas(Frame(width, height))
+    for _ in range(int(rng.integers(1, 6))):
+        factor = int(rng.choice([1, 2, 4, 8]))
+        x0, y0 = rng.uniform(-20, width), rng.uniform(-20, height)
+        region = canvas.region(factor, x0, y0, x0 + rng.uniform(1, width), y0 + rng.uniform(1, height))
+        region.pixels += rng.random(region.pixels.shape, dtype=np.float32) * np.float32(rng.uniform(0, 1.5))
+    return canvas
+
+
+def _cv2_result(canvas):
+    """The float layer as before the fused pass: cascaded cv2 bilinear resizes, then the patches."""
+    coarse, factor = canvas._coarse_sum()
+    h, w = canvas.frame.height, canvas.frame.width
+    out = np.zeros((h, w, 3), np.float32) if coarse is None else canvas._upsample(coarse, factor, 1).copy()
+    for i0, j0, pixels in canvas._patches:
+        out[i0:i0 + pixels.shape[0], j0:j0 + pixels.shape[1]] += pixels
+    return out
+
+
+def test_canvas_pass_matches_cv2_upsampling_and_the_numpy_twin_exactly(monkeypatch):
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    rng = np.random.default_rng(4)
+    for _ in range(25):
+        width, height = (int(v) for v in rng.integers(20, 150, 2))
+        canvas = _random_canvas(rng, width, height)
+        target = rng.integers(0, 256, (height, width, 3), dtype=np.uint8)
+        compiled = canvas.result(), canvas.composite_onto(target), canvas.encode_srgb8()
+        monkeypatch.setenv("LFW_NO_NUMBA", "1")
+        twin = canvas.result(), canvas.composite_onto(target), canvas.encode_srgb8()
+        monkeypatch.delenv("LFW_NO_NUMBA")
+        expected = _cv2_result(canvas)
+        assert np.allclose(compiled[0], expected, rtol=1e-5, atol=1e-6 * max(1.0, float(expected.max())))
+        for a, b in zip(compiled, twin):
+            assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+def test_fused_composite_and_encode_equal_the_float_layer_route(path):
+    spec = sample_spec(load_spec("lf_spark"), 3)
+    canvas = render_canvas([(spec, (150.0, 40.0))], 240, 135)
+    target = np.random.default_rng(1).integers(0, 256, (135, 240, 3), dtype=np.uint8)
+    layer = canvas.result()
+    assert layer.dtype == np.float32 and layer.max() > 1.0
+    assert np.array_equal(canvas.composite_onto(target), reference_composite(target, layer))
+    assert np.array_equal(canvas.encode_srgb8(), srgb8_reference_codes(layer))
+
+
+def test_a_small_coarse_window_leaves_the_rest_of_the_frame_untouched(path):
+    canvas = Canvas(Frame(320, 200))
+    region = canvas.region(4, 100, 60, 140, 90)
+    region.pixels += 0.5
+    target = np.full((200, 320, 3), 77, np.uint8)
+    layer, flared = canvas.result(), canvas.composite_onto(target)
+    ys, xs = np.nonzero(layer.max(axis=2))
+    assert ys.min() >= 60 - 8 and ys.max() < 90 + 8 and xs.min() >= 100 - 8 and xs.max() < 140 + 8
+    assert layer[75, 120].tolist() == [0.5, 0.5, 0.5]
+    assert np.array_equal(flared, reference_composite(target, layer))
+    assert (flared[layer.max(axis=2) == 0] == 77).all()
+
+
+def test_kernels_import_with_no_writable_numba_cache(tmp_path):
+    """With every cache location refused, the kernels fall back to a private temporary cache."""
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    code = (
+        "import numba, numba.core.caching as c\n"
+        "c.CacheImpl._locator_classes = [c.UserProvidedCacheLocator]\n"
+        "numba.config.CACHE_DIR = ''\n"
+        "from lfw.render import kernels\n"
+        "assert kernels.compiled() is not None\n"
+        "print(numba.config.CACHE_DIR)\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(SRC), "TMPDIR": str(tmp_path)}
+    env.pop("NUMBA_CACHE_DIR", None)
+    env.pop("LFW_NO_NUMBA", None)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().startswith(str(tmp_path))

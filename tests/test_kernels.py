@@ -174,3 +174,29 @@ def test_kernels_import_with_no_writable_numba_cache(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().startswith(str(tmp_path))
+
+
+def test_faint_flare_never_changes_a_code():
+    """The compiled composite copies the source where the flare is below
+    NO_VISIBLE_CHANGE: for every code, the reference agrees."""
+    from lfw.render._compiled import NO_VISIBLE_CHANGE
+    below = np.nextafter(NO_VISIBLE_CHANGE, np.float32(0))
+    codes = np.arange(256)
+    assert np.array_equal(srgb8_reference_codes(DECODE[codes] + np.float64(below)), codes)
+
+
+def test_gen_writes_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_path, monkeypatch, photo_folder):
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    from lfw.dataset import generate
+    monkeypatch.setattr(kernels, "COMPILE_MIN_SAMPLES", 1)  # compiled even for this small run
+    generate(photo_folder, tmp_path / "compiled", "lf_spark", seed=3, workers=1)
+    generate(4, tmp_path / "compiled_black", "lf_spark", seed=3, size=(96, 64), workers=1)
+    monkeypatch.setenv("LFW_NO_NUMBA", "1")
+    generate(photo_folder, tmp_path / "numpy", "lf_spark", seed=3, workers=1)
+    generate(4, tmp_path / "numpy_black", "lf_spark", seed=3, size=(96, 64), workers=1)
+    for a, b in (("compiled", "numpy"), ("compiled_black", "numpy_black")):
+        names = sorted(p.name for p in (tmp_path / a).glob("*.jpg"))
+        assert len(names) >= 3
+        for name in names:
+            assert (tmp_path / a / name).read_bytes() == (tmp_path / b / name).read_bytes(), name

@@ -3,7 +3,9 @@
 Every backend yields :class:`~lfw.generate.SampleResult` objects in completion
 order; workers render and write files, the caller writes the log. A sample's
 files depend only on the sample and the options, so all backends give the
-same bytes. Workers use one OpenCV thread each.
+same bytes. Workers use one OpenCV thread each. Runs with enough samples
+a worker use the compiled kernels (warmed in the parent before forking);
+smaller ones the NumPy twins, which give the same bytes without loading Numba.
 """
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ from contextlib import contextmanager
 from typing import Iterator
 
 from lfw.generate import SampleResult, process_sample
+from lfw.render import kernels
 
 #: Seconds to wait for a Dask scheduler before giving up.
 DASK_CONNECT_TIMEOUT = 5.0
@@ -45,6 +48,11 @@ def run_samples(template, samples: list, options, size=None, workers: int | None
     return _run_pool(template, samples, options, size, min(workers, len(samples)))
 
 
+def _small_run(count: int, workers: int) -> bool:
+    """Too few samples a worker to repay loading the compiled kernels (same bytes either way)."""
+    return count < kernels.COMPILE_MIN_SAMPLES * max(1, workers)
+
+
 @contextmanager
 def _one_cv2_thread():
     import cv2
@@ -57,7 +65,7 @@ def _one_cv2_thread():
 
 
 def _run_here(template, samples, options, size):
-    with _one_cv2_thread():
+    with _one_cv2_thread(), kernels.numpy_only(_small_run(len(samples), 1)):
         for sample in samples:
             yield process_sample(template, sample, options, size)
 
@@ -65,10 +73,11 @@ def _run_here(template, samples, options, size):
 _WORKER_STATE: dict = {}
 
 
-def _init_worker(template, options, size, set_cv2_threads=True) -> None:
+def _init_worker(template, options, size, set_cv2_threads=True, numpy_only=False) -> None:
     if set_cv2_threads:  # a forked child inherits the parent's single OpenCV thread instead
         import cv2
         cv2.setNumThreads(1)
+    kernels.set_numpy_only(numpy_only)
     _WORKER_STATE.update(template=template, options=options, size=size)
 
 
@@ -105,8 +114,11 @@ def _pool_results(template, samples, options, size, workers):
     window = 2 * workers
     ctx = _mp_context()
     forked = ctx.get_start_method() == "fork"
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
-                               initializer=_init_worker, initargs=(template, options, size, not forked))
+    small = _small_run(len(samples), workers)
+    if forked and not small:
+        kernels.warm()  # load (or compile) the kernels once, here, for every forked worker
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
+                               initargs=(template, options, size, not forked, small))
     pending = set()
     todo = iter(samples)
     try:

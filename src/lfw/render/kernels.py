@@ -16,8 +16,8 @@ environment variable ``LFW_NO_NUMBA`` is set (to anything but ``0``).
 """
 from __future__ import annotations
 
-import math
 import os
+from contextlib import contextmanager
 
 import cv2
 import numpy as np
@@ -27,12 +27,19 @@ from lfw.colorspace import CODE_SHIFT, srgb8_code_tables, srgb8_codes, srgb8_ref
 BAND_VALUES = 1 << 16  # values per band of the NumPy twins (stays in cache)
 
 _MODULE = None  # the compiled module, or False when Numba is unusable
+_NUMPY_ONLY = False  # set by numpy_only(): this process uses the NumPy twins
+
+#: Samples per worker from which a run loads the compiled kernels: loading
+#: Numba costs about 0.5 s a process (more on a loaded machine), the kernels
+#: save 20-40 ms a 1080p image. Both paths give the same bytes.
+COMPILE_MIN_SAMPLES = 8
 
 
 def compiled():
-    """The compiled kernel module, or None (no Numba, or ``LFW_NO_NUMBA`` set)."""
+    """The compiled kernel module, or None (no Numba, ``LFW_NO_NUMBA`` set, or
+    inside :func:`numpy_only`)."""
     global _MODULE
-    if os.environ.get("LFW_NO_NUMBA", "0") not in ("", "0"):
+    if _NUMPY_ONLY or os.environ.get("LFW_NO_NUMBA", "0") not in ("", "0"):
         return None
     if _MODULE is None:
         try:
@@ -41,6 +48,24 @@ def compiled():
         except Exception:  # noqa: BLE001 - ImportError, or Numba broken on this platform
             _MODULE = False
     return _MODULE or None
+
+
+@contextmanager
+def numpy_only(enabled: bool = True):
+    """Within the block, use the NumPy twins (no Numba import) when ``enabled``."""
+    global _NUMPY_ONLY
+    before = _NUMPY_ONLY
+    _NUMPY_ONLY = bool(enabled) or before
+    try:
+        yield
+    finally:
+        _NUMPY_ONLY = before
+
+
+def set_numpy_only(enabled: bool) -> None:
+    """Use the NumPy twins in this process from now on (a worker's setting)."""
+    global _NUMPY_ONLY
+    _NUMPY_ONLY = bool(enabled)
 
 
 def _tables():
@@ -146,7 +171,7 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     cols = upsample_weights(W, coarse.shape[1], r)
     k = compiled()
     if k is None:
-        return _canvas_pass_numpy(coarse, rows, cols, (y0, y1, x0, x1), patches, W, H, mode, target)
+        return _canvas_pass_numpy(coarse, r, rows, cols, (y0, y1, x0, x1), patches, W, H, mode, target)
     index = np.zeros((len(patches), 5), np.int64)
     offset = 0
     for n, (pr, pc, pixels) in enumerate(patches):
@@ -167,22 +192,19 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     return (out_f if mode == "layer" else out_u8).reshape(H, W, 3)
 
 
-def _canvas_pass_numpy(coarse, rows, cols, box, patches, W, H, mode, target):
+def _canvas_pass_numpy(coarse, r, rows, cols, box, patches, W, H, mode, target):
     """NumPy twin of ``_compiled.canvas_rows`` (same float32 operations, same order)."""
     out = np.zeros((H, W, 3), np.float32)
     y0, y1, x0, x1 = box
     if y1 > y0:
         ri0, ri1, rw0, rw1 = rows
-        ci0, ci1, cw0, cw1 = cols
-        j_lo, j_hi = int(ci0[x0]), int(ci1[x1 - 1]) + 1
-        c0, c1 = ci0[x0:x1] - j_lo, ci1[x0:x1] - j_lo
-        a0, a1 = cw0[x0:x1, None], cw1[x0:x1, None]
+        j_lo, j_hi = int(cols[0][x0]), int(cols[1][x1 - 1]) + 1
         src = coarse[:, j_lo:j_hi]
         band = max(1, BAND_VALUES // max(1, (j_hi - j_lo) * 3))
         for s in range(y0, y1, band):
             e = min(y1, s + band)
             v = rw0[s:e, None, None] * src[ri0[s:e]] + rw1[s:e, None, None] * src[ri1[s:e]]
-            out[s:e, x0:x1] = a0 * v[:, c0] + a1 * v[:, c1]
+            _upsample_cols_numpy(out[s:e], v, j_lo, x0, x1, r, coarse.shape[1], cols)
     for pr, pc, pixels in patches:
         view = out[pr:pr + pixels.shape[0], pc:pc + pixels.shape[1]]
         np.add(view, pixels, out=view)
@@ -193,3 +215,24 @@ def _canvas_pass_numpy(coarse, rows, cols, box, patches, W, H, mode, target):
     codes = np.empty(out.shape, np.uint8)
     encode_srgb8(out, codes)
     return codes
+
+
+def _upsample_cols_numpy(out, v, j_lo, x0, x1, r, w, cols):
+    """out[:, x] = w0[x] v[:, i0[x]] + w1[x] v[:, i1[x]] for x in [x0, x1) (``v``
+    holds coarse columns from ``j_lo``): away from the edges, one strided
+    slice per phase, as ``_compiled._upsample_row`` does it."""
+    ci0, ci1, cw0, cw1 = cols
+    ja, jb = max(1, -(-x0 // r)), min(w - 1, x1 // r)
+    if not 2 <= r <= 8 or jb <= ja:
+        ja = jb = x1 // r + 1  # no blocks: every column one by one below
+        edges = np.arange(x0, x1)
+    else:
+        edges = np.r_[x0:ja * r, jb * r:x1]
+        for q in range(r):
+            x = ja * r + q
+            i = int(ci0[x]) - j_lo
+            n = jb - ja
+            out[:, x:jb * r:r] = cw0[x] * v[:, i:i + n] + cw1[x] * v[:, i + 1:i + 1 + n]
+    if edges.size:
+        out[:, edges] = (cw0[edges, None] * v[:, ci0[edges] - j_lo]
+                         + cw1[edges, None] * v[:, ci1[edges] - j_lo])

@@ -179,7 +179,7 @@ def test_kernels_import_with_no_writable_numba_cache(tmp_path):
 def test_faint_flare_never_changes_a_code():
     """The compiled composite copies the source where the flare is below
     NO_VISIBLE_CHANGE: for every code, the reference agrees."""
-    from lfw.render._compiled import NO_VISIBLE_CHANGE
+    from lfw.render._compiled import NO_VISIBLE_CHANGE  # noqa: F401 (the bound the tests prove)
     below = np.nextafter(NO_VISIBLE_CHANGE, np.float32(0))
     codes = np.arange(256)
     assert np.array_equal(srgb8_reference_codes(DECODE[codes] + np.float64(below)), codes)

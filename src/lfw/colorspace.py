@@ -82,7 +82,8 @@ def srgb8_code_tables() -> tuple[np.ndarray, np.ndarray, int]:
 
     ``thresholds[k]`` (float64, k = 1..255) is the smallest linear value the
     reference encodes to code k or above; ``thresholds[0] = -inf`` and
-    ``thresholds[256] = inf``. For x >= 0 (float64):
+    ``thresholds[256] = nan`` (no comparison passes it, +inf included). For
+    any x but NaN (float64):
     ``i = clip((bits(x) >> CODE_SHIFT) - base, 0, len(table) - 1)``,
     ``code = table[i] + (x >= thresholds[table[i] + 1])``.
     """
@@ -100,7 +101,7 @@ def _build_code_tables():
         mid = (lo + hi) // 2
         up = srgb8_reference_codes(mid.view(np.float64)) >= k
         hi, lo = np.where(up, mid, hi), np.where(up, lo, mid)
-    thresholds = np.concatenate([[-np.inf], hi.view(np.float64), [np.inf]])
+    thresholds = np.concatenate([[-np.inf], hi.view(np.float64), [np.nan]])
     top = int(np.float64(1.0).view(np.int64)) >> CODE_SHIFT
     starts = (np.arange(_CODE_BASE, top + 1, dtype=np.int64) << CODE_SHIFT).view(np.float64)
     table = np.searchsorted(thresholds[1:256], starts, side="right").astype(np.uint8)

@@ -12,14 +12,12 @@ import tempfile
 
 import numba
 import numpy as np
-from llvmlite import ir
-from numba.core import types
-from numba.core.extending import intrinsic
 
 #: Linear light below which adding to any 8-bit sRGB code cannot change it: the
 #: curve's steepest slope is 12.92, so the shift stays under 0.45 of a code
 #: (checked for every code in the tests).
 NO_VISIBLE_CHANGE = np.float32(0.45 / (12.92 * 255.0))
+CHUNK = 4096  # values per scratch chunk of the flat kernels (stays in L1)
 
 
 def _jit(fn):
@@ -31,48 +29,46 @@ def _jit(fn):
         return numba.njit(cache=True, nogil=True)(fn)
 
 
-@intrinsic
-def _bits(typingctx, x):
-    """The IEEE bit pattern of a float64, as int64."""
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(64))
-    return types.int64(types.float64), codegen
+def _codes(xs, n, out, o0, table, thresholds, base, shift):
+    """out[o0 + i] = exact 8-bit sRGB code of xs[i] (float64, not NaN) for i < n.
+
+    Two simple loops per row (decode-and-add, then this) run faster than one
+    that does both; no branches: the comparisons' outcomes are unpredictable.
+    """
+    bits = xs.view(np.int64)
+    top = table.size - 1
+    for i in range(n):
+        b = min(max((bits[i] >> shift) - base, 0), top)
+        c = np.int64(table[b])
+        out[o0 + i] = c + np.int64(xs[i] >= thresholds[c + 1])
 
 
-def _code(x, table, thresholds, base, shift):
-    """Exact 8-bit sRGB code of linear ``x`` (float64; clipped to 0..1, NaN -> 0)."""
-    x = min(max(x, 0.0), 1.0) if x == x else 0.0
-    b = min(max((_bits(x) >> shift) - base, 0), table.size - 1)
-    c = np.int64(table[b])
-    return c + np.int64(x >= thresholds[c + 1])  # branch-free: the outcome is unpredictable
-
-
-_code = _jit(_code)
+_codes = _jit(_codes)
 
 
 def encode_flat(values, out, table, thresholds, base, shift):
-    """8-bit sRGB codes of linear values (1-D float32/float64)."""
-    for i in range(values.size):
-        out[i] = _code(np.float64(values[i]), table, thresholds, base, shift)
+    """8-bit sRGB codes of linear values (1-D float32/float64; NaN -> 0)."""
+    xs = np.empty(CHUNK, np.float64)
+    for s in range(0, values.size, CHUNK):
+        n = min(CHUNK, values.size - s)
+        for i in range(n):
+            v = np.float64(values[s + i])
+            xs[i] = v if v == v else 0.0
+        _codes(xs, n, out, s, table, thresholds, base, shift)
 
 
 encode_flat = _jit(encode_flat)
 
 
-def _add_code(t, f, decode, table, thresholds, base, shift):
-    """code(decode[t] + f); ``t`` itself where ``f`` is too faint to change any code."""
-    if 0.0 <= f < NO_VISIBLE_CHANGE:
-        return t
-    return _code(decode[t] + np.float64(f), table, thresholds, base, shift)
-
-
-_add_code = _jit(_add_code)
-
-
 def composite_flat(target, flare, out, decode, table, thresholds, base, shift):
-    """out = code(decode[target] + flare) (1-D uint8, float32 -> uint8)."""
-    for i in range(target.size):
-        out[i] = _add_code(target[i], flare[i], decode, table, thresholds, base, shift)
+    """out = code(decode[target] + flare) (1-D uint8, float32 -> uint8; NaN -> 0)."""
+    xs = np.empty(CHUNK, np.float64)
+    for s in range(0, target.size, CHUNK):
+        n = min(CHUNK, target.size - s)
+        for i in range(n):
+            v = decode[target[s + i]] + np.float64(flare[s + i])
+            xs[i] = v if v == v else 0.0
+        _codes(xs, n, out, s, table, thresholds, base, shift)
 
 
 composite_flat = _jit(composite_flat)
@@ -138,6 +134,7 @@ def canvas_rows(coarse, r, rows, cols, box, patch_data, patch_index, mode, targe
     W3 = out_f.shape[1] if mode == 0 else out_u8.shape[1]
     f = np.zeros(W3, np.float32)
     v = np.zeros(coarse.shape[1], np.float32)
+    xs = np.zeros(W3, np.float64)
     ci0, ci1, cw0, cw1 = cols
     ri0, ri1, rw0, rw1 = rows
     y0, y1, x0, x1 = box[0], box[1], box[2], box[3]
@@ -165,16 +162,21 @@ def canvas_rows(coarse, r, rows, cols, box, patch_data, patch_index, mode, targe
             if mode == 1:
                 out_u8[y] = target[y]
             continue
+        line = out_u8[y]
         if mode == 1:
+            trow = target[y]
             for k in range(lo):
-                out_u8[y, k] = target[y, k]
+                line[k] = trow[k]
             for k in range(lo, hi):
-                out_u8[y, k] = _add_code(target[y, k], f[k], decode, table, thresholds, base, shift)
+                x = decode[trow[k]] + np.float64(f[k])
+                xs[k - lo] = x if x == x else 0.0
             for k in range(hi, W3):
-                out_u8[y, k] = target[y, k]
+                line[k] = trow[k]
         else:
             for k in range(lo, hi):
-                out_u8[y, k] = _code(np.float64(f[k]), table, thresholds, base, shift)
+                x = np.float64(f[k])
+                xs[k - lo] = x if x == x else 0.0
+        _codes(xs, hi - lo, line, lo, table, thresholds, base, shift)
         for k in range(lo, hi):
             f[k] = 0.0
 

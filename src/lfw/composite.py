@@ -16,6 +16,11 @@ from lfw.render import kernels
 
 MODES = ("linear", "max", "screen", "add", "alpha")
 
+#: Linear light below which adding to any 8-bit sRGB code cannot change it: the
+#: curve's steepest slope is 12.92, so the shift stays under 0.45 of a code
+#: (checked for every code in the tests).
+NO_VISIBLE_CHANGE = 0.45 / (12.92 * 255.0)
+
 
 def composite(target_u8: np.ndarray, flare_linear: np.ndarray, mode: str = "linear") -> np.ndarray:
     """Composite a linear-light flare (float32 HxWx3) onto an 8-bit sRGB RGB image."""

@@ -22,11 +22,13 @@ import numpy as np
 from lfw.colorspace import encode_srgb8
 from lfw.composite import composite
 from lfw.imageio import IMAGE_SUFFIXES, ImageReadError, read_rgb8
-from lfw.origins import random_origin
-from lfw.render import render_canvas
+from lfw.origins import centre_origin, random_origin
+from lfw.render import render_canvas, render_flares, render_flares_layers, sum_layers
 from lfw.spec import FlareTemplate, sample_seed, sample_spec
 
-ORIGIN_MODES = ("random", "fixed", "auto")
+ORIGIN_MODES = ("random", "fixed", "auto", "centre")
+COLOR_MODES = ("spec", "auto")
+LAYOUTS = ("paper", "pairs", "flare7k")
 
 
 @dataclass
@@ -34,9 +36,16 @@ class GenOptions:
     """Settings shared by every sample of a run (picklable; sent to workers).
 
     ``origin_mode``: ``random`` (the paper), ``fixed`` (light 0 at
-    ``origin``, pixels) or ``auto`` (the source's own bright lights). Lights
-    not placed by ``fixed``/``auto`` are random. ``lights``: (min, max) flares
-    per image. ``pairs``: write input/gt/flare/mask instead of one image.
+    ``origin``, pixels), ``auto`` (the source's own bright lights) or
+    ``centre`` (light 0 near the frame centre, the flare7k default). Lights
+    not placed by ``fixed``/``auto``/``centre`` are random. ``lights``: (min, max) flares
+    per image. ``layout``: ``paper`` (one image per sample), ``pairs``
+    (input/gt/flare/mask; ``pairs=True`` is the same) or ``flare7k`` (a
+    Flare7K++ flare library). With pairs: ``hdr`` adds flare_hdr/ (OpenEXR),
+    ``components`` adds light/, scatter/ and reflect/, ``gt_light`` keeps the
+    light source in gt/. ``color_mode``: ``spec`` (the spec's global colour) or
+    ``auto`` (a light on a detected lamp takes the lamp's halo colour as its
+    global colour).
     """
 
     output: Path | None = None
@@ -51,6 +60,23 @@ class GenOptions:
     origin_mode: str = "random"
     lights: tuple[int, int] = (1, 1)
     pairs: bool = False
+    color_mode: str = "spec"
+    layout: str = "paper"
+    hdr: bool = False
+    components: bool = False
+    gt_light: bool = False
+
+    def __post_init__(self):
+        if self.layout not in LAYOUTS:
+            raise ValueError(f"layout must be one of {', '.join(LAYOUTS)}, got {self.layout!r}")
+        if self.pairs and self.layout == "paper":
+            self.layout = "pairs"
+        self.pairs = self.layout == "pairs"
+
+    @property
+    def layered(self) -> bool:
+        """True when a sample needs its flare split by component (one layered render)."""
+        return self.components or self.gt_light or self.layout == "flare7k"
 
 
 @dataclass
@@ -80,14 +106,30 @@ class SampleResult:
 
 @dataclass
 class Rendered:
-    """One sample's arrays: ``image`` flared (flare-only on black) uint8 RGB,
-    ``clean`` the source uint8 RGB (None on black), ``flare`` the linear
-    float32 flare layer (None when not asked for), ``record`` the sample's parameters."""
+    """One sample's arrays: ``image`` flared (flare-only on black) uint8 RGB
+    (None for the flare7k layout, which writes no flared image), ``clean`` the
+    source uint8 RGB (None on black), ``flare`` the linear float32 flare layer
+    (None when not asked for: ``keep_flare=False``), ``record`` the sample's
+    parameters; ``layers`` the flare by component (``source``, ``scattering``,
+    ``reflective``; None unless ``options.layered``) and ``gt`` the target:
+    ``clean``, or with ``gt_light`` clean + light source."""
 
-    image: np.ndarray
+    image: np.ndarray | None
     clean: np.ndarray | None
     flare: np.ndarray | None
     record: dict
+    layers: dict | None = None
+    gt: np.ndarray | None = None
+
+
+def render_sample_flare(flares, width: int, height: int, layered: bool = False):
+    """-> (flare, layers): the flare of (spec, origin) pairs; with ``layered`` also its
+    components, the flare then being their sum (``lfw render --from-metadata``
+    uses this too, so a logged sample re-renders bit for bit)."""
+    if not layered:
+        return render_flares(flares, width, height), None
+    layers = render_flares_layers(flares, width, height)
+    return sum_layers(layers), layers
 
 
 def list_source_images(folder: Path) -> list[Path]:
@@ -135,48 +177,86 @@ def light_seed(seed: int, j: int) -> int:
 def plan_lights(seed: int, options: GenOptions, width: int, height: int,
                 clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float]]]:
     """(light seed, origin px) for each light of a sample, light 0 first."""
-    from lfw.lights import find_lights
+    return [(ls, origin) for ls, origin, _ in plan_light_sources(seed, options, width, height, clean)]
+
+
+def plan_light_sources(seed: int, options: GenOptions, width: int, height: int,
+                       clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float], object]]:
+    """(light seed, origin px, the :class:`~lfw.lamps.Lamp` it sits on or None) per light.
+
+    With ``origin_mode="auto"`` light j goes on the j-th best lamp of ``clean``;
+    lights beyond the lamps found (or with no source) get random origins.
+    """
+    from lfw.lamps import find_lamps
 
     count = light_count(seed, options.lights)
-    placed: list[tuple[float, float]] = []
+    placed: list[tuple[tuple[float, float], object]] = []
     mode = "fixed" if options.origin is not None and options.origin_mode == "random" else options.origin_mode
     if mode == "fixed" and options.origin is not None:
-        placed = [(float(options.origin[0]), float(options.origin[1]))]
+        placed = [((float(options.origin[0]), float(options.origin[1])), None)]
     elif mode == "auto" and clean is not None:
-        placed = find_lights(clean, max_lights=count)
+        placed = [((lamp.x, lamp.y), lamp) for lamp in find_lamps(clean, max_lamps=count)]
     out = []
     for j in range(count):
         ls = light_seed(seed, j)
         if j < len(placed):
-            origin = placed[j]
+            origin, lamp = placed[j]
+        elif j == 0 and mode == "centre":
+            origin = centre_origin(np.random.default_rng([ls, 0x0121]), width, height)
+            lamp = None
         else:
             origin = random_origin(np.random.default_rng([ls, 0x0121]), width, height, options.outside_image)
-        out.append((ls, origin))
+            lamp = None
+        out.append((ls, origin, lamp))
     return out
+
+
+def light_spec(template: FlareTemplate, seed: int, lamp, color_mode: str = "spec"):
+    """The concrete spec of one light; with ``color_mode="auto"`` and a lamp, its
+    global colour is the lamp's halo colour (linear RGB, max channel 1)."""
+    spec = sample_spec(template, seed)
+    if color_mode == "auto" and lamp is not None:
+        spec.globals["color"] = tuple(float(c) for c in lamp.color)
+    return spec
 
 
 def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int, height: int,
                   seed: int, options: GenOptions, keep_flare: bool = True) -> Rendered:
     """Render one sample from an already-loaded source (or None for black).
 
-    Without ``keep_flare`` a linear composite (or a flare on black) comes
-    straight from the canvas in one pass, and ``flare`` is None: the same bytes.
+    Without ``keep_flare``, for the paper layout with a linear composite (or
+    on black), the image comes straight from the canvas in one pass and
+    ``flare`` is None: the same bytes, without the float layer.
     """
-    lights = plan_lights(seed, options, width, height, clean)
-    specs = [sample_spec(template, ls) for ls, _ in lights]
-    canvas = render_canvas([(spec, origin) for spec, (_, origin) in zip(specs, lights)], width, height)
-    if keep_flare or (clean is not None and options.mode != "linear"):
-        flare = canvas.result()
-        image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
-    else:
-        flare = None
+    lights = plan_light_sources(seed, options, width, height, clean)
+    specs = [light_spec(template, ls, lamp, options.color_mode) for ls, _, lamp in lights]
+    flares = [(spec, origin) for spec, (_, origin, _) in zip(specs, lights)]
+    fused = (not keep_flare and not options.layered and options.layout == "paper"
+             and (clean is None or options.mode == "linear"))
+    if fused:
+        canvas = render_canvas(flares, width, height)
+        flare, layers = None, None
         image = canvas.encode_srgb8() if clean is None else canvas.composite_onto(clean)
+    else:
+        flare, layers = render_sample_flare(flares, width, height, options.layered)
+        if options.layout == "flare7k":
+            image = None
+        else:
+            image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
+    gt = clean
+    if options.gt_light:
+        base = clean if clean is not None else np.zeros((height, width, 3), np.uint8)
+        gt = composite(base, layers["source"], options.mode)
     record = {"seed": int(seed), "width": int(width), "height": int(height), "lights": len(lights),
-              "light_seeds": [int(ls) for ls, _ in lights],
-              "origins": [[float(o[0]), float(o[1])] for _, o in lights],
+              "light_seeds": [int(ls) for ls, _, _ in lights],
+              "origins": [[float(o[0]), float(o[1])] for _, o, _ in lights],
               "specs": [s.to_json() for s in specs],
               "composite": options.mode if clean is not None else None}
-    return Rendered(image=image, clean=clean, flare=flare, record=record)
+    if options.origin_mode == "auto":  # the lamp under each light (None: no lamp, random origin)
+        record["lamps"] = [lamp.to_json() if lamp is not None else None for _, _, lamp in lights]
+    if layers is not None:
+        record["layered"] = True
+    return Rendered(image=image, clean=clean, flare=flare, record=record, layers=layers, gt=gt)
 
 
 def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> Rendered:
@@ -188,7 +268,7 @@ def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, 
         h, w = clean.shape[:2]
     else:
         w, h = size or (options.res_x, options.res_y)
-    return render_arrays(template, clean, w, h, seed, options, keep_flare=options.pairs)
+    return render_arrays(template, clean, w, h, seed, options, keep_flare=options.layout != "paper")
 
 
 def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> SampleResult:
@@ -204,16 +284,16 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
         rendered = render_sample(template, sample, options, size)
     except ImageReadError as exc:
         return SampleResult(sample, False, str(exc), error="unreadable")
-    files = sample_files(sample, options.pairs)
+    files = sample_files(sample, options)
     try:
         write_sample(Path(options.output), files, rendered, options)
     except OSError as exc:
         where = Path(options.output) / files["input"]
         return SampleResult(sample, False, f"cannot write {where}: {exc.strerror or exc}", error="write")
     record = {"file_name": files["input"]}
-    for role in ("gt", "flare", "mask"):
-        if role in files:
-            record[f"{role}_file_name"] = files[role]
+    for role, rel in files.items():
+        if role != "input":
+            record[f"{role}_file_name"] = rel
     record.update({"index": sample.index,
                    "source": os.path.abspath(sample.source) if sample.source is not None else None})
     record.update(rendered.record)
@@ -221,6 +301,10 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
                    "lfw_version": __version__})
     if options.pairs:
         record["flare_encoding"] = "srgb16"
+    if options.layout != "paper":
+        record["layout"] = options.layout
+    if options.gt_light:
+        record["gt_light"] = True
     return SampleResult(sample, True, record=record)
 
 

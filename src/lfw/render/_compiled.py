@@ -13,10 +13,6 @@ import tempfile
 import numba
 import numpy as np
 
-#: Linear light below which adding to any 8-bit sRGB code cannot change it: the
-#: curve's steepest slope is 12.92, so the shift stays under 0.45 of a code
-#: (checked for every code in the tests).
-NO_VISIBLE_CHANGE = np.float32(0.45 / (12.92 * 255.0))
 CHUNK = 4096  # values per scratch chunk of the flat kernels (stays in L1)
 
 

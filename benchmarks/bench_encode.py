@@ -65,7 +65,7 @@ def main() -> None:
              ("grainy input PNG level 1 adaptive", enc(grainy, ".png", [cv2.IMWRITE_PNG_COMPRESSION, 1])),
              ("on black PNG, lfw", enc(black, ".png", png_params(np.uint8))),
              ("on black PNG level 1 adaptive", enc(black, ".png", [cv2.IMWRITE_PNG_COMPRESSION, 1])),
-             ("flare/ 16-bit PNG, lfw (Paeth)", enc(flare16, ".png", png_params(np.uint16))),
+             ("flare/ 16-bit PNG, lfw (Up)", enc(flare16, ".png", png_params(np.uint16))),
              ("flare/ 16-bit PNG level 1 adaptive", enc(flare16, ".png", [cv2.IMWRITE_PNG_COMPRESSION, 1])),
              ("flare_hdr/ EXR float32, none", lambda: encode_exr(flare)),
              ("flare_hdr/ EXR float32, ZIP", lambda: encode_exr(flare, ZIP_COMPRESSION))]

@@ -123,8 +123,24 @@ def srgb8_codes(x: np.ndarray) -> np.ndarray:
 
 
 def encode_srgb16(linear: np.ndarray) -> np.ndarray:
-    """Linear-light float32 image -> 16-bit sRGB (clipped, rounded)."""
-    return np.round(linear_to_srgb(linear) * 65535.0).astype(np.uint16)
+    """Linear-light float32 image -> 16-bit sRGB (clipped, rounded; NaN -> 0).
+
+    ``round(65535 * linear_to_srgb(linear))`` to within one code, in float32
+    with OpenCV's vectorised ``pow`` (about 3x faster than NumPy's ``where``
+    and ``power``).
+    """
+    shape = np.shape(linear)
+    v = np.clip(np.asarray(linear, np.float32), np.float32(0.0), np.float32(1.0)).reshape(-1, 1)
+    nan = v != v
+    if nan.any():
+        v[nan] = 0.0
+    s = cv2.pow(v, 1 / 2.4)
+    s *= np.float32(1.055 * 65535.0)
+    s -= np.float32(0.055 * 65535.0)
+    dark = cv2.compare(v, 0.0031308, cv2.CMP_LE)
+    cv2.copyTo(v * np.float32(12.92 * 65535.0), dark, s)
+    np.rint(s, out=s)
+    return s.astype(np.uint16).reshape(shape)
 
 
 def hsv_to_linear_rgb(hue_deg: float, saturation: float, value: float) -> tuple[float, float, float]:

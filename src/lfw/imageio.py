@@ -33,9 +33,9 @@ def png_params(dtype) -> list[int]:
 
     At 1920x1080 (``benchmarks/bench_encode.py``) these encode 8-bit images
     1.5-3x faster than level 1 with adaptive filters, and no larger (the RLE
-    strategy with the Sub filter); 16-bit layers use the Paeth filter (as
-    small as adaptive, ~1.6x faster). OpenCV < 4.10 lacks the filter options
-    and gets plain level 1.
+    strategy with the Sub filter); 16-bit layers use the Up filter (on
+    rendered flare layers 4-7 % smaller and ~20 % faster than Paeth). OpenCV
+    < 4.10 lacks the filter options and gets plain level 1.
     """
     params = [cv2.IMWRITE_PNG_COMPRESSION, 1]
     if not hasattr(cv2, "IMWRITE_PNG_FILTER"):
@@ -43,7 +43,7 @@ def png_params(dtype) -> list[int]:
     if np.dtype(dtype) == np.uint8:
         return params + [cv2.IMWRITE_PNG_STRATEGY, cv2.IMWRITE_PNG_STRATEGY_RLE,
                          cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_SUB]
-    return params + [cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_PAETH]
+    return params + [cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_UP]
 
 
 def encode_image(rgb: np.ndarray, suffix: str, quality: int = 95) -> bytes:

@@ -42,20 +42,23 @@ def grainy_photo(width: int, height: int, seed: int) -> np.ndarray:
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
-def floor_rate(files: list[Path], out: Path) -> float:
-    t0 = time.perf_counter()
+def floor_rate(files: list[Path], out: Path) -> tuple[float, float]:
+    """(images per wall second, per CPU second) of a bare decode + JPEG q95 encode + write."""
+    t0, c0 = time.perf_counter(), time.process_time()
     for f in files:
         img = cv2.imread(str(f))
         ok, buf = cv2.imencode(".jpg", img, [cv2.IMWRITE_JPEG_QUALITY, 95])
         (out / f.name).write_bytes(buf.tobytes())
-    return len(files) / (time.perf_counter() - t0)
+    return len(files) / (time.perf_counter() - t0), len(files) / (time.process_time() - c0)
 
 
-def gen_rate(src: Path, out: Path, spec: str, pairs: bool = False) -> float:
+def gen_rate(src: Path, out: Path, spec: str, pairs: bool = False) -> tuple[float, float]:
+    """(images per wall second, per CPU second) of `lfw gen` with one worker (in this process)."""
     from lfw.dataset import generate
     shutil.rmtree(out, ignore_errors=True)
+    c0 = time.process_time()
     report = generate(src, out, spec, seed=1, workers=1, pairs=pairs)
-    return report.written / report.elapsed
+    return report.written / report.elapsed, report.written / (time.process_time() - c0)
 
 
 def startup_seconds(src_dir: str, out: Path, repeats: int) -> list[float]:
@@ -104,11 +107,16 @@ def main() -> None:
         warm = root / "warm"
         warm.mkdir()
         shutil.copy(files[0], warm / files[0].name)
-        for spec in ("lf_spark", "default"):  # texture caches, kernels, page cache
+        for spec in ("lf_spark", "default"):  # texture caches, page cache
             gen_rate(warm, root / "warm_out", spec, pairs=True)
+        try:  # a long run warms the compiled kernels before its workers start: do it here too
+            from lfw.render import kernels
+            kernels.warm()
+        except ImportError:
+            pass
         floor_rate(files, bare)
-        ratios: dict[str, list[float]] = {"lf_spark / floor": [], "default / floor": [],
-                                          "pairs / default": [], "pairs / floor": []}
+        names = ("lf_spark / floor", "default / floor", "pairs / default", "pairs / floor")
+        ratios = {clock: {k: [] for k in names} for clock in ("wall", "cpu")}
         rates: dict[str, list[float]] = {"floor": [], "lf_spark": [], "default": [], "pairs": []}
         for r in range(args.rounds):
             f = floor_rate(files, bare)
@@ -116,18 +124,21 @@ def main() -> None:
             default = gen_rate(src, root / "default", "default")
             pairs = gen_rate(src, root / "pairs", "default", pairs=True)
             for k, v in (("floor", f), ("lf_spark", spark), ("default", default), ("pairs", pairs)):
-                rates[k].append(v)
-            ratios["lf_spark / floor"].append(100 * spark / f)
-            ratios["default / floor"].append(100 * default / f)
-            ratios["pairs / default"].append(100 * pairs / default)
-            ratios["pairs / floor"].append(100 * pairs / f)
-            print(f"round {r + 1}: floor {f:5.1f} img/s  lf_spark {spark:5.1f}  default {default:5.1f}  "
-                  f"pairs {pairs:5.1f}")
+                rates[k].append(v[0])
+            for i, clock in enumerate(("wall", "cpu")):
+                ratios[clock]["lf_spark / floor"].append(100 * spark[i] / f[i])
+                ratios[clock]["default / floor"].append(100 * default[i] / f[i])
+                ratios[clock]["pairs / default"].append(100 * pairs[i] / default[i])
+                ratios[clock]["pairs / floor"].append(100 * pairs[i] / f[i])
+            print(f"round {r + 1}: floor {f[0]:5.1f} img/s  lf_spark {spark[0]:5.1f}  default {default[0]:5.1f}  "
+                  f"pairs {pairs[0]:5.1f}   (wall clock)")
         print(f"{args.count} sources 1920x1080 JPEG q95, one worker, {args.rounds} rounds")
         for k, v in rates.items():
             print(f"  {k:<18} img/s  {summary(v)}")
-        for k, v in ratios.items():
-            print(f"  {k:<18} %      {summary(v)}")
+        for clock in ("wall", "cpu"):
+            print(f"ratios by {clock} time (cpu: this process's CPU seconds, less sensitive to a loaded machine):")
+            for k, v in ratios[clock].items():
+                print(f"  {k:<18} %      {summary(v)}")
         if args.startup or args.baseline:
             trees = [str(Path(lfw.__file__).parent.parent)] + args.baseline
             for tree in trees:  # warm each tree's caches (numba kernels, .pyc) once

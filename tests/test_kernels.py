@@ -45,6 +45,18 @@ def test_every_threshold_is_the_exact_decision_point_of_the_reference():
     assert np.array_equal(srgb8_reference_codes(below), np.arange(0, 255))
 
 
+def test_float32_thresholds_reproduce_every_float64_decision():
+    """For float32 values, comparing with the float32 thresholds decides as the
+    float64 reference does, at every threshold."""
+    from lfw.colorspace import srgb8_code_tables32
+    t32, table = srgb8_code_tables32()
+    k = np.arange(1, 256)
+    below = np.nextafter(t32[1:256], np.float32(-np.inf))
+    assert np.array_equal(srgb8_reference_codes(t32[1:256]), k)
+    assert np.array_equal(srgb8_reference_codes(below), k - 1)
+    assert table.size == 16257 and table[-1] == 255
+
+
 def test_encode_is_exact_at_every_threshold_in_float64_and_float32(path):
     thresholds, _, _ = srgb8_code_tables()
     t = thresholds[1:256]

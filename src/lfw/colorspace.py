@@ -111,8 +111,45 @@ def _build_code_tables():
     return thresholds, table, _CODE_BASE
 
 
+_CODE_TABLES32 = None
+
+
+def srgb8_code_tables32() -> tuple[np.ndarray, np.ndarray]:
+    """(thresholds, bucket table) of the exact encode of float32 values.
+
+    ``thresholds[k]`` is the smallest float32 at or above the float64
+    threshold k (so for a float32 x the two comparisons agree: checked for
+    every threshold in the tests), ``thresholds[256] = nan``; the table has
+    one entry per float32 top 16 bits from 0 to 1.0 (16,257):
+    ``code = table[clip(bits(x) >> 16)] + (x >= thresholds[table[...] + 1])``.
+    """
+    global _CODE_TABLES32
+    if _CODE_TABLES32 is None:
+        t64 = srgb8_code_tables()[0]
+        t32 = t64.astype(np.float32)
+        low = t32.astype(np.float64) < t64
+        t32[low] = np.nextafter(t32[low], np.float32(np.inf))
+        t32[256] = np.nan
+        starts = (np.arange(0, (int(np.float32(1.0).view(np.int32)) >> 16) + 1, dtype=np.int32) << 16)
+        table = np.searchsorted(t32[1:256], starts.view(np.float32), side="right").astype(np.uint8)
+        _CODE_TABLES32 = t32, table
+    return _CODE_TABLES32
+
+
 def srgb8_codes(x: np.ndarray) -> np.ndarray:
-    """Exact 8-bit codes (uint8) of float64 linear values, NumPy (see srgb8_code_tables)."""
+    """Exact 8-bit codes (uint8) of linear values (clipped; NaN -> 0), NumPy
+    (float32 via :func:`srgb8_code_tables32`, else float64 via :func:`srgb8_code_tables`)."""
+    x = np.asarray(x)
+    if x.dtype == np.float32:
+        thresholds, table = srgb8_code_tables32()
+        i = x.view(np.int32) >> 16
+        np.clip(i, 0, table.size - 1, out=i)
+        code = table[i]
+        code += x >= thresholds[code.astype(np.intp) + 1]
+        nan = x != x
+        if nan.any():
+            code[nan] = 0
+        return code
     thresholds, table, base = srgb8_code_tables()
     x = np.fmin(np.fmax(np.asarray(x, np.float64), 0.0), 1.0)  # clipped; NaN -> 0
     i = (x.view(np.int64) >> CODE_SHIFT) - base

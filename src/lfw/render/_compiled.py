@@ -42,6 +42,22 @@ def _codes(xs, n, out, o0, table, thresholds, base, shift):
 _codes = _jit(_codes)
 
 
+def encode_flat32(values, out, table, thresholds):
+    """8-bit sRGB codes of float32 linear values (1-D; NaN -> 0): the float32
+    tables of ``lfw.colorspace.srgb8_code_tables32``."""
+    bits = values.view(np.int32)
+    top = np.int32(table.size - 1)
+    for i in range(values.size):
+        b = min(max(bits[i] >> np.int32(16), np.int32(0)), top)
+        c = np.int32(table[b])
+        x = values[i]
+        c += np.int32(x >= thresholds[c + np.int32(1)])
+        out[i] = c if x == x else 0
+
+
+encode_flat32 = _jit(encode_flat32)
+
+
 def encode_flat(values, out, table, thresholds, base, shift):
     """8-bit sRGB codes of linear values (1-D float32/float64; NaN -> 0)."""
     xs = np.empty(CHUNK, np.float64)
@@ -114,7 +130,7 @@ _upsample_row = _jit(_upsample_row)
 
 
 def canvas_rows(coarse, r, rows, cols, box, patch_data, patch_index, mode, target,
-                decode, table, thresholds, base, shift, out_f, out_u8):
+                decode, table, thresholds, base, shift, table32, thresholds32, out_f, out_u8):
     """One pass per output row: upsample ``coarse``, add the patches, then
     mode 0: add the float32 layer into ``out_f`` (zeroed by the caller);
     mode 1: composite onto ``target`` into ``out_u8``; mode 2: encode (black
@@ -168,11 +184,9 @@ def canvas_rows(coarse, r, rows, cols, box, patch_data, patch_index, mode, targe
                 xs[k - lo] = x if x == x else 0.0
             for k in range(hi, W3):
                 line[k] = trow[k]
+            _codes(xs, hi - lo, line, lo, table, thresholds, base, shift)
         else:
-            for k in range(lo, hi):
-                x = np.float64(f[k])
-                xs[k - lo] = x if x == x else 0.0
-        _codes(xs, hi - lo, line, lo, table, thresholds, base, shift)
+            encode_flat32(f[lo:hi], line[lo:hi], table32, thresholds32)
         for k in range(lo, hi):
             f[k] = 0.0
 

@@ -22,7 +22,9 @@ from contextlib import contextmanager
 import cv2
 import numpy as np
 
-from lfw.colorspace import CODE_SHIFT, srgb8_code_tables, srgb8_codes, srgb8_reference_decode
+from lfw.colorspace import (
+    CODE_SHIFT, srgb8_code_tables, srgb8_code_tables32, srgb8_codes, srgb8_reference_decode,
+)
 
 BAND_VALUES = 1 << 16  # values per band of the NumPy twins (stays in cache)
 
@@ -106,7 +108,11 @@ def encode_srgb8(linear: np.ndarray, out: np.ndarray) -> None:
     k = compiled()
     if k is not None:
         values = np.ascontiguousarray(linear).reshape(-1)
-        k.encode_flat(values, flat_out, *_tables())
+        if values.dtype == np.float32:
+            thresholds32, table32 = srgb8_code_tables32()
+            k.encode_flat32(values, flat_out, table32, thresholds32)
+        else:
+            k.encode_flat(values, flat_out, *_tables())
         return
     values = np.asarray(linear).reshape(-1)
     for s in range(0, values.size, BAND_VALUES):
@@ -188,7 +194,8 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
         out_u8 = np.zeros((H, W * 3) if mode == "encode" else (1, 3), np.uint8)
     k.canvas_rows(np.ascontiguousarray(coarse, np.float32).reshape(coarse.shape[0], -1), int(r),
                   rows, cols, np.array((y0, y1, x0, x1), np.int64), data, index,
-                  MODES.index(mode), target2, decode_table(), *_tables(), out_f, out_u8)
+                  MODES.index(mode), target2, decode_table(), *_tables(), *srgb8_code_tables32()[::-1],
+                  out_f, out_u8)
     return (out_f if mode == "layer" else out_u8).reshape(H, W, 3)
 
 

@@ -55,8 +55,18 @@ def main() -> None:
 
     render_ms = median_ms(lambda: render_flare(spec, 1920, 1080, origin), args.repeats)
     total_ms = median_ms(lfw_once, args.repeats)
-    print(f"lfw {args.spec} render only      1920x1080: {render_ms:6.1f} ms median")
+    print(f"lfw {args.spec} render only      1920x1080: {render_ms:6.1f} ms median (float layer)")
     print(f"lfw {args.spec} render+composite 1920x1080: {total_ms:6.1f} ms median (target <= 40)")
+    try:
+        from lfw.render import kernels, render_canvas
+    except ImportError:  # a tree from before the fused pass
+        pass
+    else:
+        kernels.warm()
+        fused_ms = median_ms(lambda: render_canvas([(spec, origin)], 1920, 1080).composite_onto(photo),
+                             args.repeats)
+        print(f"lfw {args.spec} render+composite 1920x1080: {fused_ms:6.1f} ms median (fused pass, "
+              f"compiled kernels: {kernels.compiled() is not None}; what `lfw gen` runs)")
     try:
         import albumentations as A
     except ImportError:

@@ -129,9 +129,24 @@ def _upsample_row(f, v, x0, x1, r, w, ci0, ci1, cw0, cw1):
 _upsample_row = _jit(_upsample_row)
 
 
+def _wide_row(i, wide, held, coarse, x0, x1, r, ci0, ci1, cw0, cw1):
+    """Slot of ``wide`` holding coarse row ``i`` upsampled across (computed on a miss)."""
+    for slot in range(2):
+        if held[slot] == i:
+            return slot
+    slot = 0 if held[0] < held[1] else 1  # rows come in order: replace the older one
+    _upsample_row(wide[slot], coarse[i], x0, x1, r, coarse.shape[1] // 3, ci0, ci1, cw0, cw1)
+    held[slot] = i
+    return slot
+
+
+_wide_row = _jit(_wide_row)
+
+
 def canvas_rows(coarse, r, rows, cols, box, patch_data, patch_index, mode, target,
                 decode, table, thresholds, base, shift, table32, thresholds32, out_f, out_u8):
-    """One pass per output row: upsample ``coarse``, add the patches, then
+    """One pass per output row: upsample ``coarse`` (across each coarse row
+    once, then down between two of them), add the patches, then
     mode 0: add the float32 layer into ``out_f`` (zeroed by the caller);
     mode 1: composite onto ``target`` into ``out_u8``; mode 2: encode (black
     outside the flare: ``out_u8`` starts zeroed).
@@ -145,8 +160,9 @@ def canvas_rows(coarse, r, rows, cols, box, patch_data, patch_index, mode, targe
     H = out_f.shape[0] if mode == 0 else out_u8.shape[0]
     W3 = out_f.shape[1] if mode == 0 else out_u8.shape[1]
     f = np.zeros(W3, np.float32)
-    v = np.zeros(coarse.shape[1], np.float32)
     xs = np.zeros(W3, np.float64)
+    wide = np.zeros((2, W3), np.float32)  # two coarse rows upsampled across, by coarse index
+    held = np.array([-1, -1])
     ci0, ci1, cw0, cw1 = cols
     ri0, ri1, rw0, rw1 = rows
     y0, y1, x0, x1 = box[0], box[1], box[2], box[3]
@@ -154,11 +170,12 @@ def canvas_rows(coarse, r, rows, cols, box, patch_data, patch_index, mode, targe
         row = out_f[y] if mode == 0 else f  # the layer is written in place
         lo, hi = W3, 0
         if y0 <= y < y1 and x0 < x1:
-            i0, i1 = ri0[y], ri1[y]
+            s0 = _wide_row(ri0[y], wide, held, coarse, x0, x1, r, ci0, ci1, cw0, cw1)
+            s1 = _wide_row(ri1[y], wide, held, coarse, x0, x1, r, ci0, ci1, cw0, cw1)
             b0, b1 = rw0[y], rw1[y]
-            for k in range(ci0[x0] * 3, ci1[x1 - 1] * 3 + 3):
-                v[k] = b0 * coarse[i0, k] + b1 * coarse[i1, k]
-            _upsample_row(row, v, x0, x1, r, coarse.shape[1] // 3, ci0, ci1, cw0, cw1)
+            w0, w1 = wide[s0], wide[s1]
+            for k in range(x0 * 3, x1 * 3):
+                row[k] = b0 * w0[k] + b1 * w1[k]
             lo, hi = x0 * 3, x1 * 3
         for p in range(patch_index.shape[0]):
             pr, pc, ph, pw, off = (patch_index[p, 0], patch_index[p, 1], patch_index[p, 2],

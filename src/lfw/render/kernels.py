@@ -205,13 +205,14 @@ def _canvas_pass_numpy(coarse, r, rows, cols, box, patches, W, H, mode, target):
     y0, y1, x0, x1 = box
     if y1 > y0:
         ri0, ri1, rw0, rw1 = rows
-        j_lo, j_hi = int(cols[0][x0]), int(cols[1][x1 - 1]) + 1
-        src = coarse[:, j_lo:j_hi]
-        band = max(1, BAND_VALUES // max(1, (j_hi - j_lo) * 3))
+        c0, c1 = int(ri0[y0]), int(ri1[y1 - 1]) + 1  # coarse rows used
+        wide = np.zeros((c1 - c0, W, 3), np.float32)  # each upsampled across, once
+        _upsample_cols_numpy(wide, coarse[c0:c1], 0, x0, x1, r, coarse.shape[1], cols)
+        band = max(1, BAND_VALUES // max(1, (x1 - x0) * 3))
         for s in range(y0, y1, band):
             e = min(y1, s + band)
-            v = rw0[s:e, None, None] * src[ri0[s:e]] + rw1[s:e, None, None] * src[ri1[s:e]]
-            _upsample_cols_numpy(out[s:e], v, j_lo, x0, x1, r, coarse.shape[1], cols)
+            out[s:e, x0:x1] = (rw0[s:e, None, None] * wide[ri0[s:e] - c0, x0:x1]
+                               + rw1[s:e, None, None] * wide[ri1[s:e] - c0, x0:x1])
     for pr, pc, pixels in patches:
         view = out[pr:pr + pixels.shape[0], pc:pc + pixels.shape[1]]
         np.add(view, pixels, out=view)

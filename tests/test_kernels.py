@@ -189,11 +189,13 @@ def test_kernels_import_with_no_writable_numba_cache(tmp_path):
 
 
 def test_faint_flare_never_changes_a_code():
-    """Below NO_VISIBLE_CHANGE a flare leaves every 8-bit code as it is (the reference agrees)."""
+    """Below NO_VISIBLE_CHANGE (either sign) a flare leaves every 8-bit code as it is
+    (a bound other code relies on to skip flare-free parts)."""
     from lfw.composite import NO_VISIBLE_CHANGE
-    below = np.nextafter(NO_VISIBLE_CHANGE, np.float32(0))
+    below = np.float64(np.nextafter(np.float32(NO_VISIBLE_CHANGE), np.float32(0)))
     codes = np.arange(256)
-    assert np.array_equal(srgb8_reference_codes(DECODE[codes] + np.float64(below)), codes)
+    assert np.array_equal(srgb8_reference_codes(DECODE[codes] + below), codes)
+    assert np.array_equal(srgb8_reference_codes(DECODE[codes] - below), codes)
 
 
 def test_gen_writes_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_path, monkeypatch, photo_folder):

@@ -66,14 +66,17 @@ def render(el: dict, ctx, canvas) -> None:
         index &= len(table) - 1  # the angle is periodic: -pi and +pi share a bin
         total = table[index] * _radial(d, sx * lengths[0], p, el["interpolation"])
     else:
+        # (REACH * length / d) ** p = (REACH * length) ** p * d ** -p: one power per pixel.
         inv_w2 = np.float32(1.0 / (w * w))
+        with np.errstate(over="ignore", divide="ignore"):
+            d_pow = d ** np.float32(-p)
         total = None
         for angle, length in zip(angles, lengths):
             c, s = np.float32(math.cos(angle)), np.float32(math.sin(angle))
             u = dx * c + dy * s
             v = dy * c - dx * s
             u2 = u * u
-            g = u2 / (u2 + v * v * inv_w2 + np.float32(1e-12)) * _radial(d, sx * length, p, el["interpolation"])
+            g = u2 / (u2 + v * v * inv_w2 + np.float32(1e-12)) * _radial(d, sx * length, p, el["interpolation"], d_pow)
             total = g if total is None else total + g
     add_rgb(region, total, rgb)
 
@@ -89,8 +92,13 @@ def angular_table(angles: np.ndarray, w: float, bins: int = 8192) -> np.ndarray:
     return total.astype(np.float32)
 
 
-def _radial(d: np.ndarray, length: float, falloff: float, interpolation: int) -> np.ndarray:
-    """Brightness along a ray at distance d (units) for a streak of half-length ``length``."""
-    base = np.minimum((np.float32(REACH * length) / d) ** np.float32(falloff), np.float32(CORE_CAP))
+def _radial(d: np.ndarray, length: float, falloff: float, interpolation: int,
+            d_pow: np.ndarray | None = None) -> np.ndarray:
+    """Brightness along a ray at distance d (units) for a streak of half-length ``length``
+    (``d_pow``: ``d ** -falloff``, shared by the rays of one element)."""
+    if d_pow is None or length <= 0:
+        base = np.minimum((np.float32(REACH * length) / d) ** np.float32(falloff), np.float32(CORE_CAP))
+    else:
+        base = np.minimum(d_pow * np.float32((REACH * length) ** falloff), np.float32(CORE_CAP))
     t = np.clip((1.0 - d / np.float32(length)) / np.float32(TAPER), 0.0, 1.0)
     return base * shape_curve(t, interpolation if interpolation else 2)

@@ -86,94 +86,31 @@ def composite_flat(target, flare, out, decode, table, thresholds, base, shift):
 composite_flat = _jit(composite_flat)
 
 
-def _upsample_cols(f, v, x0, x1, ci0, ci1, cw0, cw1):
-    """f[x] = w0[x] v[i0[x]] + w1[x] v[i1[x]] (RGB) for x in [x0, x1)."""
-    for x in range(x0, x1):
-        a0, a1 = cw0[x], cw1[x]
-        k0, k1 = ci0[x] * 3, ci1[x] * 3
-        for c in range(3):
-            f[x * 3 + c] = a0 * v[k0 + c] + a1 * v[k1 + c]
-
-
-_upsample_cols = _jit(_upsample_cols)
-
-
-def _upsample_row(f, v, x0, x1, r, w, ci0, ci1, cw0, cw1):
-    """One row of the horizontal bilinear upsample by ``r`` over [x0, x1).
-
-    Blocks of ``r`` output pixels away from the edges share the ``r`` phase
-    weights (the same float32 numbers as ``cw0``/``cw1`` there), so they run
-    without index look-ups; the rest goes pixel by pixel.
-    """
-    ja = max(1, (x0 + r - 1) // r)
-    jb = min(w - 1, x1 // r)
-    if r < 2 or r > 8 or jb <= ja:
-        _upsample_cols(f, v, x0, x1, ci0, ci1, cw0, cw1)
-        return
-    _upsample_cols(f, v, x0, ja * r, ci0, ci1, cw0, cw1)
-    p0 = np.empty(8, np.float32)
-    p1 = np.empty(8, np.float32)
-    d = np.empty(8, np.int64)
-    for q in range(r):
-        p0[q], p1[q], d[q] = cw0[ja * r + q], cw1[ja * r + q], ci0[ja * r + q] - ja
-    for j in range(ja, jb):
-        for q in range(r):
-            a0, a1 = p0[q], p1[q]
-            k0 = (j + d[q]) * 3
-            o = (j * r + q) * 3
-            for c in range(3):
-                f[o + c] = a0 * v[k0 + c] + a1 * v[k0 + 3 + c]
-    _upsample_cols(f, v, jb * r, x1, ci0, ci1, cw0, cw1)
-
-
-_upsample_row = _jit(_upsample_row)
-
-
-def _wide_row(i, wide, held, coarse, x0, x1, r, ci0, ci1, cw0, cw1):
-    """Slot of ``wide`` holding coarse row ``i`` upsampled across (computed on a miss)."""
-    for slot in range(2):
-        if held[slot] == i:
-            return slot
-    slot = 0 if held[0] < held[1] else 1  # rows come in order: replace the older one
-    _upsample_row(wide[slot], coarse[i], x0, x1, r, coarse.shape[1] // 3, ci0, ci1, cw0, cw1)
-    held[slot] = i
-    return slot
-
-
-_wide_row = _jit(_wide_row)
-
-
-def canvas_rows(coarse, r, rows, cols, box, patch_data, patch_index, mode, target,
+def canvas_rows(wide, rows, box, patch_data, patch_index, mode, target,
                 decode, table, thresholds, base, shift, table32, thresholds32, out_f, out_u8):
-    """One pass per output row: upsample ``coarse`` (across each coarse row
-    once, then down between two of them), add the patches, then
-    mode 0: add the float32 layer into ``out_f`` (zeroed by the caller);
-    mode 1: composite onto ``target`` into ``out_u8``; mode 2: encode (black
-    outside the flare: ``out_u8`` starts zeroed).
+    """One pass per output row: blend two rows of ``wide`` (the coarse level
+    already upsampled across), add the patches, then mode 0: add the float32
+    layer into ``out_f`` (zeroed by the caller); mode 1: composite onto
+    ``target`` into ``out_u8``; mode 2: encode (``out_u8`` starts zeroed).
 
-    Images are 2-D (rows, columns * 3). ``rows``/``cols``: (index0, index1,
-    weight0, weight1) per output row / column of the bilinear upsample (see
-    kernels.upsample_weights). ``box``: full-resolution (y0, y1, x0, x1)
-    where ``coarse`` can be non-zero. ``patch_index``: (row0, col0, h, w,
-    offset into patch_data) per full-resolution patch, added in order.
+    Images are 2-D (rows, columns * 3). ``rows``: (index0, index1, weight0,
+    weight1) of each output row in ``wide`` (see kernels.upsample_weights).
+    ``box``: full-resolution (y0, y1, x0, x1) where ``wide`` can be non-zero.
+    ``patch_index``: (row0, col0, h, w, offset into patch_data) per
+    full-resolution patch, added in order.
     """
     H = out_f.shape[0] if mode == 0 else out_u8.shape[0]
     W3 = out_f.shape[1] if mode == 0 else out_u8.shape[1]
     f = np.zeros(W3, np.float32)
     xs = np.zeros(W3, np.float64)
-    wide = np.zeros((2, W3), np.float32)  # two coarse rows upsampled across, by coarse index
-    held = np.array([-1, -1])
-    ci0, ci1, cw0, cw1 = cols
     ri0, ri1, rw0, rw1 = rows
     y0, y1, x0, x1 = box[0], box[1], box[2], box[3]
     for y in range(H):
         row = out_f[y] if mode == 0 else f  # the layer is written in place
         lo, hi = W3, 0
         if y0 <= y < y1 and x0 < x1:
-            s0 = _wide_row(ri0[y], wide, held, coarse, x0, x1, r, ci0, ci1, cw0, cw1)
-            s1 = _wide_row(ri1[y], wide, held, coarse, x0, x1, r, ci0, ci1, cw0, cw1)
             b0, b1 = rw0[y], rw1[y]
-            w0, w1 = wide[s0], wide[s1]
+            w0, w1 = wide[ri0[y]], wide[ri1[y]]
             for k in range(x0 * 3, x1 * 3):
                 row[k] = b0 * w0[k] + b1 * w1[k]
             lo, hi = x0 * 3, x1 * 3

@@ -122,12 +122,16 @@ class Canvas:
                            self.frame.width, self.frame.height, mode, target)
 
     def _coarse_sum(self) -> tuple[np.ndarray | None, int]:
-        """All coarse levels added into the finest one present, and its factor."""
+        """All coarse levels added into the finest one present, and its factor
+        (in reused work arrays: call once per pass)."""
+        from lfw.render.kernels import scratch
+
         acc, acc_factor = None, 1
         for factor in sorted(self._buffers, reverse=True):
             buf = self._buffers[factor]
             if acc is not None:
-                acc = cv2.add(self._upsample(acc, acc_factor, factor), buf)
+                up = self._upsample(acc, acc_factor, factor)
+                acc = cv2.add(up, buf, dst=scratch(f"sum{factor}", buf.shape, np.float32))
             else:
                 acc = buf
             acc_factor = factor
@@ -147,8 +151,11 @@ class Canvas:
         return (max(0, y0), min(self.frame.height, y1), max(0, x0), min(self.frame.width, x1))
 
     def _upsample(self, acc: np.ndarray, src: int, dst: int) -> np.ndarray:
+        from lfw.render.kernels import scratch
+
         h = math.ceil(self.frame.height / dst)
         w = math.ceil(self.frame.width / dst)
         r = src // dst
-        up = cv2.resize(acc, (acc.shape[1] * r, acc.shape[0] * r), interpolation=cv2.INTER_LINEAR)
-        return up if up.shape[:2] == (h, w) else np.ascontiguousarray(up[:h, :w])
+        up = scratch(f"up{dst}", (acc.shape[0] * r, acc.shape[1] * r, 3), np.float32)
+        cv2.resize(acc, (acc.shape[1] * r, acc.shape[0] * r), dst=up, interpolation=cv2.INTER_LINEAR)
+        return up if up.shape[:2] == (h, w) else up[:h, :w]

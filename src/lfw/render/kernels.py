@@ -17,6 +17,7 @@ environment variable ``LFW_NO_NUMBA`` is set (to anything but ``0``).
 from __future__ import annotations
 
 import os
+import threading
 from contextlib import contextmanager
 
 import cv2
@@ -68,6 +69,21 @@ def set_numpy_only(enabled: bool) -> None:
     """Use the NumPy twins in this process from now on (a worker's setting)."""
     global _NUMPY_ONLY
     _NUMPY_ONLY = bool(enabled)
+
+
+_SCRATCH = threading.local()
+
+
+def scratch(name: str, shape: tuple, dtype) -> np.ndarray:
+    """A reusable work array of this thread (contents undefined): large fresh
+    arrays cost page faults (~0.2 ms a MB), a render needs the same sizes again."""
+    pool = getattr(_SCRATCH, "arrays", None)
+    if pool is None:
+        pool = _SCRATCH.arrays = {}
+    a = pool.get(name)
+    if a is None or a.shape != tuple(shape) or a.dtype != np.dtype(dtype):
+        a = pool[name] = np.empty(shape, dtype)
+    return a
 
 
 def _tables():
@@ -158,8 +174,10 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
                 mode: str = "layer", target: np.ndarray | None = None) -> np.ndarray:
     """Full-resolution flare from a coarse level and patches, in one pass.
 
-    ``coarse``: (h, w, 3) float32 at ``r`` times coarser (None: none);
-    ``box``: full-resolution (y0, y1, x0, x1) outside which ``coarse``
+    ``coarse``: (h, w, 3) float32 at ``r`` times coarser (None: none),
+    upsampled bilinearly (pixel centres aligned, edges repeated): across by
+    OpenCV (``cv2.resize``, as fast as it gets), then down between two rows
+    here; ``box``: full-resolution (y0, y1, x0, x1) outside which ``coarse``
     upsamples to 0; ``patches``: (row0, col0, pixels) added in order.
     ``mode``: ``layer`` -> float32 (H, W, 3); ``composite`` -> uint8
     linear composite onto ``target``; ``encode`` -> uint8 flare on black.
@@ -167,17 +185,22 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     if mode not in MODES:
         raise ValueError(f"unknown canvas pass {mode!r}")
     H, W = int(height), int(width)
-    if coarse is None:
-        coarse, r, box = np.zeros((1, 1, 3), np.float32), 1, (0, 0, 0, 0)
-    y0, y1, x0, x1 = (int(v) for v in box)
+    y0, y1, x0, x1 = (int(v) for v in box) if coarse is not None else (0, 0, 0, 0)
     y0, y1, x0, x1 = max(0, y0), min(H, y1), max(0, x0), min(W, x1)
     if y1 <= y0 or x1 <= x0:
         y0 = y1 = x0 = x1 = 0
-    rows = upsample_weights(H, coarse.shape[0], r)
-    cols = upsample_weights(W, coarse.shape[1], r)
+    if y1 > y0:
+        h, w = coarse.shape[:2]
+        wide = scratch("wide", (h, w * r, 3), np.float32)
+        cv2.resize(coarse, (w * r, h), dst=wide, interpolation=cv2.INTER_LINEAR)
+        wide = wide.reshape(h, -1)  # (h, >= W * 3)
+        rows = upsample_weights(H, coarse.shape[0], r)
+    else:
+        wide = np.zeros((1, 3), np.float32)
+        rows = upsample_weights(H, 1, 1)
     k = compiled()
     if k is None:
-        return _canvas_pass_numpy(coarse, r, rows, cols, (y0, y1, x0, x1), patches, W, H, mode, target)
+        return _canvas_pass_numpy(wide, rows, (y0, y1, x0, x1), patches, W, H, mode, target)
     index = np.zeros((len(patches), 5), np.int64)
     offset = 0
     for n, (pr, pc, pixels) in enumerate(patches):
@@ -192,27 +215,24 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     else:
         target2 = np.zeros((1, 3), np.uint8)
         out_u8 = np.zeros((H, W * 3) if mode == "encode" else (1, 3), np.uint8)
-    k.canvas_rows(np.ascontiguousarray(coarse, np.float32).reshape(coarse.shape[0], -1), int(r),
-                  rows, cols, np.array((y0, y1, x0, x1), np.int64), data, index,
+    k.canvas_rows(wide, rows, np.array((y0, y1, x0, x1), np.int64), data, index,
                   MODES.index(mode), target2, decode_table(), *_tables(), *srgb8_code_tables32()[::-1],
                   out_f, out_u8)
     return (out_f if mode == "layer" else out_u8).reshape(H, W, 3)
 
 
-def _canvas_pass_numpy(coarse, r, rows, cols, box, patches, W, H, mode, target):
+def _canvas_pass_numpy(wide, rows, box, patches, W, H, mode, target):
     """NumPy twin of ``_compiled.canvas_rows`` (same float32 operations, same order)."""
     out = np.zeros((H, W, 3), np.float32)
     y0, y1, x0, x1 = box
     if y1 > y0:
         ri0, ri1, rw0, rw1 = rows
-        c0, c1 = int(ri0[y0]), int(ri1[y1 - 1]) + 1  # coarse rows used
-        wide = np.zeros((c1 - c0, W, 3), np.float32)  # each upsampled across, once
-        _upsample_cols_numpy(wide, coarse[c0:c1], 0, x0, x1, r, coarse.shape[1], cols)
+        src = wide[:, x0 * 3:x1 * 3]
         band = max(1, BAND_VALUES // max(1, (x1 - x0) * 3))
         for s in range(y0, y1, band):
             e = min(y1, s + band)
-            out[s:e, x0:x1] = (rw0[s:e, None, None] * wide[ri0[s:e] - c0, x0:x1]
-                               + rw1[s:e, None, None] * wide[ri1[s:e] - c0, x0:x1])
+            out[s:e, x0:x1] = (rw0[s:e, None] * src[ri0[s:e]] + rw1[s:e, None] * src[ri1[s:e]]
+                               ).reshape(e - s, x1 - x0, 3)
     for pr, pc, pixels in patches:
         view = out[pr:pr + pixels.shape[0], pc:pc + pixels.shape[1]]
         np.add(view, pixels, out=view)
@@ -223,24 +243,3 @@ def _canvas_pass_numpy(coarse, r, rows, cols, box, patches, W, H, mode, target):
     codes = np.empty(out.shape, np.uint8)
     encode_srgb8(out, codes)
     return codes
-
-
-def _upsample_cols_numpy(out, v, j_lo, x0, x1, r, w, cols):
-    """out[:, x] = w0[x] v[:, i0[x]] + w1[x] v[:, i1[x]] for x in [x0, x1) (``v``
-    holds coarse columns from ``j_lo``): away from the edges, one strided
-    slice per phase, as ``_compiled._upsample_row`` does it."""
-    ci0, ci1, cw0, cw1 = cols
-    ja, jb = max(1, -(-x0 // r)), min(w - 1, x1 // r)
-    if not 2 <= r <= 8 or jb <= ja:
-        ja = jb = x1 // r + 1  # no blocks: every column one by one below
-        edges = np.arange(x0, x1)
-    else:
-        edges = np.r_[x0:ja * r, jb * r:x1]
-        for q in range(r):
-            x = ja * r + q
-            i = int(ci0[x]) - j_lo
-            n = jb - ja
-            out[:, x:jb * r:r] = cw0[x] * v[:, i:i + n] + cw1[x] * v[:, i + 1:i + 1 + n]
-    if edges.size:
-        out[:, edges] = (cw0[edges, None] * v[:, ci0[edges] - j_lo]
-                         + cw1[edges, None] * v[:, ci1[edges] - j_lo])

@@ -1,6 +1,6 @@
 """Render + composite lf_spark.json at 1920x1080 onto a photo-like image, one core.
 
-Prints the median milliseconds per image for lfw and, as a reference, for
+Prints the median CPU milliseconds per image for lfw and, as a reference, for
 albumentations' RandomSunFlare (method "overlay") on the same image.
 
     python benchmarks/bench_core.py [--repeats 30]
@@ -31,12 +31,13 @@ def photo_like(width=1920, height=1080, seed=0) -> np.ndarray:
 
 
 def median_ms(fn, repeats: int) -> float:
+    """Median CPU milliseconds of this process (one thread: robust on a shared machine)."""
     fn()
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn()
-        times.append((time.perf_counter() - t0) * 1000)
+        times.append((time.process_time() - t0) * 1000)
     return statistics.median(times)
 
 

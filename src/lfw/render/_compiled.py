@@ -89,8 +89,8 @@ composite_flat = _jit(composite_flat)
 def canvas_rows(wide, rows, box, patch_data, patch_index, mode, target,
                 decode, table, thresholds, base, shift, table32, thresholds32, out_f, out_u8):
     """One pass per output row: blend two rows of ``wide`` (the coarse level
-    already upsampled across), add the patches, then mode 0: add the float32
-    layer into ``out_f`` (zeroed by the caller); mode 1: composite onto
+    already upsampled across), add the patches, then mode 0: write the float32
+    layer into ``out_f`` (every value); mode 1: composite onto
     ``target`` into ``out_u8``; mode 2: encode (``out_u8`` starts zeroed).
 
     Images are 2-D (rows, columns * 3). ``rows``: (index0, index1, weight0,
@@ -108,7 +108,13 @@ def canvas_rows(wide, rows, box, patch_data, patch_index, mode, target,
     for y in range(H):
         row = out_f[y] if mode == 0 else f  # the layer is written in place
         lo, hi = W3, 0
-        if y0 <= y < y1 and x0 < x1:
+        inside = y0 <= y < y1 and x0 < x1
+        if mode == 0:  # out_f comes uninitialised: zero what the blend does not write
+            for k in range(x0 * 3 if inside else W3):
+                row[k] = 0.0
+            for k in range(x1 * 3 if inside else W3, W3):
+                row[k] = 0.0
+        if inside:
             b0, b1 = rw0[y], rw1[y]
             w0, w1 = wide[ri0[y]], wide[ri1[y]]
             for k in range(x0 * 3, x1 * 3):

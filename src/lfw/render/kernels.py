@@ -1,8 +1,9 @@
 """The last pixel steps of a render, compiled (Numba) or in NumPy.
 
 * :func:`canvas_pass` - one pass per output row: bilinear upsample of the
-  canvas's finest coarse level, plus the full-resolution patches, then either
-  the float32 layer, or the flare composited onto an image, or encoded on black;
+  canvas's finest coarse level (across by OpenCV, down here), plus the
+  full-resolution patches, then either the float32 layer, or the flare
+  composited onto an image, or encoded on black;
 * :func:`encode_srgb8` / :func:`composite_linear` - the same encode and
   composite for a flare already at full resolution.
 
@@ -11,8 +12,10 @@ The encode is exact: it equals :func:`lfw.colorspace.srgb8_reference_codes`
 :func:`lfw.colorspace.srgb8_code_tables`. The compiled kernels
 (``lfw.render._compiled``, single-threaded, cached on disk) and the NumPy
 twins below do the same float32 arithmetic in the same order, so both give
-identical bytes. NumPy is used when Numba cannot be imported or the
-environment variable ``LFW_NO_NUMBA`` is set (to anything but ``0``).
+identical bytes (tested). NumPy is used when Numba cannot be imported, the
+environment variable ``LFW_NO_NUMBA`` is set (to anything but ``0``), or
+inside :func:`numpy_only` (small ``lfw gen`` runs: loading Numba costs more
+than it saves there).
 """
 from __future__ import annotations
 
@@ -208,7 +211,7 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
         offset += pixels.size
     data = (np.concatenate([np.ascontiguousarray(p, np.float32).reshape(-1) for _, _, p in patches])
             if patches else np.zeros(1, np.float32))
-    out_f = np.zeros((H, W * 3) if mode == "layer" else (1, 3), np.float32)
+    out_f = np.empty((H, W * 3) if mode == "layer" else (1, 3), np.float32)  # every value written
     if mode == "composite":
         target2 = np.ascontiguousarray(target).reshape(H, W * 3)
         out_u8 = np.empty((H, W * 3), np.uint8)

@@ -136,12 +136,22 @@ def parse_origin_option(text: str):
         raise UsageError(f"--origin must be random, auto, centre or X,Y: {exc}") from None
 
 
+def _check_size(width: int, height: int) -> None:
+    """UsageError when -rx x -ry is over the pixel limit (before anything is written)."""
+    from lfw.imagelimits import OutputTooLarge, check_output_size
+    try:
+        check_output_size(width, height, "the image size (-rx x -ry)")
+    except OutputTooLarge as exc:
+        raise UsageError(str(exc)) from None
+
+
 def run(args) -> int:
     from lfw.dataset import RunStopped, run_generation
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
     from lfw.imageio import read_rgb8
+    from lfw.imagelimits import max_pixels
 
     if not 0 <= args.outside_image <= 1000:
         raise UsageError(f"--outside_image must be a percentage between 0 and 1000, got {args.outside_image}")
@@ -162,7 +172,7 @@ def run(args) -> int:
         if same_folder(source, output):
             raise UsageError(f"--output {output} is the --source folder; choose another folder "
                              "(source images are never overwritten)")
-        images = [p.absolute() for p in list_source_images(source)]
+        images = [p.absolute() for p in list_source_images(source, regular_only=False)]
         if not images:
             raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
         samples = plan_folder(images, fmt, layout == "pairs")
@@ -178,6 +188,8 @@ def run(args) -> int:
         if args.ref_image:
             ref = read_rgb8(args.ref_image)
             size = (ref.shape[1], ref.shape[0])
+        else:
+            _check_size(args.res_x, args.res_y)
     origin_mode, origin = parse_origin_option(args.origin or ("centre" if layout == "flare7k" else "random"))
     if args.color == "auto" and origin_mode != "auto":
         raise UsageError("--color auto takes each flare's colour from the lamp it sits on; "
@@ -194,7 +206,7 @@ def run(args) -> int:
                          outside_image=args.outside_image, seed=seed, mode=args.composite, fmt=fmt,
                          quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
                          layout=layout, hdr=args.hdr, components=args.components, gt_light=args.gt_light,
-                         color_mode=args.color)
+                         color_mode=args.color, max_pixels=max_pixels())
 
     def progress(total, initial):
         from tqdm import tqdm

@@ -61,6 +61,8 @@ class Canvas:
         Full-resolution windows are separate patches (no full-frame buffer is
         allocated for a few small sharp sprites); they are added in ``result``.
         """
+        if not all(math.isfinite(v) for v in (x0, y0, x1, y1)):  # never reached from a valid spec
+            x0 = y0 = x1 = y1 = 0.0
         if factor == 1:
             return self._patch(x0, y0, x1, y1)
         buf = self._buffer(factor)
@@ -100,6 +102,11 @@ class Canvas:
         full-resolution patches are added last, each in its own box.
         """
         return self._final_pass("layer")
+
+    def finite(self) -> bool:
+        """True when every level and patch holds only finite values."""
+        return (all(np.isfinite(b).all() for b in self._buffers.values())
+                and all(np.isfinite(p).all() for _, _, p in self._patches))
 
     def composite_onto(self, target_u8: np.ndarray) -> np.ndarray:
         """The flare added in linear light to an 8-bit sRGB image (uint8, same

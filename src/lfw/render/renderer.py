@@ -1,15 +1,17 @@
 """The flare renderer: a pure function of spec, size and light position."""
 from __future__ import annotations
 
+import math
 from typing import Sequence
 
 import numpy as np
 
+from lfw.imagelimits import check_output_size
 from lfw.render.canvas import Canvas
 from lfw.render.context import FlareContext, border_fade
 from lfw.render.elements import COMPONENTS, ELEMENT_COMPONENTS, ELEMENT_RENDERERS
 from lfw.render.frame import Frame
-from lfw.spec.model import FlareSpec
+from lfw.spec.model import FlareSpec, SpecError
 
 
 def render_flare(spec: FlareSpec, width: int, height: int, light_px: tuple[float, float]) -> np.ndarray:
@@ -31,19 +33,55 @@ def render_flare(spec: FlareSpec, width: int, height: int, light_px: tuple[float
 
 def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int, height: int) -> np.ndarray:
     """Several flares (each a concrete spec and its light position) added together."""
-    return render_canvas(flares, width, height).result()
+    out = render_canvas(flares, width, height).result()
+    if not np.isfinite(out).all():  # finite levels can still overflow when added
+        raise SpecError([_non_finite_culprit(flares, Frame(int(width), int(height)))])
+    return out
 
 
 def render_canvas(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int, height: int) -> Canvas:
     """The flares drawn into a :class:`Canvas`, before the last pass: then
-    ``result()`` (float32 layer), ``composite_onto(image)`` or ``encode_srgb8()``."""
+    ``result()`` (float32 layer), ``composite_onto(image)`` or ``encode_srgb8()``.
+    SpecError (naming the element) when any level holds NaN or infinity."""
     if width <= 0 or height <= 0:
         raise ValueError(f"image size must be positive, got {width}x{height}")
+    check_output_size(width, height)
     frame = Frame(int(width), int(height))
     canvas = Canvas(frame)
     for spec, light_px in flares:
+        if not all(math.isfinite(float(v)) for v in light_px[:2]):
+            raise ValueError(f"light position must be two finite pixel coordinates, got {tuple(light_px)}")
         _render_into(canvas, spec, frame, light_px)
+    if not canvas.finite():  # last line of defence: validation bounds every number so kernels stay finite
+        raise SpecError([_non_finite_culprit(flares, frame)])
     return canvas
+
+
+def _non_finite_culprit(flares, frame: Frame) -> str:
+    """Which element rendered NaN or infinity (rendered again one by one; only on this failure path)."""
+    for k, (spec, light_px) in enumerate(flares):
+        for i, element in enumerate(spec.elements):
+            canvas = Canvas(frame)
+            _render_into(canvas, FlareSpec(globals=spec.globals, elements=[element]), frame, light_px)
+            if not np.isfinite(canvas.result()).all():
+                where = f"light {k}: " if len(flares) > 1 else ""
+                return (f"{where}elements[{i}] ({element['type']}): the renderer produced NaN or infinite "
+                        "values; this is a bug in lfw's bounds, please report the spec")
+    return "the renderer produced NaN or infinite values (the sum overflowed); lower the intensities"
+
+
+def _context(spec: FlareSpec, frame: Frame, light_px) -> FlareContext:
+    g = spec.globals
+    return FlareContext(frame=frame, light_px=(float(light_px[0]), float(light_px[1])),
+                        color=tuple(g["color"][:3]), scale=g["scale"], intensity=g["intensity"])
+
+
+def light_fade(spec: FlareSpec, width: int, height: int, light_px: tuple[float, float]) -> float:
+    """Brightness factor of a flare from its light's place: 1 inside the frame, falling
+    to 0 ``border_distance`` units outside it (the add-on's border fade, ``detect_borders``)."""
+    g = spec.globals
+    ctx = _context(spec, Frame(int(width), int(height)), light_px)
+    return border_fade(ctx, bool(g["detect_borders"]), g["border_distance"])
 
 
 def render_flare_layers(spec: FlareSpec, width: int, height: int,
@@ -95,8 +133,7 @@ def sum_layers(layers: dict[str, np.ndarray]) -> np.ndarray:
 def _render_into(canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
     """Add one flare's elements into ``canvas`` (one Canvas, or a dict component -> Canvas)."""
     g = spec.globals
-    ctx = FlareContext(frame=frame, light_px=(float(light_px[0]), float(light_px[1])),
-                       color=tuple(g["color"][:3]), scale=g["scale"], intensity=g["intensity"])
+    ctx = _context(spec, frame, light_px)
     fade = border_fade(ctx, bool(g["detect_borders"]), g["border_distance"])
     if fade <= 0:
         return

@@ -10,12 +10,15 @@ import os
 from pathlib import Path
 from typing import Any
 
-from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
-from lfw.spec.properties import ELEMENT_TYPES, GLOBAL, LABELS, Prop, element_props
+from lfw.spec.model import MAX_PROBLEMS_SHOWN, ElementTemplate, FlareTemplate, SpecError
+from lfw.spec.properties import ELEMENT_TYPES, GLOBAL, LABELS, MAX_ELEMENTS, Prop, element_props
 from lfw.spec.values import HSV, RGB, Choice, RandInt, Uniform
 from lfw.suggest import closest, did_you_mean
 
 RANGE_KEYS = ("uniform", "randint", "choice", "hsv")
+TINY = 1e-30  # floats smaller in magnitude read as 0
+MAX_CHOICES = 1000  # options of one choice (textures included)
+MAX_DEPTH = 32  # nesting of JSON lists/objects; a spec needs about 6 (a choice of ranges in an element)
 
 
 class _Problems(list):
@@ -35,6 +38,8 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
     """
     problems = _Problems()
     unknown: list[tuple] = []  # (path, key, the known keys there)
+    if exceeds_depth(data, MAX_DEPTH):
+        raise SpecError([f"nested more than {MAX_DEPTH} levels deep (lists and objects inside each other)"], source)
     legacy = isinstance(data, list)
     if legacy:
         raw_elements, raw_globals = data, {}
@@ -50,6 +55,8 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
     else:
         raise SpecError([f"expected a list of elements or an object with 'elements', got {_show(data)}"], source)
 
+    if len(raw_elements) > MAX_ELEMENTS:
+        raise SpecError([f"elements: {len(raw_elements)} elements, at most {MAX_ELEMENTS} are allowed"], source)
     globals_, global_order = {}, []
     for key, raw in raw_globals.items():
         if key in ("format", "name", "description"):
@@ -70,12 +77,14 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
             elements.append(element)
 
     if strict:  # unknown keys are errors, reported with the other problems
-        problems.extend(f"{path}: unknown property{did_you_mean(key, known)} (strict: unknown properties "
-                        "are errors)" for path, key, known in unknown)
+        problems.extend(f"{_cut(path)}: unknown property{_hint(key, known, i)} (strict: unknown properties "
+                        "are errors)" for i, (path, key, known) in enumerate(unknown))
         unknown = []
     warnings = []
     if unknown:
-        warnings.append("unknown properties ignored: " + ", ".join(_with_hint(*u) for u in unknown))
+        shown = ", ".join(_with_hint(*u) for u in unknown[:MAX_PROBLEMS_SHOWN])
+        more = len(unknown) - MAX_PROBLEMS_SHOWN
+        warnings.append("unknown properties ignored: " + shown + (f" ... and {more} more" if more > 0 else ""))
     if problems:
         raise SpecError(problems, source, warnings=warnings)
     warnings = [(f"{source}: " if source else "") + w for w in warnings]
@@ -83,10 +92,31 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
                          source=source, base_dir=base_dir, legacy=legacy, warnings=warnings)
 
 
+def exceeds_depth(data: Any, limit: int) -> bool:
+    """True if lists/objects nest deeper than ``limit`` (checked without recursion)."""
+    stack = [(data, 1)] if isinstance(data, (dict, list)) else []
+    while stack:
+        value, depth = stack.pop()
+        if depth > limit:
+            return True
+        children = value.values() if isinstance(value, dict) else value
+        stack.extend((c, depth + 1) for c in children if isinstance(c, (dict, list)))
+    return False
+
+
 def _with_hint(path: str, key: str, known) -> str:
     """``path (did you mean NAME?)`` with the closest known key, or ``path`` alone."""
-    match = closest(key, known)
-    return f"{path} (did you mean {match}?)" if match else path
+    match = closest(key, known) if len(key) <= 100 else None
+    return f"{_cut(path)} (did you mean {match}?)" if match else _cut(path)
+
+
+def _hint(key: str, known, index: int) -> str:
+    """A did-you-mean hint for the first few unknown keys (a hostile file can hold a million)."""
+    return did_you_mean(key, known) if index < MAX_PROBLEMS_SHOWN and len(key) <= 100 else ""
+
+
+def _cut(text: str, limit: int = 200) -> str:
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def _parse_element(raw, index, problems: _Problems, unknown: list, base_dir):
@@ -98,9 +128,9 @@ def _parse_element(raw, index, problems: _Problems, unknown: list, base_dir):
         problems.add(f"elements[{index}].type", "missing; one of " + ", ".join(ELEMENT_TYPES))
         return None
     if not isinstance(etype, str) or etype.upper() not in ELEMENT_TYPES:
-        hint = did_you_mean(etype, ELEMENT_TYPES) if isinstance(etype, str) else ""
+        hint = did_you_mean(etype, ELEMENT_TYPES) if isinstance(etype, str) and len(etype) <= 100 else ""
         problems.add(f"elements[{index}].type",
-                     f"unknown element type {etype!r}{hint} (expected one of {', '.join(ELEMENT_TYPES)})")
+                     f"unknown element type {_cut(repr(etype), 80)}{hint} (expected one of {', '.join(ELEMENT_TYPES)})")
         return None
     etype = etype.upper()
     props = element_props(etype)
@@ -155,6 +185,8 @@ def _parse_range_object(raw: dict, prop, path, problems, base_dir):
         if not isinstance(body, list) or not body:
             problems.add(path + ".choice", f"expected a non-empty list of options, got {_show(body)}")
             return None
+        if _too_many(body, path, problems):
+            return None
         options = [parse_value(v, prop, f"{path}.choice[{i}]", problems, base_dir) for i, v in enumerate(body)]
         if any(o is None for o in options):
             return None
@@ -192,23 +224,35 @@ def _number(raw, prop, path, problems):
     if isinstance(raw, float) and not math.isfinite(raw):
         problems.add(path, f"must be a finite number, got {raw}")
         return None
+    if isinstance(raw, int) and abs(raw) > 2 ** 64:  # an integer literal beyond any bound (float() overflows)
+        problems.add(path, f"out of range: an integer of {len(str(abs(raw)))} digits")
+        return None
     if kind in ("int", "bool", "enum"):
-        if float(raw) != int(raw):
+        if isinstance(raw, float) and not raw.is_integer():
             problems.add(path, f"expected an integer, got {raw}")
             return None
         value = int(raw)
     else:
         value = float(raw)
+        if abs(value) < TINY:  # below float32's range: read as 0 so no kernel divides by a zero it did not expect
+            value = 0.0
     if prop.lo is not None and value < prop.lo:
         if prop.lo == 0:
             problems.add(path, f"must not be negative, got {value}")
         else:
-            problems.add(path, f"must be >= {prop.lo}, got {value}")
+            problems.add(path, f"must be >= {_bound(prop.lo)}, got {value}")
         return None
     if prop.hi is not None and value > prop.hi:
-        problems.add(path, f"must be <= {prop.hi}, got {value}")
+        problems.add(path, f"must be <= {_bound(prop.hi)}, got {value}")
         return None
     return value
+
+
+def _bound(b) -> str:
+    """A bound as written in a message: ``2**63 - 1`` rather than 19 digits."""
+    if isinstance(b, int) and abs(b) >= 2 ** 62:
+        return "2**63 - 1" if b > 0 else "-2**63"
+    return f"{b:g}" if isinstance(b, float) and abs(b) >= 1e5 else str(b)
 
 
 _COMPONENT = Prop("float", 0.0, 0.0, 1000.0)
@@ -221,6 +265,8 @@ def _parse_color(raw, path, problems):
         body = raw["choice"]
         if not isinstance(body, list) or not body:
             problems.add(path + ".choice", f"expected a non-empty list of colours, got {_show(body)}")
+            return None
+        if _too_many(body, path, problems):
             return None
         options = [_parse_color(v, f"{path}.choice[{i}]", problems) for i, v in enumerate(body)]
         return None if any(o is None for o in options) else Choice(tuple(options))
@@ -261,6 +307,7 @@ def _component(raw, prop, path, problems, wrap=False):
 
 def _parse_texture(raw, path, problems, base_dir):
     from lfw.textures import is_builtin_texture
+    from lfw.textures.library import texture_file_problem
     if isinstance(raw, dict) and set(raw) == {"choice"}:
         raw = raw["choice"]
         as_choice = True
@@ -270,20 +317,40 @@ def _parse_texture(raw, path, problems, base_dir):
     if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
         problems.add(path, f"expected a texture name or a list of names, got {_show(raw)}")
         return None
+    if _too_many(names, path, problems):
+        return None
     ok = True
     for i, name in enumerate(names):
         if is_builtin_texture(name):
             continue
         resolved = resolve_texture_path(name, base_dir)
+        sub = f"{path}[{i}]" if len(names) > 1 else path
         if resolved is None:
-            sub = f"{path}[{i}]" if len(names) > 1 else path
-            problems.add(sub, f"texture {name!r} is neither a built-in texture nor a readable image file")
+            problems.add(sub, f"texture {_short(name)} is neither a built-in texture nor a readable image file")
+            ok = False
+            continue
+        # the header first (no decoding past the pixel limit), then a decode: render cannot fail on it
+        problem = texture_file_problem(resolved, name) or _texture_problem(str(resolved))
+        if problem:
+            problems.add(sub, problem)
             ok = False
     if not ok:
         return None
     if len(names) == 1 and not as_choice:
         return (names[0],) if isinstance(raw, list) else names[0]
     return Choice(tuple(names))
+
+
+def _texture_problem(path: str) -> str | None:
+    """Why a user texture file cannot be used (decoded here, so render cannot fail on it), or None."""
+    from lfw.textures import load_texture
+    try:
+        load_texture(path)
+    except SpecError as exc:
+        return str(exc)
+    except Exception as exc:  # noqa: BLE001 - any failure to read a user's file is a spec problem
+        return f"texture {_short(path)} cannot be read: {exc}"
+    return None
 
 
 def _parse_lens(raw, path, problems, base_dir):
@@ -293,25 +360,47 @@ def _parse_lens(raw, path, problems, base_dir):
     if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
         problems.add(path, f"expected a lens name or file, got {_show(raw)}")
         return None
+    if _too_many(names, path, problems):
+        return None
     for name in names:
         candidate = resolve_texture_path(name, base_dir) if base_dir is not None else None
         try:
             load_lens(str(candidate) if candidate else name)
-        except (ValueError, OSError) as exc:
-            problems.add(path, f"lens {name!r}: {exc}")
+        except (ValueError, OSError, RecursionError) as exc:
+            problems.add(path, f"lens {_short(name)}: {exc}")
             return None
     return Choice(tuple(names)) if isinstance(raw, dict) else raw
 
 
 def resolve_texture_path(name: str, base_dir: Path | None) -> Path | None:
     """A user texture path, tried as given, then next to the spec file."""
-    candidates = [Path(name).expanduser()]
+    try:
+        candidates = [Path(name).expanduser()]
+    except RuntimeError:  # "~user" with no such user
+        candidates = [Path(name)]
     if base_dir is not None and not os.path.isabs(name):
         candidates.insert(0, Path(base_dir) / name)
     for c in candidates:
-        if c.is_file() and os.access(c, os.R_OK):
-            return c.resolve()
+        try:
+            if c.is_file() and os.access(c, os.R_OK):
+                return c.resolve()
+        except (OSError, ValueError):  # a name too long, with a NUL byte, or not encodable
+            continue
     return None
+
+
+def _too_many(options: list, path: str, problems) -> bool:
+    """True (and a problem) if a choice has more than ``MAX_CHOICES`` options."""
+    if len(options) <= MAX_CHOICES:
+        return False
+    problems.add(path + ".choice", f"{len(options)} options; a choice may have at most {MAX_CHOICES}")
+    return True
+
+
+def _short(name: str, limit: int = 80) -> str:
+    """A file or texture name for a message: quoted, cut to ``limit`` characters."""
+    text = repr(name)
+    return text if len(text) <= limit else text[:limit - 4] + "...'"
 
 
 def _is_number(v) -> bool:
@@ -319,6 +408,6 @@ def _is_number(v) -> bool:
 
 
 def _show(v) -> str:
-    text = repr(v) if not isinstance(v, str) else f"'{v}'"
+    text = repr(v)
     text = text if len(text) <= 60 else text[:57] + "..."
     return f"{type(v).__name__} {text}" if not isinstance(v, (dict, list)) else text

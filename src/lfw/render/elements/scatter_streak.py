@@ -1,0 +1,165 @@
+"""SCATTER_STREAK: long thin straight streaks through the light, as thrown by
+grease smudges and wipe marks on a phone's cover glass or a windshield.
+
+Each streak runs through the element centre in both directions. Along it
+(distance ``a`` from the light, units) the brightness falls as
+
+    A(a) = 1 / (1 + (a / a0)^p) * taper(a),   a0 = streak_knee * length,
+
+with p = ``light_falloff`` and ``taper`` a smooth fade over the last 30 % of
+the half length ``scale_x``; across it the profile is a Gaussian of half
+width ``scale_y`` x (1 + ``streak_widening`` x exp(-a / (0.25 length))), so
+the streak is slightly wider near the light. ``streak_haze`` adds a profile
+HAZE_WIDTH times the far width with that fraction of the brightness (the
+soft glow around a real streak); ``spectral_spread`` shifts the red and blue
+images to either side (in streak widths); ``streak_balance`` b brightens the
+half towards ``rotation`` by (1 + b) and dims the other by (1 - b). Streak 0
+lies at ``rotation``, the others at ``rotation`` + a random angle up to
+``streak_angle_spread`` (``streak_seed``).
+
+Each streak is drawn into its own straight strip and mapped into the frame
+with affine warps, one per band along the streak (see ``bands``), so its cost
+follows its length, not its bounding box.
+"""
+from __future__ import annotations
+
+COMPONENT = "scattering"  # light scattered around the source
+
+import math
+
+import cv2
+import numpy as np
+
+from lfw.noise import cell_noise
+from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale
+from lfw.render.elements._lamp import lamp_rgb
+
+TAPER = 0.3         # fraction of the half length over which the end fades
+NEAR = 0.25         # widening decays over this fraction of the half length
+SIGMAS = 4.0        # strip half height, in (widest) streak widths
+MIN_WIDTH_PX = 0.7  # thinner streaks are drawn this wide (no aliasing)
+HAZE_WIDTH = 5.0    # the haze profile is this many times wider than the streak
+MAX_STRIP_SAMPLES = 2_000_000  # samples of one streak's strip (x 3 colours, float32: 24 MB)
+
+
+def streak_angles(el: dict, rotation: float) -> np.ndarray:
+    """Angles of the streaks, radians counter-clockwise; the first is ``rotation``."""
+    n = int(el["streak_count"])
+    i = np.arange(n)
+    seed = int(el["streak_seed"]) % 2 ** 32  # the noise hashes modulo 2**32: same draws, no int64 overflow
+    jitter = el["streak_angle_spread"] * cell_noise(seed * 31 + 7 * i + 1)
+    return rotation + np.where(i == 0, 0.0, jitter)
+
+
+def along(a: np.ndarray, length: float, falloff: float, knee: float = 0.05) -> np.ndarray:
+    """Brightness along a streak at distance ``a`` from the light (same unit as ``length``);
+    the fade starts at ``knee`` x ``length``."""
+    a = np.abs(a)
+    with np.errstate(over="ignore", divide="ignore"):  # steep falloffs overflow far out, where the streak is 0
+        base = 1.0 / (1.0 + (a / (max(knee, 1e-6) * length)) ** falloff)
+    t = np.clip((length - a) / (TAPER * length), 0.0, 1.0)
+    return base * t * t * (3 - 2 * t)
+
+
+def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,
+          step_u: float, step_v: float, haze: float = 0.0, knee: float = 0.05,
+          balance: float = 0.0, max_half: float = math.inf) -> tuple[np.ndarray, float, float]:
+    """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px).
+
+    ``max_half`` (px) cuts both extents to what can reach the frame, so a huge streak costs
+    no more than one that spans the frame.
+    """
+    half_v = min(SIGMAS * width_px * max((1 + widening) * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0), max_half)
+    half_u = min(length_px, max_half)
+    nv = min(max(2, int(math.ceil(2 * half_v / step_v))), MAX_STRIP_SAMPLES // 2)
+    # along the streak every feature scales with its length: a long one is sampled more coarsely (bounded cost)
+    nu = min(max(2, int(math.ceil(2 * half_u / step_u))), max(2, MAX_STRIP_SAMPLES // nv))
+    a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * half_u / nu) - half_u
+    v = (np.arange(nv, dtype=np.float32) + 0.5) * (2 * half_v / nv) - half_v
+    width = width_px * (1 + widening * np.exp(-np.abs(a) / (NEAR * length_px)))
+    amp = along(a, length_px, falloff, knee) * (1.0 + np.float32(balance) * np.sign(a))
+    out = np.empty((nv, nu, 3), np.float32)
+    inv_width = (1.0 / width)[None, :]
+    for ch, shift in enumerate((spread, 0.0, -spread)):
+        if ch and spread == 0:
+            out[..., ch] = out[..., 0]
+            continue
+        z = (v[:, None] - shift * width[None, :]) * inv_width
+        out[..., ch] = amp[None, :] * np.exp(-0.5 * z * z)
+    if haze > 0:
+        z = v[:, None] / np.float32(HAZE_WIDTH * width_px)  # the haze does not widen near the light
+        out += (np.float32(haze) * amp[None, :] * np.exp(-0.5 * z * z))[..., None]
+    return out, half_u, half_v
+
+
+def bands(cx: float, cy: float, angle: float, half_u: float, half_v: float, factor: int) -> list[tuple]:
+    """Pixel boxes that cover the streak's strip without overlapping.
+
+    A diagonal streak's own bounding box is most of the frame; cut along its
+    main screen axis into bands (edges on the level's sample grid, so no
+    sample falls in two bands) whose boxes only cover the strip.
+    """
+    c, s = math.cos(angle), math.sin(angle)
+    horizontal = abs(c) >= abs(s)
+    along_c, across_s = (c, s) if horizontal else (s, c)
+    slope = across_s / along_c  # screen offset across per pixel along the main axis
+    thick = half_v / abs(along_c)  # the strip's half thickness measured across the main axis
+    centre_main, centre_cross = (cx, cy) if horizontal else (cy, cx)
+    reach = half_u * abs(along_c) + half_v * abs(across_s)
+    lo = math.floor((centre_main - reach) / factor) * factor
+    hi = math.ceil((centre_main + reach) / factor) * factor
+    step = max(factor, int(math.ceil(max(64.0, 4 * half_v) / factor)) * factor)
+    boxes = []
+    for m0 in range(int(lo), int(hi), step):
+        m1 = min(m0 + step, int(hi))
+        # direction (c, -s) on screen: the cross coordinate moves by -slope per unit along
+        k0, k1 = centre_cross - (m0 - centre_main) * slope, centre_cross - (m1 - centre_main) * slope
+        q0, q1 = min(k0, k1) - thick - factor, max(k0, k1) + thick + factor
+        boxes.append((m0, q0, m1, q1) if horizontal else (q0, m0, q1, m1))
+    return boxes
+
+
+def _frame_reach(frame, cx: float, cy: float) -> float:
+    """Farthest distance (px) from (cx, cy) to any point of the frame, plus a margin."""
+    return math.hypot(abs(cx - frame.width / 2) + frame.width / 2, abs(cy - frame.height / 2) + frame.height / 2) + 4.0
+
+
+def render(el: dict, ctx, canvas) -> None:
+    visible = gain_and_scale(el, ctx)
+    if visible is None:
+        return
+    gain, sx, sy = visible
+    unit = ctx.frame.unit
+    length_px = sx * unit
+    if length_px < 1.0:
+        return  # shorter than a pixel: no streak
+    width_px = max(sy * unit, MIN_WIDTH_PX)
+    factor = canvas.level_for(width_px, 2.5)
+    cx, cy = ctx.frame.to_px(*element_center(el, ctx))
+    if canvas.region(factor, cx - length_px, cy - length_px, cx + length_px, cy + length_px).empty:
+        return
+    rgb = (element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)).astype(np.float32)
+    f = float(factor)
+    step_v = min(f, width_px / 3)
+    image, half_u, half_v = strip(length_px, width_px, float(el["streak_widening"]), float(el["light_falloff"]),
+                                  float(el["spectral_spread"]), step_u=f, step_v=step_v,
+                                  haze=float(el["streak_haze"]), knee=float(el["streak_knee"]),
+                                  balance=float(el["streak_balance"]),
+                                  max_half=_frame_reach(ctx.frame, cx, cy))
+    nv, nu = image.shape[:2]
+    for angle in streak_angles(el, element_rotation(el, ctx)):
+        c, s = math.cos(angle), math.sin(angle)
+        for box in bands(cx, cy, angle, half_u, half_v, factor):
+            region = canvas.region(factor, *box)
+            if region.empty:
+                continue
+            h, w = region.pixels.shape[:2]
+            # region sample (j, i) -> pixel (x0 + j f, y0 + i f); a along (c, -s) on screen, v along (-s, -c)
+            px, py = float(region.xs[0]) - cx, float(region.ys[0]) - cy
+            a_row = np.array([c * f, -s * f, px * c - py * s])
+            v_row = np.array([-s * f, -c * f, -px * s - py * c])
+            m = np.vstack([(a_row + np.array([0, 0, half_u])) * (nu / (2 * half_u)) - np.array([0, 0, 0.5]),
+                           (v_row + np.array([0, 0, half_v])) * (nv / (2 * half_v)) - np.array([0, 0, 0.5])])
+            warped = cv2.warpAffine(image, m, (w, h), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                                    borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+            region.pixels += warped * rgb

@@ -23,7 +23,7 @@ from lfw.colorspace import encode_srgb8
 from lfw.composite import composite
 from lfw.imageio import IMAGE_SUFFIXES, ImageReadError, read_rgb8
 from lfw.origins import centre_origin, random_origin
-from lfw.render import render_flares, render_flares_layers, sum_layers
+from lfw.render import render_canvas, render_flares, render_flares_layers, sum_layers
 from lfw.render.renderer import light_fade
 from lfw.spec import FlareTemplate, sample_seed, sample_spec
 
@@ -112,14 +112,15 @@ class SampleResult:
 class Rendered:
     """One sample's arrays: ``image`` flared (flare-only on black) uint8 RGB
     (None for the flare7k layout, which writes no flared image), ``clean`` the
-    source uint8 RGB (None on black), ``flare`` the linear float32 flare layer,
-    ``record`` the sample's parameters; ``layers`` the flare by component
-    (``source``, ``scattering``, ``reflective``; None unless ``options.layered``)
-    and ``gt`` the target: ``clean``, or with ``gt_light`` clean + light source."""
+    source uint8 RGB (None on black), ``flare`` the linear float32 flare layer
+    (None when not asked for: ``keep_flare=False``), ``record`` the sample's
+    parameters; ``layers`` the flare by component (``source``, ``scattering``,
+    ``reflective``; None unless ``options.layered``) and ``gt`` the target:
+    ``clean``, or with ``gt_light`` clean + light source."""
 
     image: np.ndarray | None
     clean: np.ndarray | None
-    flare: np.ndarray
+    flare: np.ndarray | None
     record: dict
     layers: dict | None = None
     gt: np.ndarray | None = None
@@ -231,16 +232,28 @@ def light_spec(template: FlareTemplate, seed: int, lamp, color_mode: str = "spec
 
 
 def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int, height: int,
-                  seed: int, options: GenOptions) -> Rendered:
-    """Render one sample from an already-loaded source (or None for black)."""
+                  seed: int, options: GenOptions, keep_flare: bool = True) -> Rendered:
+    """Render one sample from an already-loaded source (or None for black).
+
+    Without ``keep_flare``, for the paper layout with a linear composite (or
+    on black), the image comes straight from the canvas in one pass and
+    ``flare`` is None: the same bytes, without the float layer.
+    """
     lights = plan_light_sources(seed, options, width, height, clean)
     specs = [light_spec(template, ls, lamp, options.color_mode) for ls, _, lamp in lights]
-    flare, layers = render_sample_flare([(spec, origin) for spec, (_, origin, _) in zip(specs, lights)],
-                                        width, height, options.layered)
-    if options.layout == "flare7k":
-        image = None
+    flares = [(spec, origin) for spec, (_, origin, _) in zip(specs, lights)]
+    fused = (not keep_flare and not options.layered and options.layout == "paper"
+             and (clean is None or options.mode == "linear"))
+    if fused:
+        canvas = render_canvas(flares, width, height)
+        flare, layers = None, None
+        image = canvas.encode_srgb8() if clean is None else canvas.composite_onto(clean)
     else:
-        image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
+        flare, layers = render_sample_flare(flares, width, height, options.layered)
+        if options.layout == "flare7k":
+            image = None
+        else:
+            image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
     gt = clean
     if options.gt_light:
         base = clean if clean is not None else np.zeros((height, width, 3), np.uint8)
@@ -268,7 +281,7 @@ def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, 
         h, w = clean.shape[:2]
     else:
         w, h = size or (options.res_x, options.res_y)
-    return render_arrays(template, clean, w, h, seed, options)
+    return render_arrays(template, clean, w, h, seed, options, keep_flare=options.layout != "paper")
 
 
 def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> SampleResult:

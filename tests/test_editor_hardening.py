@@ -20,9 +20,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 pytest.importorskip("fastapi")
-pytest.importorskip("httpx")
-
-from fastapi.testclient import TestClient  # noqa: E402
+try:
+    from fastapi.testclient import TestClient
+except RuntimeError as exc:  # starlette's test client needs httpx2 (pip install '.[test]')
+    pytest.skip(str(exc), allow_module_level=True)
 
 from lfw.cli.main import main  # noqa: E402
 from lfw.editor.server import MAX_BODY_BYTES, MAX_UPLOAD_BYTES, create_app  # noqa: E402

@@ -49,13 +49,13 @@ def pipeline(src: Path, out: Path, workers: int) -> float:
 def stages(files: list[Path], repeats: int = 6) -> dict[str, float]:
     """Median ms per stage of one sample, in this process, one OpenCV thread."""
     from lfw.colorspace import decode_srgb8, encode_srgb8
-    from lfw.generate import GenOptions, plan_lights
+    from lfw.pipeline import SampleOptions, plan_light_sources
     from lfw.imageio import encode_image, read_rgb8
     from lfw.render import render_flares
     from lfw.spec import load_spec, sample_seed, sample_spec
     cv2.setNumThreads(1)
     template = load_spec("default")
-    opts = GenOptions()
+    opts = SampleOptions()
     times: dict[str, list[float]] = {k: [] for k in ("read", "sample spec", "render", "composite",
                                                      "  of which decode sRGB", "  of which encode sRGB",
                                                      "encode JPEG")}
@@ -65,7 +65,7 @@ def stages(files: list[Path], repeats: int = 6) -> dict[str, float]:
         clean = read_rgb8(f)
         t1 = time.perf_counter()
         seed = sample_seed(1, f.name)
-        lights = plan_lights(seed, opts, clean.shape[1], clean.shape[0], clean)
+        lights = [(ls, o) for ls, o, _ in plan_light_sources(seed, opts, clean.shape[1], clean.shape[0], clean)]
         specs = [sample_spec(template, ls) for ls, _ in lights]
         t2 = time.perf_counter()
         flare = render_flares([(s, o) for s, (_, o) in zip(specs, lights)], clean.shape[1], clean.shape[0])

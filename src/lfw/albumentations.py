@@ -40,7 +40,7 @@ class LensFlare(ImageOnlyTransform):
                  outside_image: float = 20.0, color: str = "spec", p: float = 0.5):
         super().__init__(p=p)
         from lfw.composite import MODES
-        from lfw.generate import COLOR_MODES, GenOptions, load_template_arg
+        from lfw.pipeline import COLOR_MODES, SampleOptions, load_template
 
         if mode not in MODES:
             raise ValueError(f"unknown compositing mode {mode!r}; expected one of {', '.join(MODES)}")
@@ -51,53 +51,29 @@ class LensFlare(ImageOnlyTransform):
         lo, hi = (lights, lights) if isinstance(lights, int) else lights
         self.spec, self.lights, self.mode, self.origin, self.outside_image = spec, lights, mode, origin, outside_image
         self.color = color
-        self.template = load_template_arg(spec)
-        self._options = GenOptions(outside_image=outside_image, mode=mode, origin_mode=origin,
-                                   lights=(int(lo), int(hi)), color_mode=color)
+        self.template = load_template(spec)
+        self._options = SampleOptions(outside_image=outside_image, origin_mode=origin,
+                                      lights=(int(lo), int(hi)), color_mode=color)
 
     def get_params(self) -> dict:
         return {"flare_seed": int(self.random_generator.integers(0, 2**63 - 1))}
 
     def apply(self, img: np.ndarray, flare_seed: int = 0, **params) -> np.ndarray:
-        from lfw.composite import composite
-        from lfw.generate import light_spec, plan_light_sources
-        from lfw.render import render_flares
+        return self.render(img, flare_seed).image
+
+    def render(self, img: np.ndarray, flare_seed: int):
+        """The :class:`~lfw.pipeline.RenderedSample` that :meth:`apply` returns the image of."""
+        from lfw.pipeline import draw_sample, render_sample
 
         if img.ndim != 3 or img.shape[2] != 3:
             raise ValueError(f"LensFlare needs RGB images (H, W, 3), got shape {img.shape}")
-        h, w = img.shape[:2]
-        if img.dtype == np.uint8:
-            u8 = img
-        elif img.dtype == np.float32:
-            u8 = None
-        else:
+        if img.dtype not in (np.uint8, np.float32):
             raise TypeError(f"LensFlare takes uint8 or float32 images, got {img.dtype}")
-        probe = u8 if u8 is not None else np.clip(img * 255.0 + 0.5, 0, 255).astype(np.uint8)
-        lights = plan_light_sources(flare_seed, self._options, w, h, probe)
-        flare = render_flares([(light_spec(self.template, ls, lamp, self.color), o) for ls, o, lamp in lights], w, h)
-        if u8 is not None:
-            return composite(u8, flare, self.mode)
-        return _composite_float(img, flare, self.mode)
+        h, w = img.shape[:2]
+        probe = img if img.dtype == np.uint8 else np.clip(img * 255.0 + 0.5, 0, 255).astype(np.uint8)
+        sample = draw_sample(self.template, flare_seed, w, h, self._options, probe)
+        return render_sample(sample, img, self.mode)
 
     def get_transform_init_args_names(self) -> tuple[str, ...]:
         return ("spec", "lights", "mode", "origin", "outside_image", "color")
 
-
-def _composite_float(img: np.ndarray, flare: np.ndarray, mode: str) -> np.ndarray:
-    """Composite a linear flare onto a float32 sRGB image in 0..1, in float (no 8-bit step)."""
-    from lfw.colorspace import linear_to_srgb, srgb_to_linear
-
-    a = np.clip(img, 0.0, 1.0)
-    if mode == "linear":
-        return linear_to_srgb(srgb_to_linear(a) + flare)
-    b = linear_to_srgb(flare)
-    if mode == "max":
-        out = np.maximum(a, b)
-    elif mode == "add":
-        out = np.minimum(a + b, 1.0)
-    elif mode == "screen":
-        out = 1.0 - (1.0 - a) * (1.0 - b)
-    else:  # alpha
-        alpha = b.max(axis=2, keepdims=True)
-        out = b * alpha + a * (1.0 - alpha)
-    return out.astype(np.float32)

@@ -97,6 +97,11 @@ def hsv_to_linear_rgb(hue_deg: float, saturation: float, value: float) -> tuple[
     return float(lin[0]), float(lin[1]), float(lin[2])
 
 
+#: Rec. 709 / sRGB luminance weights of linear R, G, B
+REC709_LUMINANCE = (0.2126, 0.7152, 0.0722)
+
+
 def luminance(rgb: np.ndarray) -> np.ndarray:
-    """Rec. 709 luminance of linear RGB (last axis)."""
-    return rgb[..., 0] * 0.2126 + rgb[..., 1] * 0.7152 + rgb[..., 2] * 0.0722
+    """Rec. 709 luminance of linear RGB (last axis); the one place these weights live."""
+    wr, wg, wb = REC709_LUMINANCE
+    return rgb[..., 0] * wr + rgb[..., 1] * wg + rgb[..., 2] * wb

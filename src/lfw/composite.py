@@ -89,17 +89,38 @@ def composite_srgb(target_u8: np.ndarray, flare_u8: np.ndarray, mode: str = "lin
                          f"{target_u8.shape[1]}x{target_u8.shape[0]} differ in size")
     if mode == "linear":
         return _linear_add(target_u8, decode_srgb8(flare_u8))
-    if mode == "max":
-        return np.maximum(target_u8, flare_u8)
-    if mode == "add":
-        return np.minimum(target_u8.astype(np.uint16) + flare_u8, 255).astype(np.uint8)
-    a = target_u8.astype(np.float32) / 255.0
-    b = flare_u8.astype(np.float32) / 255.0
-    if mode == "screen":
-        out = 1.0 - (1.0 - a) * (1.0 - b)
-    elif mode == "alpha":
-        alpha = b.max(axis=2, keepdims=True)
-        out = b * alpha + a * (1.0 - alpha)
-    else:
-        raise ValueError(f"unknown compositing mode {mode!r}; expected one of {', '.join(MODES)}")
+    out = blend_srgb(target_u8.astype(np.float32) / 255.0, flare_u8.astype(np.float32) / 255.0, mode)
     return np.clip(out * 255.0 + 0.5, 0, 255).astype(np.uint8)
+
+
+def blend_srgb(a: np.ndarray, b: np.ndarray, mode: str) -> np.ndarray:
+    """The sRGB blend modes on float images in 0..1: ``a`` the target, ``b`` the flare."""
+    if mode == "max":
+        return np.maximum(a, b)
+    if mode == "add":
+        return np.minimum(a + b, 1.0)
+    if mode == "screen":
+        return 1.0 - (1.0 - a) * (1.0 - b)
+    if mode == "alpha":
+        alpha = b.max(axis=2, keepdims=True)
+        return b * alpha + a * (1.0 - alpha)
+    raise ValueError(f"unknown compositing mode {mode!r}; expected one of {', '.join(MODES)}")
+
+
+def composite_float(target: np.ndarray, flare_linear: np.ndarray, mode: str = "linear") -> np.ndarray:
+    """Composite a linear flare onto a float32 sRGB image in 0..1, in float (no 8-bit step)."""
+    from lfw.colorspace import linear_to_srgb, srgb_to_linear
+
+    a = np.clip(target, 0.0, 1.0)
+    if mode == "linear":
+        return linear_to_srgb(srgb_to_linear(a) + flare_linear)
+    return blend_srgb(a, linear_to_srgb(flare_linear), mode).astype(np.float32)
+
+
+def composite_image(target: np.ndarray, flare_linear: np.ndarray, mode: str = "linear") -> np.ndarray:
+    """:func:`composite` for a uint8 target, :func:`composite_float` for a float32 one (0..1 sRGB)."""
+    if target.dtype == np.uint8:
+        return composite(target, flare_linear, mode)
+    if target.dtype == np.float32:
+        return composite_float(target, flare_linear, mode)
+    raise TypeError(f"images must be uint8 or float32, got {target.dtype}")

@@ -1,34 +1,27 @@
-"""The ``lfw gen`` pipeline, one sample at a time: plan, render, write.
+"""``lfw gen`` samples: the run's options, which images a run makes, and rendering one.
 
 A sample's pixels depend only on (root seed, sample key, spec, source,
 options): the key is the source file name for folder runs and the index for
-runs on black, so outputs are identical in any order, split or machine.
-
-Seeds: the sample seed is ``sample_seed(root_seed, key)``. Light 0 uses the
-sample seed itself; light j > 0 uses ``sample_seed(sample_seed, j)``; each
-light's spec is ``sample_spec(template, light_seed)`` and its random origin
-comes from ``default_rng([light_seed, 0x0121])``. With ``lights=(A, B)`` the
-count is drawn from ``default_rng([sample_seed, 0x11A7])``.
+runs on black, so outputs are identical in any order, split or machine. The
+sample seed is ``sample_seed(root_seed, key)``; what is drawn from it, and
+how, is :mod:`lfw.pipeline` (shared by every caller). Writing the files is
+the dataset runner's (:mod:`lfw.dataset.worker`).
 """
 from __future__ import annotations
 
 import os
-import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from lfw.colorspace import encode_srgb8
-from lfw.composite import composite
-from lfw.imageio import IMAGE_SUFFIXES, ImageReadError, read_rgb8
-from lfw.origins import centre_origin, random_origin
-from lfw.render import render_flares, render_flares_layers, sum_layers
-from lfw.render.renderer import light_fade
-from lfw.spec import FlareTemplate, sample_seed, sample_spec
+from lfw.imageio import IMAGE_SUFFIXES, read_rgb8
+from lfw.pipeline import COLOR_MODES, ORIGIN_MODES, SampleOptions, draw_sample, render_sample as render_drawn
+from lfw.spec import FlareTemplate, sample_seed
 
-ORIGIN_MODES = ("random", "fixed", "auto", "centre")
-COLOR_MODES = ("spec", "auto")
+__all__ = ["COLOR_MODES", "LAYOUTS", "ORIGIN_MODES", "GenOptions", "Rendered", "Sample", "list_source_images",
+           "plan_black", "plan_folder", "render_arrays", "render_sample", "same_folder"]
+
 LAYOUTS = ("paper", "pairs", "flare7k")
 
 
@@ -77,6 +70,11 @@ class GenOptions:
             self.layout = "pairs"
         self.pairs = self.layout == "pairs"
 
+    def sampling(self) -> SampleOptions:
+        """The options :func:`lfw.pipeline.draw_sample` needs."""
+        return SampleOptions(origin_mode=self.origin_mode, origin=self.origin, lights=tuple(self.lights),
+                             outside_image=self.outside_image, color_mode=self.color_mode)
+
     @property
     def layered(self) -> bool:
         """True when a sample needs its flare split by component (one layered render)."""
@@ -94,21 +92,6 @@ class Sample:
 
 
 @dataclass
-class SampleResult:
-    """What a worker sends back: ``ok`` with the log record, or an ``error``.
-
-    ``error`` is ``"unreadable"`` (source skipped) or ``"write"`` (OSError
-    writing an output: the run must stop).
-    """
-
-    sample: Sample
-    ok: bool
-    message: str = ""
-    record: dict = field(default_factory=dict)
-    error: str | None = None
-
-
-@dataclass
 class Rendered:
     """One sample's arrays: ``image`` flared (flare-only on black) uint8 RGB
     (None for the flare7k layout, which writes no flared image), ``clean`` the
@@ -123,16 +106,6 @@ class Rendered:
     record: dict
     layers: dict | None = None
     gt: np.ndarray | None = None
-
-
-def render_sample_flare(flares, width: int, height: int, layered: bool = False):
-    """-> (flare, layers): the flare of (spec, origin) pairs; with ``layered`` also its
-    components, the flare then being their sum (``lfw render --from-metadata``
-    uses this too, so a logged sample re-renders bit for bit)."""
-    if not layered:
-        return render_flares(flares, width, height), None
-    layers = render_flares_layers(flares, width, height)
-    return sum_layers(layers), layers
 
 
 def list_source_images(folder: Path, regular_only: bool = True) -> list[Path]:
@@ -167,96 +140,19 @@ def plan_black(count: int, fmt: str, pairs: bool = False) -> list[Sample]:
     return [Sample(i, i, None, f"lf_{i:0{width}d}.{fmt}") for i in range(count)]
 
 
-def sample_key_int(key) -> int:
-    return zlib.crc32(key.encode("utf-8")) if isinstance(key, str) else int(key)
-
-
-def light_count(seed: int, lights: tuple[int, int]) -> int:
-    """Number of flares in a sample: ``lights`` is (min, max), inclusive."""
-    lo, hi = int(lights[0]), int(lights[1])
-    if lo >= hi:
-        return lo
-    return int(np.random.default_rng([seed, 0x11A7]).integers(lo, hi + 1))
-
-
-def light_seed(seed: int, j: int) -> int:
-    """Seed of light ``j`` of a sample (light 0: the sample seed itself)."""
-    return int(seed) if j == 0 else sample_seed(seed, j)
-
-
-def plan_lights(seed: int, options: GenOptions, width: int, height: int,
-                clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float]]]:
-    """(light seed, origin px) for each light of a sample, light 0 first."""
-    return [(ls, origin) for ls, origin, _ in plan_light_sources(seed, options, width, height, clean)]
-
-
-def plan_light_sources(seed: int, options: GenOptions, width: int, height: int,
-                       clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float], object]]:
-    """(light seed, origin px, the :class:`~lfw.lamps.Lamp` it sits on or None) per light.
-
-    With ``origin_mode="auto"`` light j goes on the j-th best lamp of ``clean``;
-    lights beyond the lamps found (or with no source) get random origins.
-    """
-    from lfw.lamps import find_lamps
-
-    count = light_count(seed, options.lights)
-    placed: list[tuple[tuple[float, float], object]] = []
-    mode = "fixed" if options.origin is not None and options.origin_mode == "random" else options.origin_mode
-    if mode == "fixed" and options.origin is not None:
-        placed = [((float(options.origin[0]), float(options.origin[1])), None)]
-    elif mode == "auto" and clean is not None:
-        placed = [((lamp.x, lamp.y), lamp) for lamp in find_lamps(clean, max_lamps=count)]
-    out = []
-    for j in range(count):
-        ls = light_seed(seed, j)
-        if j < len(placed):
-            origin, lamp = placed[j]
-        elif j == 0 and mode == "centre":
-            origin = centre_origin(np.random.default_rng([ls, 0x0121]), width, height)
-            lamp = None
-        else:
-            origin = random_origin(np.random.default_rng([ls, 0x0121]), width, height, options.outside_image)
-            lamp = None
-        out.append((ls, origin, lamp))
-    return out
-
-
-def light_spec(template: FlareTemplate, seed: int, lamp, color_mode: str = "spec"):
-    """The concrete spec of one light; with ``color_mode="auto"`` and a lamp, its
-    global colour is the lamp's halo colour (linear RGB, max channel 1)."""
-    spec = sample_spec(template, seed)
-    if color_mode == "auto" and lamp is not None:
-        spec.globals["color"] = tuple(float(c) for c in lamp.color)
-    return spec
-
-
 def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int, height: int,
                   seed: int, options: GenOptions) -> Rendered:
-    """Render one sample from an already-loaded source (or None for black)."""
-    lights = plan_light_sources(seed, options, width, height, clean)
-    specs = [light_spec(template, ls, lamp, options.color_mode) for ls, _, lamp in lights]
-    flare, layers = render_sample_flare([(spec, origin) for spec, (_, origin, _) in zip(specs, lights)],
-                                        width, height, options.layered)
-    if options.layout == "flare7k":
-        image = None
-    else:
-        image = encode_srgb8(flare) if clean is None else composite(clean, flare, options.mode)
-    gt = clean
-    if options.gt_light:
-        base = clean if clean is not None else np.zeros((height, width, 3), np.uint8)
-        gt = composite(base, layers["source"], options.mode)
-    record = {"seed": int(seed), "width": int(width), "height": int(height), "lights": len(lights),
-              "light_seeds": [int(ls) for ls, _, _ in lights],
-              "origins": [[float(o[0]), float(o[1])] for _, o, _ in lights],
-              "fades": [round(light_fade(spec, width, height, origin), 4)
-                        for spec, (_, origin, _) in zip(specs, lights)],
-              "specs": [s.to_json() for s in specs],
-              "composite": options.mode if clean is not None else None}
-    if options.origin_mode == "auto":  # the lamp under each light (None: no lamp, random origin)
-        record["lamps"] = [lamp.to_json() if lamp is not None else None for _, _, lamp in lights]
-    if layers is not None:
-        record["layered"] = True
-    return Rendered(image=image, clean=clean, flare=flare, record=record, layers=layers, gt=gt)
+    """Render one sample from an already-loaded source (or None for black), through
+    :mod:`lfw.pipeline`, with the products the run's layout needs."""
+    sample = draw_sample(template, seed, width, height, options.sampling(), clean, layered=options.layered)
+    out = render_drawn(sample, clean, options.mode, image=options.layout != "flare7k",
+                       gt_light=options.gt_light)
+    record = sample.record()
+    tail = {k: record.pop(k) for k in ("lamps", "layered") if k in record}
+    record["composite"] = options.mode if clean is not None else None
+    record.update(tail)
+    return Rendered(image=out.image, clean=clean, flare=out.flare, record=record, layers=out.layers,
+                    gt=out.gt if options.gt_light else clean)
 
 
 def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> Rendered:
@@ -269,59 +165,6 @@ def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, 
     else:
         w, h = size or (options.res_x, options.res_y)
     return render_arrays(template, clean, w, h, seed, options)
-
-
-def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> SampleResult:
-    """Render and write one sample's files; never raises for bad input or a full disk.
-
-    Unreadable sources give ``error="unreadable"``; an OSError while writing
-    gives ``error="write"`` (files already in place are whole: writes are atomic).
-    """
-    from lfw import __version__
-    from lfw.dataset.outputs import sample_files, write_sample
-
-    from lfw.imagelimits import pixel_limit
-
-    try:
-        with pixel_limit(options.max_pixels):
-            rendered = render_sample(template, sample, options, size)
-    except ImageReadError as exc:
-        return SampleResult(sample, False, str(exc), error="unreadable")
-    files = sample_files(sample, options)
-    try:
-        write_sample(Path(options.output), files, rendered, options)
-    except OSError as exc:  # FileWriteError names the file that failed
-        where = getattr(exc, "filename", None) or Path(options.output) / files["input"]
-        return SampleResult(sample, False, f"cannot write {where}: {exc.strerror or exc}", error="write")
-    record = {"file_name": files["input"]}
-    for role, rel in files.items():
-        if role != "input":
-            record[f"{role}_file_name"] = rel
-    record.update({"index": sample.index,
-                   "source": os.path.abspath(sample.source) if sample.source is not None else None})
-    record.update(rendered.record)
-    record.update({"root_seed": int(options.seed), "format": options.fmt, "quality": int(options.quality),
-                   "lfw_version": __version__})
-    if options.pairs:
-        record["flare_encoding"] = "srgb16"
-    if options.layout != "paper":
-        record["layout"] = options.layout
-    if options.gt_light:
-        record["gt_light"] = True
-    return SampleResult(sample, True, record=record)
-
-
-def load_template_arg(spec):
-    """None (default preset), a path or preset name, a dict (spec JSON) or a FlareTemplate."""
-    from lfw.presets import DEFAULT_PRESET
-    from lfw.spec import FlareTemplate, load_spec, parse_spec
-    if spec is None:
-        return load_spec(DEFAULT_PRESET)
-    if isinstance(spec, FlareTemplate):
-        return spec
-    if isinstance(spec, dict):
-        return parse_spec(spec)
-    return load_spec(spec)
 
 
 def same_folder(a: Path, b: Path) -> bool:

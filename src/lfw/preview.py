@@ -1,23 +1,22 @@
 """Contact sheets: a grid of samples of one spec, to see its variety at a glance.
 
-Tile i uses seed ``seed + i`` for the spec's ranges (``sample_spec``) and for
-the light position (uniform over the frame enlarged by ``outside_percent``),
-and is labelled ``seed <seed + i>``: ``lfw render -lf SPEC --seed <that>``
-draws the same spec.
+Tile i is the :mod:`lfw.pipeline` sample of seed ``seed + i`` (its spec's
+ranges and its light position, uniform over the frame enlarged by
+``outside_percent``), labelled ``seed <seed + i>``: ``lfw render -lf SPEC
+--seed <that>`` draws the same spec. :func:`tile_sheet` lays out any tiles
+(the editor's contact sheets too).
 """
 from __future__ import annotations
 
 import math
+from typing import Iterable
 
 import cv2
 import numpy as np
 
-from lfw.colorspace import encode_srgb8
-from lfw.composite import composite
 from lfw.imagelimits import check_output_size
-from lfw.origins import random_origin
-from lfw.render import render_flare
-from lfw.spec import FlareTemplate, sample_spec
+from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
+from lfw.spec import FlareTemplate
 
 GAP = 2  # pixels of dark grey between tiles
 GAP_COLOR = (40, 40, 40)
@@ -37,22 +36,33 @@ def sheet_layout(n: int, cols: int | None, tile_w: int, tile_h: int) -> tuple[in
     return cols, rows, cols * tile_w + (cols - 1) * GAP, rows * tile_h + (rows - 1) * GAP
 
 
-def tile_origin(seed: int, width: int, height: int, outside_percent: float) -> tuple[float, float]:
-    """Light position (continuous px) of the tile drawn with ``seed``."""
-    rng = np.random.default_rng([int(seed) & 0xFFFFFFFFFFFFFFFF, 0x5EE7])
-    return random_origin(rng, width, height, outside_percent)
-
-
 def render_tile(template: FlareTemplate, seed: int, tile_w: int, tile_h: int, *,
                 background: np.ndarray | None = None, outside_percent: float = 20.0,
                 label: bool = True) -> np.ndarray:
-    """One labelled tile: uint8 sRGB (tile_h, tile_w, 3)."""
-    origin = tile_origin(seed, tile_w, tile_h, outside_percent)
-    flare = render_flare(sample_spec(template, seed), tile_w, tile_h, origin)
-    tile = encode_srgb8(flare) if background is None else composite(background, flare, "linear")
+    """One tile, the pipeline's sample of ``seed``: uint8 sRGB (tile_h, tile_w, 3), labelled."""
+    sample = draw_sample(template, seed, tile_w, tile_h, SampleOptions(outside_image=outside_percent))
+    tile = render_sample(sample, background).image
     if label:
-        _label(tile, f"seed {seed}")
+        label_tile(tile, f"seed {seed}")
     return tile
+
+
+def tile_sheet(tiles: Iterable[np.ndarray], n: int, cols: int | None = None) -> np.ndarray:
+    """Same-size uint8 RGB tiles (any iterable, drawn one at a time) -> one sheet of
+    ``n`` cells, ``cols`` per row (default about sqrt(n)), :data:`GAP` px of
+    :data:`GAP_COLOR` between them; cells without a tile stay black."""
+    tiles = iter(tiles)
+    first = next(tiles)
+    tile_h, tile_w = first.shape[:2]
+    cols, rows, sheet_w, sheet_h = sheet_layout(n, cols, tile_w, tile_h)
+    sheet = np.empty((sheet_h, sheet_w, 3), np.uint8)
+    sheet[:] = GAP_COLOR
+    for i in range(rows * cols):
+        r, c = divmod(i, cols)
+        y0, x0 = r * (tile_h + GAP), c * (tile_w + GAP)
+        tile = first if i == 0 else next(tiles, None) if i < n else None
+        sheet[y0:y0 + tile_h, x0:x0 + tile_w] = 0 if tile is None else tile
+    return sheet
 
 
 def contact_sheet(template: FlareTemplate, n: int = 16, *, seed: int = 0, cols: int | None = None,
@@ -79,25 +89,18 @@ def contact_sheet(template: FlareTemplate, n: int = 16, *, seed: int = 0, cols: 
     if tile_height is None:
         aspect = background.shape[0] / background.shape[1] if background is not None else 9 / 16
         tile_height = max(1, int(round(tile_width * aspect)))
-    cols, rows, sheet_w, sheet_h = sheet_layout(n, cols, tile_width, tile_height)
+    _, _, sheet_w, sheet_h = sheet_layout(n, cols, tile_width, tile_height)
     check_output_size(sheet_w, sheet_h, "the contact sheet")
     bg = None
     if background is not None:
         bg = cv2.resize(background, (tile_width, tile_height), interpolation=cv2.INTER_AREA)
-    sheet = np.empty((sheet_h, sheet_w, 3), np.uint8)
-    sheet[:] = GAP_COLOR
-    for i in range(rows * cols):
-        r, c = divmod(i, cols)
-        y0, x0 = r * (tile_height + GAP), c * (tile_width + GAP)
-        if i >= n:
-            sheet[y0:y0 + tile_height, x0:x0 + tile_width] = 0
-            continue
-        sheet[y0:y0 + tile_height, x0:x0 + tile_width] = render_tile(
-            template, seed + i, tile_width, tile_height, background=bg, outside_percent=outside_percent)
-    return sheet
+    template = resolve_template(template)
+    tiles = (render_tile(template, seed + i, tile_width, tile_height, background=bg,
+                         outside_percent=outside_percent) for i in range(n))
+    return tile_sheet(tiles, n, cols)
 
 
-def _label(tile: np.ndarray, text: str) -> None:
+def label_tile(tile: np.ndarray, text: str) -> None:
     """Draw ``text`` in the tile's top-left corner, with a dark outline so it reads on bright flares."""
     scale = max(0.3, min(0.6, tile.shape[1] / 640))
     org = (4, 4 + int(round(22 * scale)))

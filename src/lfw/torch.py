@@ -17,9 +17,9 @@ import cv2
 import numpy as np
 
 from lfw.colorspace import linear_to_srgb
-from lfw.generate import load_template_arg
+from lfw.pipeline import COLOR_MODES, SampleOptions, draw_sample, load_template, render_sample
 
-__all__ = ["LAYERS", "FlareDataset", "fit_to_size", "load_template_arg"]
+__all__ = ["LAYERS", "FlareDataset", "fit_to_size"]
 
 #: extra tensors ``FlareDataset(layers=...)`` can return -> renderer component (None: the whole flare)
 LAYERS = {"light": "source", "scatter": "scattering", "reflect": "reflective", "flare_hdr": None}
@@ -78,7 +78,7 @@ class FlareDataset(Dataset):
                  origin: str = "random", outside_image: float = 20.0, color: str = "spec",
                  layers=(), gt_light: bool = False):
         from lfw.composite import MODES
-        from lfw.generate import COLOR_MODES, GenOptions, list_source_images
+        from lfw.generate import list_source_images
 
         if isinstance(images, bool):
             raise TypeError("images must be a folder, a list of paths or an int")
@@ -112,19 +112,18 @@ class FlareDataset(Dataset):
             raise ValueError(f"unknown layer {unknown[0]!r}; layers are {', '.join(LAYERS)}")
         self.layers = tuple(layers)
         lo, hi = (lights, lights) if isinstance(lights, int) else lights
-        self.template = load_template_arg(spec)
+        self.template = load_template(spec)
         self.seed = int(seed)
         self._cv2_set = False
-        components = any(LAYERS[name] for name in self.layers)
-        self.options = GenOptions(outside_image=outside_image, seed=self.seed, mode=mode,
-                                  origin_mode=origin, lights=(int(lo), int(hi)), color_mode=color,
-                                  components=components, gt_light=bool(gt_light))
+        self.mode, self.gt_light = mode, bool(gt_light)
+        self.layered = any(LAYERS[name] for name in self.layers) or self.gt_light
+        self.options = SampleOptions(outside_image=outside_image, origin_mode=origin,
+                                     lights=(int(lo), int(hi)), color_mode=color)
 
     def __len__(self) -> int:
         return self.count
 
     def __getitem__(self, index: int) -> dict:
-        from lfw.generate import render_arrays
         from lfw.imageio import read_rgb8
         from lfw.lights import light_mask
         from lfw.spec import sample_seed
@@ -142,8 +141,11 @@ class FlareDataset(Dataset):
             clean = np.zeros((h, w, 3), np.uint8)
         else:
             clean = fit_to_size(read_rgb8(self.paths[index]), h, w)
-        rendered = render_arrays(self.template, clean, w, h, sample_seed(self.seed, index), self.options)
-        item = {"flared": _chw(rendered.image, 1 / 255.0), "clean": _chw(rendered.gt, 1 / 255.0),
+        sample = draw_sample(self.template, sample_seed(self.seed, index), w, h, self.options, clean,
+                             layered=self.layered)
+        rendered = render_sample(sample, clean, self.mode, gt_light=self.gt_light)
+        gt = rendered.gt if self.gt_light else clean
+        item = {"flared": _chw(rendered.image, 1 / 255.0), "clean": _chw(gt, 1 / 255.0),
                 "flare": _chw(linear_to_srgb(rendered.flare), 1.0),
                 "mask": _chw(light_mask(rendered.flare), 1 / 255.0)}
         for name in self.layers:

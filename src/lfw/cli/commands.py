@@ -55,13 +55,10 @@ def register(sub) -> None:
 
 
 def run_render(args) -> int:
-    from lfw.colorspace import encode_srgb8
-    from lfw.composite import composite
     from lfw.imageio import read_rgb8, write_image
     from lfw.origins import parse_origin
-    from lfw.render import render_flare
+    from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
     from lfw.render.frame import Frame
-    from lfw.spec import sample_spec
 
     if args.quality is not None and not 1 <= args.quality <= 100:
         raise UsageError(f"--quality must be between 1 and 100, got {args.quality}")
@@ -69,13 +66,13 @@ def run_render(args) -> int:
         return _render_from_metadata(args)
     if not args.lf_params:
         raise UsageError("give a spec with -lf/--lf_params, or --from-metadata LOG --index K")
-    template = load_template(args.lf_params, args.strict)
+    template = resolve_template(load_template(args.lf_params, args.strict))
     background = read_rgb8(args.ref_image) if args.ref_image else None
     w, h = (background.shape[1], background.shape[0]) if background is not None else (args.res_x, args.res_y)
     _check_output_suffix(args.output)
     origin = parse_origin(args.origin) if args.origin else Frame(w, h).to_px(2.0, 2.0)
-    flare = render_flare(sample_spec(template, args.seed), w, h, origin)
-    image = encode_srgb8(flare) if background is None else composite(background, flare, args.composite)
+    sample = draw_sample(template, args.seed, w, h, SampleOptions(origin_mode="fixed", origin=origin))
+    image = render_sample(sample, background, args.composite).image
     write_image(args.output, image, args.quality or 95)
     print(f"wrote {args.output} ({w}x{h}, light at {origin[0]:.1f},{origin[1]:.1f})")
     return 0
@@ -83,12 +80,9 @@ def run_render(args) -> int:
 
 def _render_from_metadata(args) -> int:
     """Re-render sample ``--index`` of a metadata.jsonl: the same pixels as the logged file."""
-    from lfw.colorspace import encode_srgb8
-    from lfw.composite import composite
     from lfw.dataset.metadata import find_record
-    from lfw.generate import render_sample_flare
     from lfw.imageio import read_rgb8, write_image
-    from lfw.spec import concrete_from_json
+    from lfw.pipeline import FlareSample, render_sample
 
     if args.index is None:
         raise UsageError("--from-metadata needs --index K (the sample's index in the log)")
@@ -97,25 +91,23 @@ def _render_from_metadata(args) -> int:
     _check_output_suffix(args.output)
     try:
         rec = find_record(Path(args.from_metadata), args.index)
-        specs = [concrete_from_json(s) for s in rec["specs"]]
-        origins = [(float(o[0]), float(o[1])) for o in rec["origins"]]
-        w, h = int(rec["width"]), int(rec["height"])
+        sample = FlareSample.from_record(rec)
     except KeyError as exc:
         raise UsageError(str(exc.args[0])) from None
     except (TypeError, ValueError, IndexError):
         raise UsageError(f"{args.from_metadata}: the line of sample {args.index} is not an lfw gen record") from None
-    flare, _ = render_sample_flare(list(zip(specs, origins)), w, h, bool(rec.get("layered")))
+    w, h = sample.width, sample.height
+    clean = None
     if rec.get("source"):
         clean = read_rgb8(rec["source"])
         if clean.shape[:2] != (h, w):
             raise UsageError(f"source {rec['source']} is now {clean.shape[1]}x{clean.shape[0]}, "
                              f"the log says {w}x{h}; it has changed since the run")
-        image = composite(clean, flare, rec.get("composite") or "linear")
-    else:
-        image = encode_srgb8(flare)
+    image = render_sample(sample, clean, rec.get("composite") or "linear").image
     write_image(args.output, image, args.quality or int(rec.get("quality", 95)))
-    print(f"wrote {args.output} (sample {args.index}: {rec['file_name']}, {w}x{h}, {len(specs)} light"
-          f"{'s' * (len(specs) != 1)})")
+    n = len(sample.specs)
+    print(f"wrote {args.output} (sample {args.index}: {rec['file_name']}, {w}x{h}, {n} light"
+          f"{'s' * (n != 1)})")
     return 0
 
 

@@ -32,7 +32,8 @@ def generate(source, output, spec=None, *, seed: int = 0, size=None, pairs: bool
     add to pairs as the CLI flags do. ``fmt``: ``"jpg"`` or ``"png"`` (default
     png for pairs and flare7k, else jpg).
     """
-    from lfw.generate import COLOR_MODES, GenOptions, list_source_images, plan_black, plan_folder
+    from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder
+    from lfw.pipeline import COLOR_MODES
     from lfw.presets import DEFAULT_PRESET
     from lfw.spec import FlareTemplate, load_spec
 

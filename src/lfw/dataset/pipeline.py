@@ -51,6 +51,9 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     :class:`RunStopped` after closing the log (everything logged is whole).
     """
     from lfw.imagelimits import check_output_size, max_pixels
+    from lfw.pipeline import resolve_template
+
+    template = resolve_template(template)  # paths looked up once, here, not in every worker sample
 
     if options.max_pixels is None:  # workers (other processes, other machines) use this process's limit
         options = dataclasses.replace(options, max_pixels=max_pixels())

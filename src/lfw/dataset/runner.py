@@ -1,6 +1,6 @@
 """Running samples: in this process, on a local process pool, or on a Dask cluster.
 
-Every backend yields :class:`~lfw.generate.SampleResult` objects in completion
+Every backend yields :class:`~lfw.dataset.worker.SampleResult` objects in completion
 order; workers render and write files, the caller writes the log. A sample's
 files depend only on the sample and the options, so all backends give the
 same bytes. Workers use one OpenCV thread each.
@@ -15,7 +15,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 from typing import Iterator
 
-from lfw.generate import SampleResult, process_sample
+from lfw.dataset.worker import SampleResult, process_sample
 
 #: Seconds to wait for a Dask scheduler before giving up.
 DASK_CONNECT_TIMEOUT = 5.0

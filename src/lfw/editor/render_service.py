@@ -12,10 +12,10 @@ import cv2
 import numpy as np
 
 from lfw.colorspace import encode_srgb8
-from lfw.composite import composite
 from lfw.imageio import encode_image
-from lfw.render import render_flare
-from lfw.spec import FlareTemplate, SpecError, sample_spec
+from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
+from lfw.preview import label_tile, tile_sheet
+from lfw.spec import FlareTemplate, SpecError
 
 PREVIEW_MAX_WIDTH = 960
 JPEG_QUALITY = 85
@@ -64,19 +64,17 @@ class RenderService:
         """One sample of ``template`` as 8-bit sRGB RGB, light in full-resolution pixels."""
         w, h = self.size_for(max_width)
         f = w / self.width
-        spec = sample_spec(template, seed)
+        sample = draw_sample(resolve_template(template), seed, w, h,
+                             SampleOptions(origin_mode="fixed", origin=(light_px[0] * f, light_px[1] * f)))
         if not self._lock.acquire(timeout=self.wait_s):
             raise RenderBusy(f"the renderer is busy with another preview (waited {self.wait_s:g} s); "
                              "try again")
         try:
-            flare = render_flare(spec, w, h, (light_px[0] * f, light_px[1] * f))
+            return render_sample(sample, None if flare_only else self.background_at(w, h), mode).image
         except NotImplementedError as exc:
             raise SpecError([_no_renderer_problem(template, str(exc))]) from None
         finally:
             self._lock.release()
-        if flare_only:
-            return encode_srgb8(flare)
-        return composite(self.background_at(w, h), flare, mode)
 
     def preview_jpeg(self, template, seed, light_px, mode="linear", flare_only=False,
                      max_width=PREVIEW_MAX_WIDTH) -> bytes:
@@ -86,11 +84,12 @@ class RenderService:
     def contact_sheet(self, template, seed: int, count: int, light_px, mode="linear",
                       flare_only=False, thumb_width: int = 240) -> bytes:
         """``count`` samples (seeds ``seed``, ``seed+1``, ...) in one JPEG grid."""
-        tiles = [self.render_view(template, seed + i, light_px, mode, flare_only, thumb_width)
-                 for i in range(count)]
-        labels = [f"seed {seed + i}" for i in range(count)]
-        cols = max(1, int(np.ceil(np.sqrt(count))))
-        return encode_image(grid(tiles, cols, labels), ".jpg", JPEG_QUALITY)
+        def tiles():
+            for i in range(count):
+                tile = self.render_view(template, seed + i, light_px, mode, flare_only, thumb_width)
+                label_tile(tile, f"seed {seed + i}")
+                yield tile
+        return encode_image(tile_sheet(tiles(), count), ".jpg", JPEG_QUALITY)
 
 
 def _no_renderer_problem(template: FlareTemplate, message: str) -> str:
@@ -98,21 +97,6 @@ def _no_renderer_problem(template: FlareTemplate, message: str) -> str:
         if e.type in message:
             return f"elements[{i}] ({e.type}).type: {message}; hide or remove this element"
     return message
-
-
-def grid(tiles: list[np.ndarray], cols: int, labels: list[str] | None = None, gap: int = 4) -> np.ndarray:
-    """Same-size RGB tiles -> one image, ``cols`` per row, dark gaps, optional labels."""
-    h, w = tiles[0].shape[:2]
-    rows = (len(tiles) + cols - 1) // cols
-    out = np.full((rows * h + (rows + 1) * gap, cols * w + (cols + 1) * gap, 3), 32, np.uint8)
-    for i, tile in enumerate(tiles):
-        r, c = divmod(i, cols)
-        y, x = gap + r * (h + gap), gap + c * (w + gap)
-        out[y:y + h, x:x + w] = tile
-        if labels:
-            cv2.putText(out, labels[i], (x + 4, y + h - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
-                        (230, 230, 230), 1, cv2.LINE_AA)
-    return out
 
 
 @lru_cache(maxsize=128)

@@ -16,6 +16,8 @@ import functools
 
 import numpy as np
 
+from lfw.colorspace import REC709_LUMINANCE
+
 VISIBLE_NM = (380.0, 780.0)
 
 # (amplitude, mean nm, sigma below the mean nm, sigma above the mean nm)
@@ -36,7 +38,7 @@ XYZ_TO_LINEAR_SRGB = np.array(
 )
 
 # Luminance weights of linear sRGB (row Y of the inverse matrix).
-SRGB_LUMINANCE = np.array([0.2126, 0.7152, 0.0722], dtype=np.float64)
+SRGB_LUMINANCE = np.array(REC709_LUMINANCE, dtype=np.float64)
 
 _H = 6.62607015e-34  # J s
 _C = 2.99792458e8  # m / s

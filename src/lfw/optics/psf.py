@@ -15,7 +15,6 @@ import functools
 
 import cv2
 import numpy as np
-import scipy.fft
 
 from .aperture import ApertureSpec, defocus_phase, make_pupil, pupil_radius_px
 from .cie import SRGB_LUMINANCE, band_colours, spectrum_to_linear_srgb
@@ -65,7 +64,7 @@ def psf_mono(pupil_complex: np.ndarray, pad_factor: int = 2) -> np.ndarray:
     padded = np.zeros((m, m), dtype=np.complex64)
     o = m // 2 - n // 2
     padded[o:o + n, o:o + n] = pupil
-    field = scipy.fft.fftshift(scipy.fft.fft2(scipy.fft.ifftshift(padded), workers=-1))
+    field = np.fft.fftshift(np.fft.fft2(np.fft.ifftshift(padded)))
     psf = field.real * field.real + field.imag * field.imag  # float32
     return psf / np.float32(psf.sum(dtype=np.float64))
 

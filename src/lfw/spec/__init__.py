@@ -3,7 +3,7 @@ from lfw.spec.io import dumps_spec, load_spec, loads_spec, save_spec, template_t
 from lfw.spec.model import ElementTemplate, FlareSpec, FlareTemplate, SpecError
 from lfw.spec.parse import parse_spec
 from lfw.spec.properties import ELEMENT_TYPES, element_props
-from lfw.spec.sample import sample_seed, sample_spec
+from lfw.spec.sample import resolve_paths, sample_seed, sample_spec
 
 
 def concrete_from_json(data: dict) -> FlareSpec:
@@ -15,5 +15,5 @@ def concrete_from_json(data: dict) -> FlareSpec:
 __all__ = [
     "ELEMENT_TYPES", "ElementTemplate", "FlareSpec", "FlareTemplate", "SpecError",
     "concrete_from_json", "dumps_spec", "element_props", "load_spec", "loads_spec",
-    "parse_spec", "sample_seed", "sample_spec", "save_spec", "template_to_json",
+    "parse_spec", "resolve_paths", "sample_seed", "sample_spec", "save_spec", "template_to_json",
 ]

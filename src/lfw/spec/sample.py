@@ -13,7 +13,7 @@ import numpy as np
 from lfw.spec.model import FlareSpec, FlareTemplate
 from lfw.spec.parse import resolve_texture_path
 from lfw.spec.properties import GLOBAL, element_props
-from lfw.spec.values import RGB, is_random, sample_value
+from lfw.spec.values import RGB, Choice, is_random, sample_value
 
 _GLOBAL_SLOT = 1 << 20
 
@@ -42,11 +42,11 @@ def sample_spec(template: FlareTemplate, seed: int) -> FlareSpec:
     """Draw one concrete :class:`FlareSpec` from ``template`` with ``seed``.
 
     Same template and seed -> identical spec. Textures become built-in names
-    or absolute paths of user images.
+    or absolute paths of user images (looked up once per template, see
+    :func:`resolve_paths`).
     """
-    from lfw.textures import is_builtin_texture
-
     seed = int(seed)
+    paths = resolve_paths(template)
     g = {}
     for name, prop in GLOBAL.items():
         value = template.globals.get(name)
@@ -61,20 +61,68 @@ def sample_spec(template: FlareTemplate, seed: int) -> FlareSpec:
         for name, prop in props.items():
             value = element.values.get(name)
             v = _default(prop) if value is None else _concrete(value, seed, index, name)
-            if prop.kind == "texture":
-                if isinstance(v, tuple):
-                    v = v[0]
-                if not is_builtin_texture(v):
-                    resolved = resolve_texture_path(v, template.base_dir)
-                    v = str(resolved) if resolved else v
-            if prop.kind == "lens":
-                resolved = resolve_texture_path(v, template.base_dir) if template.base_dir else None
-                v = str(resolved) if resolved else v
+            if prop.kind == "texture" and isinstance(v, tuple):
+                v = v[0]
+            if prop.kind in ("texture", "lens"):
+                v = paths.get((prop.kind, v), v) if isinstance(v, str) else v
             if prop.kind == "float":
                 v = float(v)
             out[name] = v
         elements.append(out)
     return FlareSpec(globals=g, elements=elements)
+
+
+_PATHS_ATTR = "_resolved_paths"
+
+
+def resolve_paths(template: FlareTemplate) -> dict:
+    """(kind, path as written) -> absolute path, for every user texture and lens file the
+    template can draw (choices included), looked up on disk once and kept on the template.
+
+    Unfound paths are left out (they stay as written). A value added to the template
+    later is looked up when first seen.
+    """
+    table = template.__dict__.get(_PATHS_ATTR)
+    wanted = _path_values(template)
+    if table is not None and wanted <= table["seen"]:
+        return table["paths"]
+    from lfw.textures import is_builtin_texture
+
+    table = table or {"seen": set(), "paths": {}}
+    for kind, raw in wanted - table["seen"]:
+        if kind == "texture" and is_builtin_texture(raw):
+            resolved = None
+        elif kind == "lens" and template.base_dir is None:
+            resolved = None
+        else:
+            resolved = resolve_texture_path(raw, template.base_dir)
+        if resolved:
+            table["paths"][(kind, raw)] = str(resolved)
+        table["seen"].add((kind, raw))
+    template.__dict__[_PATHS_ATTR] = table
+    return table["paths"]
+
+
+def _path_values(template: FlareTemplate) -> set:
+    """(kind, string) of every texture / lens value an element of ``template`` may take."""
+    out = set()
+    for element in template.elements:
+        props = element_props(element.type)
+        for name, value in element.values.items():
+            prop = props.get(name)
+            if prop is not None and prop.kind in ("texture", "lens"):
+                out.update((prop.kind, v) for v in _strings(value))
+    return out
+
+
+def _strings(value):
+    if isinstance(value, str):
+        yield value
+    elif isinstance(value, tuple) and value and isinstance(value[0], str):
+        yield value[0]
+    elif isinstance(value, Choice):
+        for option in value.options:
+            yield from _strings(option)
 
 
 def sample_seed(root_seed: int, key) -> int:

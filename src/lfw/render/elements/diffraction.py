@@ -22,6 +22,7 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
+from lfw.colorspace import luminance
 from lfw.render.context import gain_and_scale, element_center, element_color, element_rotation
 
 PSF_SIZE = 256
@@ -44,7 +45,7 @@ def cached_psf(blades: int, roundness: float, rotation: float, dust: int, dust_s
     c = (np.arange(PSF_SIZE) + 0.5) / PSF_SIZE * 2 - 1
     r2 = c[None, :] ** 2 + c[:, None] ** 2
     psf *= (np.clip(1 - r2, 0, 1) ** 2)[..., None]  # fade to zero before the grid's edge
-    lum = psf[..., 0] * 0.2126 + psf[..., 1] * 0.7152 + psf[..., 2] * 0.0722
+    lum = luminance(psf)
     return np.ascontiguousarray(psf / max(float(lum.max()), 1e-30))
 
 

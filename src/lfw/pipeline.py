@@ -1,0 +1,247 @@
+"""The one sampling pipeline: (template, sample seed, options) -> one flare sample.
+
+Every caller goes through it: ``lfw gen`` (the dataset runner, the only one
+that writes files), ``lfw render`` (and ``--from-metadata``), ``lfw preview``,
+the editor, :class:`lfw.torch.FlareDataset` and :class:`lfw.albumentations.LensFlare`.
+
+1. :func:`draw_sample` draws a :class:`FlareSample`: how many lights, where
+   (random, fixed, near the centre or on the source's own lamps), each
+   light's concrete spec and colour. Plain data: it is what ``lfw gen`` logs
+   (:meth:`FlareSample.record`) and :meth:`FlareSample.from_record` reads back.
+2. :func:`render_sample` renders it: the linear HDR flare, on request its
+   per-component layers, and the 8-bit (or float) image composited onto a
+   background (or encoded on black).
+
+Random streams: every draw comes from a named stream of the sample seed.
+``light_count`` (how many lights) and ``origin`` (a light's position, of the
+light's own seed) are :data:`STREAMS`; light ``j > 0`` has its own seed
+``sample_seed(seed, j)`` (light 0: the sample seed); each light's spec draws
+each property from its own stream (:func:`lfw.spec.sample_spec`: keyed by
+element index and property name). Adding a light, an element or a range never
+moves another draw.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lfw.origins import centre_origin, random_origin
+from lfw.spec import FlareSpec, FlareTemplate, sample_seed, sample_spec
+
+ORIGIN_MODES = ("random", "fixed", "auto", "centre")
+COLOR_MODES = ("spec", "auto")
+
+#: named random streams of a seed -> salt (the values of earlier releases, so
+#: outputs for a seed are unchanged)
+STREAMS = {"light_count": 0x11A7, "origin": 0x0121}
+
+
+def stream(seed: int, name: str) -> np.random.Generator:
+    """The generator of stream ``name`` (one of :data:`STREAMS`) of ``seed``."""
+    return np.random.default_rng([int(seed) & 0xFFFFFFFFFFFFFFFF, STREAMS[name]])
+
+
+@dataclass(frozen=True)
+class SampleOptions:
+    """How a sample's lights are drawn (the same for every sample of a run).
+
+    ``origin_mode``: ``random`` (over the frame enlarged by ``outside_image``
+    percent), ``fixed`` (light 0 at ``origin``, pixels), ``auto`` (the
+    source's own lamps) or ``centre`` (light 0 near the frame centre); lights
+    not placed so are random. ``lights``: (min, max) per sample, inclusive.
+    ``color_mode``: ``spec`` or ``auto`` (a light on a lamp takes the lamp's
+    halo colour as its global colour).
+    """
+
+    origin_mode: str = "random"
+    origin: tuple[float, float] | None = None
+    lights: tuple[int, int] = (1, 1)
+    outside_image: float = 20.0
+    color_mode: str = "spec"
+
+
+@dataclass
+class FlareSample:
+    """One drawn sample: size, and per light its seed, origin (px), lamp and concrete spec."""
+
+    seed: int
+    width: int
+    height: int
+    light_seeds: list[int]
+    origins: list[tuple[float, float]]
+    specs: list[FlareSpec]
+    lamps: list | None = None  # the Lamp under each light (origin_mode auto), None otherwise
+    layered: bool = False  # drawn for (and logged as) a layered render
+
+    @property
+    def flares(self) -> list[tuple[FlareSpec, tuple[float, float]]]:
+        """(spec, origin px) per light: what the renderer draws."""
+        return list(zip(self.specs, self.origins))
+
+    def fades(self) -> list[float]:
+        """Each light's border fade (1 inside the frame; see ``detect_borders``)."""
+        from lfw.render.renderer import light_fade
+        return [light_fade(s, self.width, self.height, o) for s, o in self.flares]
+
+    def record(self) -> dict:
+        """The sample as JSON-ready parameters (what ``lfw gen`` logs per image)."""
+        rec = {"seed": int(self.seed), "width": int(self.width), "height": int(self.height),
+               "lights": len(self.specs), "light_seeds": [int(s) for s in self.light_seeds],
+               "origins": [[float(o[0]), float(o[1])] for o in self.origins],
+               "fades": [round(f, 4) for f in self.fades()],
+               "specs": [s.to_json() for s in self.specs]}
+        if self.lamps is not None:
+            rec["lamps"] = [lamp.to_json() if lamp is not None else None for lamp in self.lamps]
+        if self.layered:
+            rec["layered"] = True
+        return rec
+
+    @classmethod
+    def from_record(cls, rec: dict) -> "FlareSample":
+        """A logged sample (:meth:`record`) back; KeyError/TypeError/ValueError if it is not one."""
+        from lfw.spec import concrete_from_json
+        specs = [concrete_from_json(s) for s in rec["specs"]]
+        origins = [(float(o[0]), float(o[1])) for o in rec["origins"]]
+        seeds = [int(s) for s in rec.get("light_seeds", [0] * len(specs))]
+        return cls(seed=int(rec.get("seed", 0)), width=int(rec["width"]), height=int(rec["height"]),
+                   light_seeds=seeds, origins=origins, specs=specs, layered=bool(rec.get("layered")))
+
+
+def load_template(spec) -> FlareTemplate:
+    """None (default preset), a path or preset name, a dict (spec JSON) or a FlareTemplate
+    -> a template whose user texture and lens paths are resolved (once, here)."""
+    from lfw.presets import DEFAULT_PRESET
+    from lfw.spec import load_spec, parse_spec
+    if spec is None:
+        template = load_spec(DEFAULT_PRESET)
+    elif isinstance(spec, FlareTemplate):
+        template = spec
+    elif isinstance(spec, dict):
+        template = parse_spec(spec)
+    else:
+        template = load_spec(spec)
+    return resolve_template(template)
+
+
+def resolve_template(template: FlareTemplate) -> FlareTemplate:
+    """``template`` with its user texture and lens paths looked up on disk (once; see
+    :func:`lfw.spec.resolve_paths`), so that drawing samples reads no folder."""
+    from lfw.spec import resolve_paths
+    resolve_paths(template)
+    return template
+
+
+def light_count(seed: int, lights: tuple[int, int]) -> int:
+    """Number of flares in a sample: ``lights`` is (min, max), inclusive (stream ``light_count``)."""
+    lo, hi = int(lights[0]), int(lights[1])
+    if lo >= hi:
+        return lo
+    return int(stream(seed, "light_count").integers(lo, hi + 1))
+
+
+def light_seed(seed: int, j: int) -> int:
+    """Seed of light ``j`` of a sample (light 0: the sample seed itself)."""
+    return int(seed) if j == 0 else sample_seed(seed, j)
+
+
+def plan_light_sources(seed: int, options: SampleOptions, width: int, height: int,
+                       clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float], object]]:
+    """(light seed, origin px, the :class:`~lfw.lamps.Lamp` it sits on or None) per light.
+
+    With ``origin_mode="auto"`` light j goes on the j-th best lamp of ``clean``;
+    lights beyond the lamps found (or with no source) get random origins.
+    """
+    count = light_count(seed, options.lights)
+    placed: list[tuple[tuple[float, float], object]] = []
+    mode = "fixed" if options.origin is not None and options.origin_mode == "random" else options.origin_mode
+    if mode == "fixed" and options.origin is not None:
+        placed = [((float(options.origin[0]), float(options.origin[1])), None)]
+    elif mode == "auto" and clean is not None:
+        from lfw.lamps import find_lamps
+        placed = [((lamp.x, lamp.y), lamp) for lamp in find_lamps(clean, max_lamps=count)]
+    out = []
+    for j in range(count):
+        ls = light_seed(seed, j)
+        if j < len(placed):
+            origin, lamp = placed[j]
+        elif j == 0 and mode == "centre":
+            origin, lamp = centre_origin(stream(ls, "origin"), width, height), None
+        else:
+            origin, lamp = random_origin(stream(ls, "origin"), width, height, options.outside_image), None
+        out.append((ls, origin, lamp))
+    return out
+
+
+def light_spec(template: FlareTemplate, seed: int, lamp, color_mode: str = "spec") -> FlareSpec:
+    """The concrete spec of one light; with ``color_mode="auto"`` and a lamp, its
+    global colour is the lamp's halo colour (linear RGB, max channel 1)."""
+    spec = sample_spec(template, seed)
+    if color_mode == "auto" and lamp is not None:
+        spec.globals["color"] = tuple(float(c) for c in lamp.color)
+    return spec
+
+
+def draw_sample(template: FlareTemplate, seed: int, width: int, height: int,
+                options: SampleOptions = SampleOptions(), clean: np.ndarray | None = None,
+                layered: bool = False) -> FlareSample:
+    """Draw one sample of ``template`` with sample seed ``seed`` at ``width`` x ``height`` px.
+
+    ``clean``: the uint8 RGB source (lamps for ``origin_mode="auto"``), or None on black.
+    """
+    lights = plan_light_sources(seed, options, width, height, clean)
+    return FlareSample(seed=int(seed), width=int(width), height=int(height),
+                       light_seeds=[ls for ls, _, _ in lights], origins=[o for _, o, _ in lights],
+                       specs=[light_spec(template, ls, lamp, options.color_mode) for ls, _, lamp in lights],
+                       lamps=[lamp for _, _, lamp in lights] if options.origin_mode == "auto" else None,
+                       layered=layered)
+
+
+@dataclass
+class RenderedSample:
+    """A rendered sample: ``flare`` the linear HDR float32 layer (None when not asked
+    for), ``layers`` the flare by component (``source``, ``scattering``,
+    ``reflective``; None unless asked for), ``image`` the composite (uint8, or
+    float32 for a float background; None when not asked for) and ``gt`` the
+    background plus the light-source layer (``gt_light``)."""
+
+    sample: FlareSample
+    flare: np.ndarray | None
+    layers: dict | None = None
+    image: np.ndarray | None = None
+    gt: np.ndarray | None = None
+
+
+def render_flare_of(sample: FlareSample, layered: bool = False):
+    """-> (flare, layers): the sample's linear flare; with ``layered`` also its
+    components, the flare then being their sum (so a logged layered sample
+    re-renders bit for bit)."""
+    from lfw.render import render_flares, render_flares_layers, sum_layers
+    if not layered:
+        return render_flares(sample.flares, sample.width, sample.height), None
+    layers = render_flares_layers(sample.flares, sample.width, sample.height)
+    return sum_layers(layers), layers
+
+
+def render_sample(sample: FlareSample, background: np.ndarray | None = None, mode: str = "linear", *,
+                  layers: bool | None = None, image: bool = True, gt_light: bool = False) -> RenderedSample:
+    """Render ``sample``: its flare, the layers asked for and the composite.
+
+    ``background``: uint8 or float32 (0..1 sRGB) RGB of the sample's size, or
+    None (the image is the flare encoded on black). ``layers`` (default: the
+    sample's ``layered``) adds the per-component layers; ``gt_light`` the
+    background plus the light-source layer, composited as the image.
+    """
+    from lfw.colorspace import encode_srgb8
+    from lfw.composite import composite_image
+
+    layered = sample.layered if layers is None else layers
+    layered = layered or gt_light
+    flare, parts = render_flare_of(sample, layered)
+    out = RenderedSample(sample=sample, flare=flare, layers=parts)
+    if image:
+        out.image = encode_srgb8(flare) if background is None else composite_image(background, flare, mode)
+    if gt_light:
+        base = background if background is not None else np.zeros((sample.height, sample.width, 3), np.uint8)
+        out.gt = composite_image(base, parts["source"], mode)
+    return out

@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 
 from lfw.imageio import IMAGE_SUFFIXES, read_rgb8
-from lfw.pipeline import COLOR_MODES, ORIGIN_MODES, SampleOptions, draw_sample, render_sample as render_drawn
+from lfw.pipeline import SampleOptions, draw_sample, render_sample as render_drawn
 from lfw.spec import FlareTemplate, sample_seed
 
-__all__ = ["COLOR_MODES", "LAYOUTS", "ORIGIN_MODES", "GenOptions", "Rendered", "Sample", "list_source_images",
+__all__ = ["LAYOUTS", "GenOptions", "Rendered", "Sample", "list_source_images",
            "plan_black", "plan_folder", "render_arrays", "render_sample", "same_folder"]
 
 LAYOUTS = ("paper", "pairs", "flare7k")
@@ -29,17 +29,13 @@ LAYOUTS = ("paper", "pairs", "flare7k")
 class GenOptions:
     """Settings shared by every sample of a run (picklable; sent to workers).
 
-    ``origin_mode``: ``random`` (the paper), ``fixed`` (light 0 at
-    ``origin``, pixels), ``auto`` (the source's own bright lights) or
-    ``centre`` (light 0 near the frame centre, the flare7k default). Lights
-    not placed by ``fixed``/``auto``/``centre`` are random. ``lights``: (min, max) flares
-    per image. ``layout``: ``paper`` (one image per sample), ``pairs``
-    (input/gt/flare/mask; ``pairs=True`` is the same) or ``flare7k`` (a
-    Flare7K++ flare library). With pairs: ``hdr`` adds flare_hdr/ (OpenEXR),
-    ``components`` adds light/, scatter/ and reflect/, ``gt_light`` keeps the
-    light source in gt/. ``color_mode``: ``spec`` (the spec's global colour) or
-    ``auto`` (a light on a detected lamp takes the lamp's halo colour as its
-    global colour).
+    ``origin_mode``, ``origin``, ``lights``, ``outside_image`` and
+    ``color_mode`` are how lights are drawn (:class:`lfw.pipeline.SampleOptions`;
+    ``centre`` is the flare7k default). ``layout``: ``paper`` (one image per
+    sample), ``pairs`` (input/gt/flare/mask; ``pairs=True`` is the same) or
+    ``flare7k`` (a Flare7K++ flare library). With pairs: ``hdr`` adds
+    flare_hdr/ (OpenEXR), ``components`` adds light/, scatter/ and reflect/,
+    ``gt_light`` keeps the light source in gt/.
     ``max_pixels``: the image-size limit in the workers (None: their own
     default, see :mod:`lfw.imagelimits`).
     """

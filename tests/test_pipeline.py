@@ -9,6 +9,8 @@ import sys
 import cv2
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from lfw.cli.main import main
 from lfw.pipeline import FlareSample, SampleOptions, draw_sample, render_sample
@@ -164,3 +166,16 @@ def test_float_and_8bit_blend_modes_agree():
         u8 = composite(img, flare, mode).astype(int)
         f = composite_float(img.astype(np.float32) / 255.0, flare, mode)
         assert np.abs(np.round(f * 255.0) - u8).max() <= 1, mode
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**64 - 1), lo=st.integers(1, 3), extra=st.integers(0, 3),
+       outside=st.floats(0, 200), mode=st.sampled_from(["random", "centre"]))
+def test_drawn_lights_stay_in_their_ranges_and_repeat(seed, lo, extra, outside, mode):
+    template = load_spec("default")
+    options = SampleOptions(origin_mode=mode, lights=(lo, lo + extra), outside_image=outside)
+    a = draw_sample(template, seed, 40, 30, options)
+    assert lo <= len(a.origins) <= lo + extra == options.lights[1]
+    mx, my = 40 * outside / 200, 30 * outside / 200
+    assert all(-mx <= x <= 40 + mx and -my <= y <= 30 + my for x, y in a.origins)
+    assert a.record() == draw_sample(template, seed, 40, 30, options).record()

@@ -179,3 +179,13 @@ def test_drawn_lights_stay_in_their_ranges_and_repeat(seed, lo, extra, outside, 
     mx, my = 40 * outside / 200, 30 * outside / 200
     assert all(-mx <= x <= 40 + mx and -my <= y <= 30 + my for x, y in a.origins)
     assert a.record() == draw_sample(template, seed, 40, 30, options).record()
+
+
+def test_the_fused_image_is_the_image_of_the_flare():
+    sample = draw_sample(load_spec("lf_spark"), 3, W, H, SampleOptions(lights=(2, 2)))
+    photo = np.random.default_rng(3).integers(0, 256, (H, W, 3)).astype(np.uint8)
+    for background in (None, photo):
+        fused = render_sample(sample, background, keep_flare=False)
+        kept = render_sample(sample, background)
+        assert fused.flare is None and kept.flare is not None
+        assert np.array_equal(fused.image, kept.image)

@@ -62,7 +62,7 @@ class LensFlare(ImageOnlyTransform):
         return self.render(img, flare_seed).image
 
     def render(self, img: np.ndarray, flare_seed: int):
-        """The :class:`~lfw.pipeline.RenderedSample` that :meth:`apply` returns the image of."""
+        """The :class:`~lfw.pipeline.RenderedSample` whose image :meth:`apply` returns (no float flare kept)."""
         from lfw.pipeline import draw_sample, render_sample
 
         if img.ndim != 3 or img.shape[2] != 3:
@@ -72,7 +72,7 @@ class LensFlare(ImageOnlyTransform):
         h, w = img.shape[:2]
         probe = img if img.dtype == np.uint8 else np.clip(img * 255.0 + 0.5, 0, 255).astype(np.uint8)
         sample = draw_sample(self.template, flare_seed, w, h, self._options, probe)
-        return render_sample(sample, img, self.mode)
+        return render_sample(sample, img, self.mode, keep_flare=False)
 
     def get_transform_init_args_names(self) -> tuple[str, ...]:
         return ("spec", "lights", "mode", "origin", "outside_image", "color")

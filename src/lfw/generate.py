@@ -91,14 +91,15 @@ class Sample:
 class Rendered:
     """One sample's arrays: ``image`` flared (flare-only on black) uint8 RGB
     (None for the flare7k layout, which writes no flared image), ``clean`` the
-    source uint8 RGB (None on black), ``flare`` the linear float32 flare layer,
-    ``record`` the sample's parameters; ``layers`` the flare by component
-    (``source``, ``scattering``, ``reflective``; None unless ``options.layered``)
-    and ``gt`` the target: ``clean``, or with ``gt_light`` clean + light source."""
+    source uint8 RGB (None on black), ``flare`` the linear float32 flare layer
+    (None when not asked for: ``keep_flare=False``), ``record`` the sample's
+    parameters; ``layers`` the flare by component (``source``, ``scattering``,
+    ``reflective``; None unless ``options.layered``) and ``gt`` the target:
+    ``clean``, or with ``gt_light`` clean + light source."""
 
     image: np.ndarray | None
     clean: np.ndarray | None
-    flare: np.ndarray
+    flare: np.ndarray | None
     record: dict
     layers: dict | None = None
     gt: np.ndarray | None = None
@@ -137,12 +138,17 @@ def plan_black(count: int, fmt: str, pairs: bool = False) -> list[Sample]:
 
 
 def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int, height: int,
-                  seed: int, options: GenOptions) -> Rendered:
+                  seed: int, options: GenOptions, keep_flare: bool = True) -> Rendered:
     """Render one sample from an already-loaded source (or None for black), through
-    :mod:`lfw.pipeline`, with the products the run's layout needs."""
+    :mod:`lfw.pipeline`, with the products the run's layout needs.
+
+    Without ``keep_flare``, for the paper layout with a linear composite (or
+    on black), the image comes straight from the canvas in one pass and
+    ``flare`` is None: the same bytes, without the float layer.
+    """
     sample = draw_sample(template, seed, width, height, options.sampling(), clean, layered=options.layered)
     out = render_drawn(sample, clean, options.mode, image=options.layout != "flare7k",
-                       gt_light=options.gt_light)
+                       gt_light=options.gt_light, keep_flare=keep_flare)
     record = sample.record()
     tail = {k: record.pop(k) for k in ("lamps", "layered") if k in record}
     record["composite"] = options.mode if clean is not None else None
@@ -160,7 +166,7 @@ def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, 
         h, w = clean.shape[:2]
     else:
         w, h = size or (options.res_x, options.res_y)
-    return render_arrays(template, clean, w, h, seed, options)
+    return render_arrays(template, clean, w, h, seed, options, keep_flare=options.layout != "paper")
 
 
 def same_folder(a: Path, b: Path) -> bool:

@@ -224,19 +224,30 @@ def render_flare_of(sample: FlareSample, layered: bool = False):
 
 
 def render_sample(sample: FlareSample, background: np.ndarray | None = None, mode: str = "linear", *,
-                  layers: bool | None = None, image: bool = True, gt_light: bool = False) -> RenderedSample:
+                  layers: bool | None = None, image: bool = True, gt_light: bool = False,
+                  keep_flare: bool = True) -> RenderedSample:
     """Render ``sample``: its flare, the layers asked for and the composite.
 
     ``background``: uint8 or float32 (0..1 sRGB) RGB of the sample's size, or
     None (the image is the flare encoded on black). ``layers`` (default: the
     sample's ``layered``) adds the per-component layers; ``gt_light`` the
-    background plus the light-source layer, composited as the image.
+    background plus the light-source layer, composited as the image. Without
+    ``keep_flare``, where only the image is wanted (no layers, and a linear
+    composite onto 8 bits or black), the image comes from the canvas in one
+    fused pass and ``flare`` is None: the same bytes, faster.
     """
     from lfw.colorspace import encode_srgb8
     from lfw.composite import composite_image
+    from lfw.render import render_canvas
 
     layered = sample.layered if layers is None else layers
     layered = layered or gt_light
+    fused = (image and not keep_flare and not layered
+             and (background is None or (background.dtype == np.uint8 and mode == "linear")))
+    if fused:
+        canvas = render_canvas(sample.flares, sample.width, sample.height)
+        composed = canvas.encode_srgb8() if background is None else canvas.composite_onto(background)
+        return RenderedSample(sample=sample, flare=None, image=composed)
     flare, parts = render_flare_of(sample, layered)
     out = RenderedSample(sample=sample, flare=flare, layers=parts)
     if image:

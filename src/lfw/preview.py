@@ -41,7 +41,7 @@ def render_tile(template: FlareTemplate, seed: int, tile_w: int, tile_h: int, *,
                 label: bool = True) -> np.ndarray:
     """One tile, the pipeline's sample of ``seed``: uint8 sRGB (tile_h, tile_w, 3), labelled."""
     sample = draw_sample(template, seed, tile_w, tile_h, SampleOptions(outside_image=outside_percent))
-    tile = render_sample(sample, background).image
+    tile = render_sample(sample, background, keep_flare=False).image
     if label:
         label_tile(tile, f"seed {seed}")
     return tile

@@ -72,7 +72,7 @@ def run_render(args) -> int:
     _check_output_suffix(args.output)
     origin = parse_origin(args.origin) if args.origin else Frame(w, h).to_px(2.0, 2.0)
     sample = draw_sample(template, args.seed, w, h, SampleOptions(origin_mode="fixed", origin=origin))
-    image = render_sample(sample, background, args.composite).image
+    image = render_sample(sample, background, args.composite, keep_flare=False).image
     write_image(args.output, image, args.quality or 95)
     print(f"wrote {args.output} ({w}x{h}, light at {origin[0]:.1f},{origin[1]:.1f})")
     return 0
@@ -103,7 +103,7 @@ def _render_from_metadata(args) -> int:
         if clean.shape[:2] != (h, w):
             raise UsageError(f"source {rec['source']} is now {clean.shape[1]}x{clean.shape[0]}, "
                              f"the log says {w}x{h}; it has changed since the run")
-    image = render_sample(sample, clean, rec.get("composite") or "linear").image
+    image = render_sample(sample, clean, rec.get("composite") or "linear", keep_flare=False).image
     write_image(args.output, image, args.quality or int(rec.get("quality", 95)))
     n = len(sample.specs)
     print(f"wrote {args.output} (sample {args.index}: {rec['file_name']}, {w}x{h}, {n} light"

@@ -70,7 +70,8 @@ class RenderService:
             raise RenderBusy(f"the renderer is busy with another preview (waited {self.wait_s:g} s); "
                              "try again")
         try:
-            return render_sample(sample, None if flare_only else self.background_at(w, h), mode).image
+            return render_sample(sample, None if flare_only else self.background_at(w, h), mode,
+                                 keep_flare=False).image
         except NotImplementedError as exc:
             raise SpecError([_no_renderer_problem(template, str(exc))]) from None
         finally:

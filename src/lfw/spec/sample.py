@@ -46,7 +46,7 @@ def sample_spec(template: FlareTemplate, seed: int) -> FlareSpec:
     :func:`resolve_paths`).
     """
     seed = int(seed)
-    paths = resolve_paths(template)
+    paths = _path_table(template)
     g = {}
     for name, prop in GLOBAL.items():
         value = template.globals.get(name)
@@ -63,8 +63,8 @@ def sample_spec(template: FlareTemplate, seed: int) -> FlareSpec:
             v = _default(prop) if value is None else _concrete(value, seed, index, name)
             if prop.kind == "texture" and isinstance(v, tuple):
                 v = v[0]
-            if prop.kind in ("texture", "lens"):
-                v = paths.get((prop.kind, v), v) if isinstance(v, str) else v
+            if prop.kind in ("texture", "lens") and isinstance(v, str):
+                v = _resolved(paths, (prop.kind, v), template.base_dir) or v
             if prop.kind == "float":
                 v = float(v)
             out[name] = v
@@ -76,31 +76,31 @@ _PATHS_ATTR = "_resolved_paths"
 
 
 def resolve_paths(template: FlareTemplate) -> dict:
-    """(kind, path as written) -> absolute path, for every user texture and lens file the
-    template can draw (choices included), looked up on disk once and kept on the template.
+    """(kind, path as written) -> absolute path (None: not found, kept as written) for every
+    user texture and lens file the template can draw (choices included): looked up on disk
+    once and kept on the template, so drawing samples reads no folder. A value added to
+    the template later is looked up when first drawn."""
+    table = _path_table(template)
+    for key in _path_values(template):
+        _resolved(table, key, template.base_dir)
+    return table
 
-    Unfound paths are left out (they stay as written). A value added to the template
-    later is looked up when first seen.
-    """
+
+def _path_table(template: FlareTemplate) -> dict:
     table = template.__dict__.get(_PATHS_ATTR)
-    wanted = _path_values(template)
-    if table is not None and wanted <= table["seen"]:
-        return table["paths"]
-    from lfw.textures import is_builtin_texture
+    if table is None:
+        table = template.__dict__[_PATHS_ATTR] = {}
+    return table
 
-    table = table or {"seen": set(), "paths": {}}
-    for kind, raw in wanted - table["seen"]:
-        if kind == "texture" and is_builtin_texture(raw):
-            resolved = None
-        elif kind == "lens" and template.base_dir is None:
-            resolved = None
-        else:
-            resolved = resolve_texture_path(raw, template.base_dir)
-        if resolved:
-            table["paths"][(kind, raw)] = str(resolved)
-        table["seen"].add((kind, raw))
-    template.__dict__[_PATHS_ATTR] = table
-    return table["paths"]
+
+def _resolved(table: dict, key: tuple, base_dir) -> str | None:
+    if key not in table:
+        from lfw.textures import is_builtin_texture
+        kind, raw = key
+        builtin = kind == "texture" and is_builtin_texture(raw)
+        found = None if builtin or (kind == "lens" and base_dir is None) else resolve_texture_path(raw, base_dir)
+        table[key] = str(found) if found else None
+    return table[key]
 
 
 def _path_values(template: FlareTemplate) -> set:

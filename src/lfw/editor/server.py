@@ -31,6 +31,7 @@ from lfw.editor.schema import schema_json
 from lfw.imageio import ImageReadError, atomic_write_bytes, decode_image
 from lfw.imagelimits import check_image_bytes
 from lfw.spec import FlareTemplate, SpecError, template_to_json
+from lfw.spec.io import decode_json
 from lfw.tempdirs import make_temp_dir, remove_temp_dir
 
 STATIC = Path(__file__).parent / "static"
@@ -209,13 +210,7 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
 
     @app.post("/api/open")
     def open_spec(req: OpenRequest):
-        try:
-            data = json.loads(req.text)
-        except json.JSONDecodeError as exc:
-            raise SpecError([f"malformed JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"]) from None
-        except RecursionError:
-            raise SpecError(["malformed JSON: nested too deeply"]) from None
-        t = validated(data)
+        t = validated(decode_json(req.text))  # malformed, too deep, 5000-digit numbers: a SpecError
         return {"spec": template_to_json(t), "warnings": t.warnings, "legacy": t.legacy}
 
     @app.post("/api/export")

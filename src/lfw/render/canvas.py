@@ -61,6 +61,8 @@ class Canvas:
         Full-resolution windows are separate patches (no full-frame buffer is
         allocated for a few small sharp sprites); they are added in ``result``.
         """
+        if not all(math.isfinite(v) for v in (x0, y0, x1, y1)):  # never reached from a valid spec
+            x0 = y0 = x1 = y1 = 0.0
         if factor == 1:
             return self._patch(x0, y0, x1, y1)
         buf = self._buffer(factor)
@@ -91,6 +93,11 @@ class Canvas:
 
     def whole(self, factor: int) -> Region:
         return self.region(factor, 0, 0, self.frame.width, self.frame.height)
+
+    def finite(self) -> bool:
+        """True when every buffer and patch holds finite values only (no NaN, no infinity)."""
+        return all(np.isfinite(b).all() for b in self._buffers.values()) and all(
+            np.isfinite(p).all() for _, _, p in self._patches)
 
     def result(self) -> np.ndarray:
         """Sum of all levels at full resolution, float32 (H, W, 3), linear light.

@@ -78,12 +78,15 @@ def element_psf(el: dict, source_radius: float = 0.0) -> np.ndarray:
     samples (quantised to 0.5).
     """
     lamp = LAMPS[int(el["light_spectrum"]) % len(LAMPS)]
-    return source_psf(psf_key(el, lamp), round(source_radius * 2) / 2)
+    # a disc wider than the PSF grid only blurs it into a blob: capped, so a tiny element's kernel stays small
+    return source_psf(psf_key(el, lamp), round(min(source_radius, PSF_SIZE) * 2) / 2)
 
 
 def psf_key(el: dict, lamp: str) -> tuple:
     """Quantised arguments of :func:`cached_psf` for an element."""
-    return (int(el["aperture_blades"]), round(el["aperture_roundness"] * 20) / 20, 0.0,
+    blades = int(el["aperture_blades"])
+    blades = blades if blades >= 3 else 0  # 1 or 2 blades cannot close a polygon: a circular aperture
+    return (blades, round(el["aperture_roundness"] * 20) / 20, 0.0,
                       int(el["dust_count"]), round(el["dust_size"], 2), round(el["dust_opacity"], 2),
                       int(el["scratch_count"]), round(el["scratch_width"], 2), round(el["scratch_opacity"], 2),
                       round(el["defocus"] * 4) / 4, int(el["aperture_seed"]), lamp,

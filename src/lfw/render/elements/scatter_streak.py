@@ -39,13 +39,15 @@ NEAR = 0.25         # widening decays over this fraction of the half length
 SIGMAS = 4.0        # strip half height, in (widest) streak widths
 MIN_WIDTH_PX = 0.7  # thinner streaks are drawn this wide (no aliasing)
 HAZE_WIDTH = 5.0    # the haze profile is this many times wider than the streak
+MAX_STRIP_SAMPLES = 2_000_000  # samples of one streak's strip (x 3 colours, float32: 24 MB)
 
 
 def streak_angles(el: dict, rotation: float) -> np.ndarray:
     """Angles of the streaks, radians counter-clockwise; the first is ``rotation``."""
     n = int(el["streak_count"])
     i = np.arange(n)
-    jitter = el["streak_angle_spread"] * cell_noise(int(el["streak_seed"]) * 31 + 7 * i + 1)
+    seed = int(el["streak_seed"]) % 2 ** 32  # the noise hashes modulo 2**32: same draws, no int64 overflow
+    jitter = el["streak_angle_spread"] * cell_noise(seed * 31 + 7 * i + 1)
     return rotation + np.where(i == 0, 0.0, jitter)
 
 
@@ -61,12 +63,18 @@ def along(a: np.ndarray, length: float, falloff: float, knee: float = 0.05) -> n
 
 def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,
           step_u: float, step_v: float, haze: float = 0.0, knee: float = 0.05,
-          balance: float = 0.0) -> tuple[np.ndarray, float, float]:
-    """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px)."""
-    half_v = SIGMAS * width_px * max((1 + widening) * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0)
-    nu = max(2, int(math.ceil(2 * length_px / step_u)))
-    nv = max(2, int(math.ceil(2 * half_v / step_v)))
-    a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * length_px / nu) - length_px
+          balance: float = 0.0, max_half: float = math.inf) -> tuple[np.ndarray, float, float]:
+    """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px).
+
+    ``max_half`` (px) cuts both extents to what can reach the frame, so a huge streak costs
+    no more than one that spans the frame.
+    """
+    half_v = min(SIGMAS * width_px * max((1 + widening) * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0), max_half)
+    half_u = min(length_px, max_half)
+    nv = min(max(2, int(math.ceil(2 * half_v / step_v))), MAX_STRIP_SAMPLES // 2)
+    # along the streak every feature scales with its length: a long one is sampled more coarsely (bounded cost)
+    nu = min(max(2, int(math.ceil(2 * half_u / step_u))), max(2, MAX_STRIP_SAMPLES // nv))
+    a = (np.arange(nu, dtype=np.float32) + 0.5) * (2 * half_u / nu) - half_u
     v = (np.arange(nv, dtype=np.float32) + 0.5) * (2 * half_v / nv) - half_v
     width = width_px * (1 + widening * np.exp(-np.abs(a) / (NEAR * length_px)))
     amp = along(a, length_px, falloff, knee) * (1.0 + np.float32(balance) * np.sign(a))
@@ -81,7 +89,7 @@ def strip(length_px: float, width_px: float, widening: float, falloff: float, sp
     if haze > 0:
         z = v[:, None] / np.float32(HAZE_WIDTH * width_px)  # the haze does not widen near the light
         out += (np.float32(haze) * amp[None, :] * np.exp(-0.5 * z * z))[..., None]
-    return out, length_px, half_v
+    return out, half_u, half_v
 
 
 def bands(cx: float, cy: float, angle: float, half_u: float, half_v: float, factor: int) -> list[tuple]:
@@ -111,6 +119,11 @@ def bands(cx: float, cy: float, angle: float, half_u: float, half_v: float, fact
     return boxes
 
 
+def _frame_reach(frame, cx: float, cy: float) -> float:
+    """Farthest distance (px) from (cx, cy) to any point of the frame, plus a margin."""
+    return math.hypot(abs(cx - frame.width / 2) + frame.width / 2, abs(cy - frame.height / 2) + frame.height / 2) + 4.0
+
+
 def render(el: dict, ctx, canvas) -> None:
     visible = gain_and_scale(el, ctx)
     if visible is None:
@@ -131,7 +144,8 @@ def render(el: dict, ctx, canvas) -> None:
     image, half_u, half_v = strip(length_px, width_px, float(el["streak_widening"]), float(el["light_falloff"]),
                                   float(el["spectral_spread"]), step_u=f, step_v=step_v,
                                   haze=float(el["streak_haze"]), knee=float(el["streak_knee"]),
-                                  balance=float(el["streak_balance"]))
+                                  balance=float(el["streak_balance"]),
+                                  max_half=_frame_reach(ctx.frame, cx, cy))
     nv, nu = image.shape[:2]
     for angle in streak_angles(el, element_rotation(el, ctx)):
         c, s = math.cos(angle), math.sin(angle)

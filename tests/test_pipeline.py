@@ -189,3 +189,17 @@ def test_the_fused_image_is_the_image_of_the_flare():
         kept = render_sample(sample, background)
         assert fused.flare is None and kept.flare is not None
         assert np.array_equal(fused.image, kept.image)
+
+
+def test_a_non_finite_render_is_an_error_on_the_fused_path_too(monkeypatch):
+    from lfw.render import renderer
+    from lfw.spec import SpecError
+
+    def broken(el, ctx, canvas):
+        canvas.whole(2).pixels[:] = np.nan
+
+    monkeypatch.setitem(renderer.ELEMENT_RENDERERS, "GLOW", broken)
+    sample = draw_sample(parse_spec([{"type": "GLOW"}]), 0, W, H)
+    for keep_flare in (True, False):
+        with pytest.raises(SpecError, match=r"elements\[0\] \(GLOW\)"):
+            render_sample(sample, np.zeros((H, W, 3), np.uint8), keep_flare=keep_flare)

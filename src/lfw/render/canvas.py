@@ -108,6 +108,11 @@ class Canvas:
         """
         return self._final_pass("layer")
 
+    def finite(self) -> bool:
+        """True when every level and patch holds only finite values."""
+        return (all(np.isfinite(b).all() for b in self._buffers.values())
+                and all(np.isfinite(p).all() for _, _, p in self._patches))
+
     def composite_onto(self, target_u8: np.ndarray) -> np.ndarray:
         """The flare added in linear light to an 8-bit sRGB image (uint8, same
         shape): bit for bit ``composite(target_u8, self.result(), "linear")``

@@ -34,14 +34,15 @@ def render_flare(spec: FlareSpec, width: int, height: int, light_px: tuple[float
 def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int, height: int) -> np.ndarray:
     """Several flares (each a concrete spec and its light position) added together."""
     out = render_canvas(flares, width, height).result()
-    if not np.isfinite(out).all():  # finite levels can still overflow when added up
+    if not np.isfinite(out).all():  # finite levels can still overflow when added
         raise SpecError([_non_finite_culprit(flares, Frame(int(width), int(height)))])
     return out
 
 
 def render_canvas(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int, height: int) -> Canvas:
     """The flares drawn into a :class:`Canvas`, before the last pass: then
-    ``result()`` (float32 layer), ``composite_onto(image)`` or ``encode_srgb8()``."""
+    ``result()`` (float32 layer), ``composite_onto(image)`` or ``encode_srgb8()``.
+    SpecError (naming the element) when any level holds NaN or infinity."""
     if width <= 0 or height <= 0:
         raise ValueError(f"image size must be positive, got {width}x{height}")
     check_output_size(width, height)

@@ -94,6 +94,11 @@ class Canvas:
     def whole(self, factor: int) -> Region:
         return self.region(factor, 0, 0, self.frame.width, self.frame.height)
 
+    def finite(self) -> bool:
+        """True when every buffer and patch holds finite values only (no NaN, no infinity)."""
+        return all(np.isfinite(b).all() for b in self._buffers.values()) and all(
+            np.isfinite(p).all() for _, _, p in self._patches)
+
     def result(self) -> np.ndarray:
         """Sum of all levels at full resolution, float32 (H, W, 3), linear light.
 

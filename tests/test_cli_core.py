@@ -76,6 +76,8 @@ def test_unreadable_source_is_skipped_with_a_warning_and_nonzero_exit(photo_fold
     (["gen", "-s", "2", "-o", "x", "--quality", "0"], "--quality must be between 1 and 100"),
     (["render", "-lf", "default", "-o", "x.gif"], "must end in .png"),
     (["render", "-lf", "default", "-o", "x.png", "--origin", "12"], "origin must be X,Y"),
+    (["render", "-lf", "default", "-o", "x.png", "--origin", "1" + "0" * 308 + ",5"], "each within +-1e6"),
+    (["gen", "-s", "1", "-o", "x", "--origin", "5,-2e6"], "each within +-1e6"),
     (["presets", "show", "nothing_like_this"], "no preset named 'nothing_like_this'"),
 ])
 def test_bad_arguments_give_one_clear_line(args, message, capsys, tmp_path, monkeypatch):

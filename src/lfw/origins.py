@@ -31,15 +31,20 @@ def centre_origin(rng: np.random.Generator, width: int, height: int,
             float(height / 2.0 + rng.uniform(-jitter, jitter) * height))
 
 
+MAX_ORIGIN_PX = 1e6  # a light farther out than this casts nothing into any frame lfw can render
+
+
 def parse_origin(text: str) -> tuple[float, float]:
-    """``"X,Y"`` (pixels, column then row) -> (x, y); ValueError with a clear message."""
+    """``"X,Y"`` (pixels, column then row, each within +-1e6) -> (x, y); ValueError with a clear message."""
     parts = text.replace(" ", "").split(",")
     try:
         if len(parts) != 2:
             raise ValueError
         x, y = float(parts[0]), float(parts[1])
-        if not (np.isfinite(x) and np.isfinite(y)):
+        if not (abs(x) <= MAX_ORIGIN_PX and abs(y) <= MAX_ORIGIN_PX):  # also refuses NaN and inf
             raise ValueError
     except ValueError:
-        raise ValueError(f"origin must be X,Y in pixels (column,row), e.g. 640,200; got {text!r}") from None
+        shown = text if len(text) <= 60 else text[:57] + "..."
+        raise ValueError(f"origin must be X,Y in pixels (column,row), each within +-1e6, e.g. 640,200; "
+                         f"got {shown!r}") from None
     return x, y

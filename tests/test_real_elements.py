@@ -97,6 +97,17 @@ def circle_profile(lum, light, radius, samples=1440):
     return theta, out
 
 
+
+def assert_streak_stands_out(lum, light, angle, radii, tolerance_deg):
+    """On each circle around the light the brightest direction is the streak's (mod pi), >= 4x the median."""
+    for radius in radii:
+        theta, values = circle_profile(lum, light, radius)
+        ok = ~np.isnan(values)
+        best = theta[ok][np.argmax(values[ok])]
+        diff = (best - angle) % math.pi
+        assert min(diff, math.pi - diff) < math.radians(tolerance_deg), (radius, best, angle)
+        assert np.nanmax(values) >= 4 * np.nanmedian(values), radius
+
 def luminance(img):
     return img @ np.array([0.2126, 0.7152, 0.0722], np.float32)
 
@@ -139,14 +150,7 @@ def test_scatter_streak_lies_at_the_configured_angle_and_stands_out(angle):
     light = (256.0, 192.0)
     img = render([{"type": "SCATTER_STREAK", "rotation": angle},
                   {"type": "VEILING_GLARE", "intensity": 0.5}], light=light)
-    lum = luminance(img)
-    for radius in (120, 170):
-        theta, values = circle_profile(lum, light, radius)
-        ok = ~np.isnan(values)
-        best = theta[ok][np.argmax(values[ok])]
-        diff = (best - angle) % math.pi
-        assert min(diff, math.pi - diff) < math.radians(1.0)
-        assert np.nanmax(values) >= 4 * np.nanmedian(values)
+    assert_streak_stands_out(luminance(img), light, angle, (120, 170), tolerance_deg=1.0)
 
 
 def test_scatter_streak_at_real_size_stands_out_300_and_450_px_from_the_light():
@@ -154,14 +158,7 @@ def test_scatter_streak_at_real_size_stands_out_300_and_450_px_from_the_light():
     img = render([{"type": "SCATTER_STREAK", "rotation": angle, "streak_haze": 0.1},
                   {"type": "VEILING_GLARE", "intensity": 1.0, "scale_x": 0.3, "scale_y": 0.3}],
                  w=1024, h=768, light=light)
-    lum = luminance(img)
-    for radius in (300, 450):
-        theta, values = circle_profile(lum, light, radius)
-        ok = ~np.isnan(values)
-        best = theta[ok][np.argmax(values[ok])]
-        diff = (best - angle) % math.pi
-        assert min(diff, math.pi - diff) < math.radians(0.5)
-        assert np.nanmax(values) >= 4 * np.nanmedian(values)
+    assert_streak_stands_out(luminance(img), light, angle, (300, 450), tolerance_deg=0.5)
 
 
 def test_scatter_streak_fades_slowly_as_a_power_and_is_wider_near_the_light():

@@ -12,7 +12,8 @@ and prints each ratio's min / median / max over the rounds. With
 ``--startup`` it also times ``lfw gen -s 2`` (whole command, 1920x1080 on
 black, warm caches) for this tree and for the trees given with ``--baseline``.
 
-    python benchmarks/bench_gen.py [--count 12] [--rounds 3] [--startup] [--baseline OLD/src]
+    python benchmarks/bench_gen.py [--count 12] [--rounds 3] [--only lf_spark,default]
+                                   [--startup] [--baseline OLD/src]
 """
 from __future__ import annotations
 
@@ -84,6 +85,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--count", type=int, default=12, help="source images (default 12)")
     ap.add_argument("--rounds", type=int, default=3, help="repeats of the whole comparison (default 3)")
+    ap.add_argument("--only", default="lf_spark,default,pairs", metavar="RUNS",
+                    help="comma-separated subset of lf_spark,default,pairs to time (default: all; "
+                         "the floor always runs)")
     ap.add_argument("--startup", action="store_true", help="also time `lfw gen -s 2` start-up")
     ap.add_argument("--baseline", action="append", default=[], metavar="SRC",
                     help="another tree's src/ folder to time start-up for (repeatable)")
@@ -115,23 +119,29 @@ def main() -> None:
         except ImportError:
             pass
         floor_rate(files, bare)
-        names = ("lf_spark / floor", "default / floor", "pairs / default", "pairs / floor")
+        runs = {"lf_spark": ("lf_spark", False), "default": ("default", False), "pairs": ("default", True)}
+        only = [name.strip() for name in args.only.split(",") if name.strip()]
+        unknown = sorted(set(only) - set(runs))
+        if unknown:
+            ap.error(f"--only: unknown run(s) {', '.join(unknown)}; choose from {', '.join(runs)}")
+        if "pairs" in only and "default" not in only:
+            only.append("default")  # pairs is a ratio to it
+        names = [n for n, needs in (("lf_spark / floor", "lf_spark"), ("default / floor", "default"),
+                                    ("pairs / default", "pairs"), ("pairs / floor", "pairs")) if needs in only]
         ratios = {clock: {k: [] for k in names} for clock in ("wall", "cpu")}
-        rates: dict[str, list[float]] = {"floor": [], "lf_spark": [], "default": [], "pairs": []}
+        rates: dict[str, list[float]] = {"floor": [], **{k: [] for k in runs if k in only}}
         for r in range(args.rounds):
-            f = floor_rate(files, bare)
-            spark = gen_rate(src, root / "spark", "lf_spark")
-            default = gen_rate(src, root / "default", "default")
-            pairs = gen_rate(src, root / "pairs", "default", pairs=True)
-            for k, v in (("floor", f), ("lf_spark", spark), ("default", default), ("pairs", pairs)):
+            got = {"floor": floor_rate(files, bare)}
+            for name in (k for k in runs if k in only):
+                spec, pairs = runs[name]
+                got[name] = gen_rate(src, root / name, spec, pairs=pairs)
+            for k, v in got.items():
                 rates[k].append(v[0])
             for i, clock in enumerate(("wall", "cpu")):
-                ratios[clock]["lf_spark / floor"].append(100 * spark[i] / f[i])
-                ratios[clock]["default / floor"].append(100 * default[i] / f[i])
-                ratios[clock]["pairs / default"].append(100 * pairs[i] / default[i])
-                ratios[clock]["pairs / floor"].append(100 * pairs[i] / f[i])
-            print(f"round {r + 1}: floor {f[0]:5.1f} img/s  lf_spark {spark[0]:5.1f}  default {default[0]:5.1f}  "
-                  f"pairs {pairs[0]:5.1f}   (wall clock)")
+                for k in names:
+                    num, den = (part.strip() for part in k.split("/"))
+                    ratios[clock][k].append(100 * got[num][i] / got[den][i])
+            print(f"round {r + 1}: " + "  ".join(f"{k} {v[0]:5.1f}" for k, v in got.items()) + "  img/s (wall clock)")
         print(f"{args.count} sources 1920x1080 JPEG q95, one worker, {args.rounds} rounds")
         for k, v in rates.items():
             print(f"  {k:<18} img/s  {summary(v)}")

@@ -213,3 +213,86 @@ def test_gen_writes_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_pat
         assert len(names) >= 3
         for name in names:
             assert (tmp_path / a / name).read_bytes() == (tmp_path / b / name).read_bytes(), name
+
+
+def test_linear_code_buckets_decide_as_the_reference_at_every_threshold():
+    """The compiled kernels' tables: one threshold a 1/4096 bucket, exact on either side of each."""
+    from lfw.colorspace import CODE_BUCKETS, srgb8_bucket_tables
+    t64, c64, t32, c32 = srgb8_bucket_tables()
+    for t, codes, dtype in ((t64, c64, np.float64), (t32, c32, np.float32)):
+        edge = t[1:256]
+        values = np.concatenate([edge, np.nextafter(edge, dtype(-np.inf)), [0.0, 1.0]]).astype(dtype)
+        c = codes[(values * dtype(CODE_BUCKETS)).astype(np.int64)].astype(np.int64)
+        c += values >= t[c + 1]
+        assert np.array_equal(c, srgb8_reference_codes(values)), dtype
+        assert codes.size == CODE_BUCKETS + 1 and codes[-1] == 255
+
+
+def _faint_tailed_canvas(width, height, patches=True):
+    """A coarse glow whose far end falls to 1e-9 (below the trim level), and patches on some rows."""
+    canvas = Canvas(Frame(width, height))
+    region = canvas.whole(4)
+    x = (region.xs / width)[None, :, None]
+    y = (region.ys / height)[:, None, None]
+    region.pixels += (0.6 * np.exp(-30.0 * (x ** 2 + (y - 0.3) ** 2))).astype(np.float32)
+    region.pixels[region.pixels < 1e-9] = 0
+    if patches:
+        canvas.region(1, width * 0.6, 2, width * 0.7, 12).pixels[:] = 0.25
+        canvas.region(1, width - 9, height * 0.5, width, height * 0.5 + 5).pixels[:] = 1e-6
+    return canvas
+
+
+def test_the_pass_leaves_out_faint_row_ends_with_the_same_bytes(monkeypatch):
+    """Columns where the coarse level stays below kernels.trim_level() are skipped by the compiled
+    pass (rows without patches): the bytes equal the twin's and the float64 reference's."""
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    rng = np.random.default_rng(5)
+    for patches in (True, False):
+        canvas = _faint_tailed_canvas(320, 120, patches)
+        layer = canvas.result()
+        faint = (layer > 0) & (layer < kernels.trim_level())
+        assert faint.any() and (layer > 0.1).any()  # the case is there: tails to trim, a visible core
+        target = rng.integers(0, 256, (120, 320, 3), dtype=np.uint8)
+        target[:, -40:] = 0  # black under the faintest part (the steepest code step)
+        compiled = canvas.composite_onto(target), canvas.encode_srgb8()
+        monkeypatch.setenv("LFW_NO_NUMBA", "1")
+        twin = canvas.composite_onto(target), canvas.encode_srgb8(), canvas.result()
+        monkeypatch.delenv("LFW_NO_NUMBA")
+        assert np.array_equal(compiled[0], twin[0]) and np.array_equal(compiled[1], twin[1])
+        assert np.array_equal(twin[2], layer)
+        assert np.array_equal(compiled[0], reference_composite(target, layer))
+        assert np.array_equal(compiled[1], srgb8_reference_codes(layer))
+
+
+def test_compiled_tables_are_the_live_ones():
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    from lfw.colorspace import srgb8_bucket_tables
+    k = kernels.compiled()
+    baked = k.baked_tables()
+    for a, b in zip(baked, (DECODE, *srgb8_bucket_tables())):
+        assert a.dtype == b.dtype and np.array_equal(a, b, equal_nan=True)
+    assert k.TABLES_CURRENT
+
+
+def test_kernels_with_stale_compiled_tables_are_rebuilt_from_the_live_ones():
+    """Numba's disk cache does not see a change of lfw.colorspace: the module compares the
+    tables compiled into its kernels with the live ones and recompiles on a difference."""
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    code = (
+        "import numpy as np\n"
+        "from lfw.render import _compiled as k\n"
+        "assert k.TABLES_CURRENT\n"
+        "k.C32 = k.C32.copy(); k.C32[0] = 7\n"  # as if colorspace had changed since the cache
+        "assert k._check_baked_tables() is False\n"
+        "out = np.zeros(2, np.uint8)\n"
+        "k.encode_flat32(np.array([0.0, 1.0], np.float32), out)\n"
+        "assert out.tolist() == [7, 255], out\n"
+        "assert k._check_baked_tables() is True\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(SRC)}
+    env.pop("LFW_NO_NUMBA", None)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr

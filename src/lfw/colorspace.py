@@ -136,6 +136,38 @@ def srgb8_code_tables32() -> tuple[np.ndarray, np.ndarray]:
     return _CODE_TABLES32
 
 
+#: Buckets of :func:`srgb8_bucket_tables`: ``floor(x * 4096)`` of a value clipped
+#: to 0..1. The closest two thresholds are 3.04e-4 apart (codes 1-11, the
+#: curve's linear part), wider than a bucket (2.44e-4): one threshold a bucket.
+CODE_BUCKETS = 4096
+_BUCKET_TABLES = None
+
+
+def srgb8_bucket_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(thresholds64, codes64, thresholds32, codes32) of the exact encode by
+    linear buckets (what the compiled kernels use: plain arithmetic, no bit
+    patterns, so their table look-ups vectorise).
+
+    For x clipped to 0..1 (NaN -> 0), float64 or float32 with its own tables:
+    ``c = codes[int(x * CODE_BUCKETS)]``, ``code = c + (x >= thresholds[c + 1])``.
+    ``x * 4096`` is exact in either precision, so the bucket is exact; the
+    thresholds are those of :func:`srgb8_code_tables` and
+    :func:`srgb8_code_tables32` (uint8 codes, CODE_BUCKETS + 1 of them).
+    """
+    global _BUCKET_TABLES
+    if _BUCKET_TABLES is None:
+        out = []
+        for t in (srgb8_code_tables()[0], srgb8_code_tables32()[0]):
+            inner = t[1:256]
+            buckets = np.floor(inner.astype(np.float64) * CODE_BUCKETS)
+            if np.unique(buckets).size != 255 or inner.max() >= 1.0:
+                raise AssertionError("each linear code bucket must hold at most one threshold")
+            starts = (np.arange(CODE_BUCKETS + 1) / CODE_BUCKETS).astype(t.dtype)
+            out += [t, np.searchsorted(inner, starts, side="right").astype(np.uint8)]
+        _BUCKET_TABLES = tuple(out)
+    return _BUCKET_TABLES
+
+
 def srgb8_codes(x: np.ndarray) -> np.ndarray:
     """Exact 8-bit codes (uint8) of linear values (clipped; NaN -> 0), NumPy
     (float32 via :func:`srgb8_code_tables32`, else float64 via :func:`srgb8_code_tables`)."""

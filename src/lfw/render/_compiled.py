@@ -2,8 +2,17 @@
 
 Single-threaded (``parallel=False``: safe to fork), cached on disk. Every
 kernel has a NumPy twin in ``kernels`` doing the same float32 arithmetic in
-the same order; the encode is the exact table look-up of
-:func:`lfw.colorspace.srgb8_code_tables`.
+the same order; the encode is the exact look-up of
+:func:`lfw.colorspace.srgb8_bucket_tables`.
+
+Speed notes (1080p, measured): the tables are module constants (frozen into
+the machine code: the compiler then knows no output aliases them and
+vectorises the look-ups), and loops run on unsigned indices (a signed index
+makes Numba wrap negative ones around, which stops vectorisation): both
+together make the composite 2-3x faster. The look-up tables baked into a
+cached kernel are checked against the live ones at import
+(:func:`_check_baked_tables`), since Numba's cache does not see a change in
+``lfw.colorspace``.
 """
 from __future__ import annotations
 
@@ -13,114 +22,220 @@ import tempfile
 import numba
 import numpy as np
 
-CHUNK = 4096  # values per scratch chunk of the flat kernels (stays in L1)
+from lfw.colorspace import CODE_BUCKETS, srgb8_bucket_tables, srgb8_reference_decode
+
+#: float64 linear value of each 8-bit code; exact-encode tables (float64 and float32)
+DECODE = srgb8_reference_decode()
+T64, C64, T32, C32 = srgb8_bucket_tables()
+_BUCKETS64 = float(CODE_BUCKETS)
+_BUCKETS32 = np.float32(CODE_BUCKETS)
+
+_KERNELS: list = []  # (name, python function) in definition order, for a rebuild
 
 
-def _jit(fn):
-    """``njit(cache=True)``; when no cache folder is writable, a private temporary one."""
+def _njit(fn, cache: bool = True, inline: str = "never"):
+    return numba.njit(cache=cache, nogil=True, inline=inline)(fn)
+
+
+def _jit(fn, inline: str = "never"):
+    """``njit(cache=True)``; when no cache folder is writable, a private temporary one.
+    ``inline="always"``: compiled into each caller (per-value helpers)."""
+    _KERNELS.append((fn.__name__, fn, inline))
     try:
-        return numba.njit(cache=True, nogil=True)(fn)
+        return _njit(fn, inline=inline)
     except RuntimeError:  # numba: "no locator available" (read-only install, no writable home)
         numba.config.CACHE_DIR = os.path.join(tempfile.gettempdir(), f"lfw-numba-{os.getuid()}")
-        return numba.njit(cache=True, nogil=True)(fn)
+        return _njit(fn, inline=inline)
 
 
-def _codes(xs, n, out, o0, table, thresholds, base, shift):
-    """out[o0 + i] = exact 8-bit sRGB code of xs[i] (float64, not NaN) for i < n.
-
-    Two simple loops per row (decode-and-add, then this) run faster than one
-    that does both; no branches: the comparisons' outcomes are unpredictable.
-    """
-    bits = xs.view(np.int64)
-    top = table.size - 1
-    for i in range(n):
-        b = min(max((bits[i] >> shift) - base, 0), top)
-        c = np.int64(table[b])
-        out[o0 + i] = c + np.int64(xs[i] >= thresholds[c + 1])
+def _code64(x):
+    """Exact 8-bit sRGB code of a float64 linear value (clipped; NaN -> 0)."""
+    x = x if x >= 0.0 else 0.0
+    x = x if x <= 1.0 else 1.0
+    c = C64[np.uint64(x * _BUCKETS64)]
+    return c + np.uint8(x >= T64[np.uint64(c) + np.uint64(1)])
 
 
-_codes = _jit(_codes)
+_code64 = _jit(_code64, inline="always")
 
 
-def encode_flat32(values, out, table, thresholds):
-    """8-bit sRGB codes of float32 linear values (1-D; NaN -> 0): the float32
-    tables of ``lfw.colorspace.srgb8_code_tables32``."""
-    bits = values.view(np.int32)
-    top = np.int32(table.size - 1)
-    for i in range(values.size):
-        b = min(max(bits[i] >> np.int32(16), np.int32(0)), top)
-        c = np.int32(table[b])
-        x = values[i]
-        c += np.int32(x >= thresholds[c + np.int32(1)])
-        out[i] = c if x == x else 0
+def _code32(x):
+    """Exact 8-bit sRGB code of a float32 linear value (clipped; NaN -> 0)."""
+    x = x if x >= np.float32(0.0) else np.float32(0.0)
+    x = x if x <= np.float32(1.0) else np.float32(1.0)
+    c = C32[np.uint64(x * _BUCKETS32)]
+    return c + np.uint8(x >= T32[np.uint64(c) + np.uint64(1)])
+
+
+_code32 = _jit(_code32, inline="always")
+
+
+def baked_tables():
+    """The tables as compiled into the kernels (copies)."""
+    return DECODE.copy(), T64.copy(), C64.copy(), T32.copy(), C32.copy()
+
+
+baked_tables = _jit(baked_tables)
+
+
+def encode_flat32(values, out):
+    """8-bit sRGB codes of float32 linear values (1-D; NaN -> 0)."""
+    for i in range(np.uint64(values.size)):
+        out[i] = _code32(values[i])
 
 
 encode_flat32 = _jit(encode_flat32)
 
 
-def encode_flat(values, out, table, thresholds, base, shift):
-    """8-bit sRGB codes of linear values (1-D float32/float64; NaN -> 0)."""
-    xs = np.empty(CHUNK, np.float64)
-    for s in range(0, values.size, CHUNK):
-        n = min(CHUNK, values.size - s)
-        for i in range(n):
-            v = np.float64(values[s + i])
-            xs[i] = v if v == v else 0.0
-        _codes(xs, n, out, s, table, thresholds, base, shift)
+def encode_flat(values, out):
+    """8-bit sRGB codes of float64 linear values (1-D; NaN -> 0)."""
+    for i in range(np.uint64(values.size)):
+        out[i] = _code64(values[i])
 
 
 encode_flat = _jit(encode_flat)
 
 
-def composite_flat(target, flare, out, decode, table, thresholds, base, shift):
+def composite_flat(target, flare, out):
     """out = code(decode[target] + flare) (1-D uint8, float32 -> uint8; NaN -> 0)."""
-    xs = np.empty(CHUNK, np.float64)
-    for s in range(0, target.size, CHUNK):
-        n = min(CHUNK, target.size - s)
-        for i in range(n):
-            v = decode[target[s + i]] + np.float64(flare[s + i])
-            xs[i] = v if v == v else 0.0
-        _codes(xs, n, out, s, table, thresholds, base, shift)
+    for i in range(np.uint64(target.size)):
+        out[i] = _code64(DECODE[target[i]] + np.float64(flare[i]))
 
 
 composite_flat = _jit(composite_flat)
 
 
-def canvas_rows(wide, rows, box, patch_data, patch_index, mode, target,
-                decode, table, thresholds, base, shift, table32, thresholds32, out_f, out_u8):
+def _blend(w0, w1, b0, b1, dst, a, b):
+    """dst[a:b] = b0 * w0[a:b] + b1 * w1[a:b] (float32)."""
+    for k in range(np.uint64(a), np.uint64(b)):
+        dst[k] = b0 * w0[k] + b1 * w1[k]
+
+
+_blend = _jit(_blend)
+
+
+def _composite_blend(w0, w1, b0, b1, trow, line, a, b):
+    """line[a:b] = code(decode(trow) + (b0 * w0 + b1 * w1)) over [a, b)."""
+    for k in range(np.uint64(a), np.uint64(b)):
+        line[k] = _code64(DECODE[trow[k]] + np.float64(b0 * w0[k] + b1 * w1[k]))
+
+
+_composite_blend = _jit(_composite_blend)
+
+
+def _encode_blend(w0, w1, b0, b1, line, a, b):
+    """line[a:b] = code(b0 * w0 + b1 * w1) over [a, b)."""
+    for k in range(np.uint64(a), np.uint64(b)):
+        line[k] = _code32(b0 * w0[k] + b1 * w1[k])
+
+
+_encode_blend = _jit(_encode_blend)
+
+
+def _composite_row(f, trow, line, a, b):
+    """line[a:b] = code(decode(trow) + f) over [a, b); f[a:b] back to 0."""
+    for k in range(np.uint64(a), np.uint64(b)):
+        line[k] = _code64(DECODE[trow[k]] + np.float64(f[k]))
+        f[k] = 0.0
+
+
+_composite_row = _jit(_composite_row)
+
+
+def _encode_row(f, line, a, b):
+    """line[a:b] = code(f) over [a, b); f[a:b] back to 0."""
+    for k in range(np.uint64(a), np.uint64(b)):
+        line[k] = _code32(f[k])
+        f[k] = 0.0
+
+
+_encode_row = _jit(_encode_row)
+
+
+def _row_spans(wide, a, b, level, first, last):
+    """Per row i of ``wide``: [first[i], last[i]) within [a, b) outside which every
+    value is below ``level`` in magnitude (an empty row: first = b, last = a)."""
+    for i in range(wide.shape[0]):
+        row = wide[i]
+        lo = np.uint64(a)
+        hi = np.uint64(b)
+        while lo < hi and abs(row[lo]) < level:
+            lo += np.uint64(1)
+        while hi > lo and abs(row[hi - np.uint64(1)]) < level:
+            hi -= np.uint64(1)
+        if lo >= hi:
+            first[i], last[i] = b, a
+        else:
+            first[i], last[i] = lo, hi
+
+
+_row_spans = _jit(_row_spans)
+
+
+def canvas_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_index, mode, target, out_f, out_u8):
     """One pass per output row: blend two rows of ``wide`` (the coarse level
     already upsampled across), add the patches, then mode 0: write the float32
-    layer into ``out_f`` (every value); mode 1: composite onto
-    ``target`` into ``out_u8``; mode 2: encode (``out_u8`` starts zeroed).
+    layer into ``out_f`` (every value); mode 1: composite onto ``target`` into
+    ``out_u8``; mode 2: encode (``out_u8`` starts zeroed).
 
-    Images are 2-D (rows, columns * 3). ``rows``: (index0, index1, weight0,
-    weight1) of each output row in ``wide`` (see kernels.upsample_weights).
-    ``box``: full-resolution (y0, y1, x0, x1) where ``wide`` can be non-zero.
-    ``patch_index``: (row0, col0, h, w, offset into patch_data) per
-    full-resolution patch, added in order.
+    Images are 2-D (rows, columns * 3). (ri0, ri1, rw0, rw1): the two rows of
+    ``wide`` and their weights for each output row (kernels.upsample_weights).
+    ``box``: full-resolution (y0, y1, x0, x1) where ``wide`` can be non-zero;
+    within it, in rows without a patch, the columns where both rows of
+    ``wide`` stay below ``level`` in magnitude (from either end) are left
+    out, as 0 (pass a level below which adding to an 8-bit code's own value
+    changes no code, or 0 to keep every column). ``patch_index``: (row0, col0,
+    h, w, offset into patch_data) per full-resolution patch, added in order.
+    Rows without a patch go straight from the blend to the code.
     """
     H = out_f.shape[0] if mode == 0 else out_u8.shape[0]
     W3 = out_f.shape[1] if mode == 0 else out_u8.shape[1]
     f = np.zeros(W3, np.float32)
-    xs = np.zeros(W3, np.float64)
-    ri0, ri1, rw0, rw1 = rows
     y0, y1, x0, x1 = box[0], box[1], box[2], box[3]
+    n = wide.shape[0]
+    first = np.empty(n, np.int64)
+    last = np.empty(n, np.int64)
+    if y1 > y0 and x1 > x0:
+        _row_spans(wide, x0 * 3, x1 * 3, level, first, last)
+    npatch = patch_index.shape[0]
     for y in range(H):
-        row = out_f[y] if mode == 0 else f  # the layer is written in place
         lo, hi = W3, 0
-        inside = y0 <= y < y1 and x0 < x1
-        if mode == 0:  # out_f comes uninitialised: zero what the blend does not write
-            for k in range(x0 * 3 if inside else W3):
+        b0, b1 = rw0[y], rw1[y]
+        w0, w1 = wide[ri0[y]], wide[ri1[y]]
+        patched = False
+        for p in range(npatch):
+            if patch_index[p, 0] <= y < patch_index[p, 0] + patch_index[p, 2]:
+                patched = True
+        if y0 <= y < y1 and x0 < x1:
+            if patched:  # the level holds next to a code's own value, not next to a patch's
+                lo, hi = x0 * 3, x1 * 3
+            else:
+                lo = min(first[ri0[y]], first[ri1[y]])
+                hi = max(last[ri0[y]], last[ri1[y]])
+        if mode == 0:
+            row = out_f[y]  # uninitialised: every value is written
+            for k in range(W3):
                 row[k] = 0.0
-            for k in range(x1 * 3 if inside else W3, W3):
-                row[k] = 0.0
-        if inside:
-            b0, b1 = rw0[y], rw1[y]
-            w0, w1 = wide[ri0[y]], wide[ri1[y]]
-            for k in range(x0 * 3, x1 * 3):
-                row[k] = b0 * w0[k] + b1 * w1[k]
-            lo, hi = x0 * 3, x1 * 3
-        for p in range(patch_index.shape[0]):
+            if lo < hi:
+                _blend(w0, w1, b0, b1, row, lo, hi)
+        elif not patched:
+            line = out_u8[y]
+            if mode == 1:
+                trow = target[y]
+                if lo >= hi:
+                    line[:] = trow
+                    continue
+                line[:lo] = trow[:lo]
+                _composite_blend(w0, w1, b0, b1, trow, line, lo, hi)
+                line[hi:] = trow[hi:]
+            elif lo < hi:
+                _encode_blend(w0, w1, b0, b1, line, lo, hi)
+            continue
+        else:
+            row = f
+            if lo < hi:
+                _blend(w0, w1, b0, b1, row, lo, hi)
+        for p in range(npatch):
             pr, pc, ph, pw, off = (patch_index[p, 0], patch_index[p, 1], patch_index[p, 2],
                                    patch_index[p, 3], patch_index[p, 4])
             if pr <= y < pr + ph:
@@ -130,25 +245,35 @@ def canvas_rows(wide, rows, box, patch_data, patch_index, mode, target,
                 lo, hi = min(lo, pc * 3), max(hi, (pc + pw) * 3)
         if mode == 0:
             continue
-        if lo >= hi:
-            if mode == 1:
-                out_u8[y] = target[y]
-            continue
         line = out_u8[y]
         if mode == 1:
             trow = target[y]
-            for k in range(lo):
-                line[k] = trow[k]
-            for k in range(lo, hi):
-                x = decode[trow[k]] + np.float64(f[k])
-                xs[k - lo] = x if x == x else 0.0
-            for k in range(hi, W3):
-                line[k] = trow[k]
-            _codes(xs, hi - lo, line, lo, table, thresholds, base, shift)
+            line[:lo] = trow[:lo]
+            _composite_row(f, trow, line, lo, hi)
+            line[hi:] = trow[hi:]
         else:
-            encode_flat32(f[lo:hi], line[lo:hi], table32, thresholds32)
-        for k in range(lo, hi):
-            f[k] = 0.0
+            _encode_row(f, line, lo, hi)
 
 
 canvas_rows = _jit(canvas_rows)
+
+
+def _check_baked_tables() -> bool:
+    """True when the kernels' compiled-in tables are the live ones; otherwise
+    (a disk cache from before a change of ``lfw.colorspace``) every kernel is
+    compiled again, uncached, and False is returned."""
+    live = (DECODE, T64, C64, T32, C32)
+    if all(np.array_equal(a, b, equal_nan=True) for a, b in zip(baked_tables(), live)):
+        return True
+    _rebuild()
+    return False
+
+
+def _rebuild() -> None:
+    """Every kernel compiled afresh from the live tables (not from, nor into, the disk cache)."""
+    g = globals()
+    for name, fn, inline in _KERNELS:
+        g[name] = _njit(fn, cache=False, inline=inline)
+
+
+TABLES_CURRENT = _check_baked_tables()

@@ -9,7 +9,8 @@
 
 The encode is exact: it equals :func:`lfw.colorspace.srgb8_reference_codes`
 (float64, round half up) of ``decode(target) + flare`` bit for bit, via
-:func:`lfw.colorspace.srgb8_code_tables`. The compiled kernels
+:func:`lfw.colorspace.srgb8_code_tables` (NumPy) or
+:func:`lfw.colorspace.srgb8_bucket_tables` (compiled). The compiled kernels
 (``lfw.render._compiled``, single-threaded, cached on disk) and the NumPy
 twins below do the same float32 arithmetic in the same order, so both give
 identical bytes (tested). NumPy is used when Numba cannot be imported, the
@@ -26,9 +27,7 @@ from contextlib import contextmanager
 import cv2
 import numpy as np
 
-from lfw.colorspace import (
-    CODE_SHIFT, srgb8_code_tables, srgb8_code_tables32, srgb8_codes, srgb8_reference_decode,
-)
+from lfw.colorspace import srgb8_codes, srgb8_reference_decode
 
 BAND_VALUES = 1 << 16  # values per band of the NumPy twins (stays in cache)
 
@@ -89,11 +88,6 @@ def scratch(name: str, shape: tuple, dtype) -> np.ndarray:
     return a
 
 
-def _tables():
-    thresholds, table, base = srgb8_code_tables()
-    return table, thresholds, base, CODE_SHIFT
-
-
 def decode_table() -> np.ndarray:
     """float64 linear value of each 8-bit sRGB code (the reference decode)."""
     global _DECODE
@@ -128,10 +122,9 @@ def encode_srgb8(linear: np.ndarray, out: np.ndarray) -> None:
     if k is not None:
         values = np.ascontiguousarray(linear).reshape(-1)
         if values.dtype == np.float32:
-            thresholds32, table32 = srgb8_code_tables32()
-            k.encode_flat32(values, flat_out, table32, thresholds32)
+            k.encode_flat32(values, flat_out)
         else:
-            k.encode_flat(values, flat_out, *_tables())
+            k.encode_flat(np.asarray(values, np.float64), flat_out)
         return
     values = np.asarray(linear).reshape(-1)
     for s in range(0, values.size, BAND_VALUES):
@@ -145,7 +138,7 @@ def composite_linear(target_u8: np.ndarray, flare: np.ndarray) -> np.ndarray:
     k = compiled()
     if k is not None:
         k.composite_flat(target.reshape(-1), np.ascontiguousarray(flare, np.float32).reshape(-1),
-                         out.reshape(-1), decode_table(), *_tables())
+                         out.reshape(-1))
         return out
     t, f, o = target.reshape(-1), np.asarray(flare, np.float32).reshape(-1), out.reshape(-1)
     lut = decode_table()
@@ -218,10 +211,19 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     else:
         target2 = np.zeros((1, 3), np.uint8)
         out_u8 = np.zeros((H, W * 3) if mode == "encode" else (1, 3), np.uint8)
-    k.canvas_rows(wide, rows, np.array((y0, y1, x0, x1), np.int64), data, index,
-                  MODES.index(mode), target2, decode_table(), *_tables(), *srgb8_code_tables32()[::-1],
-                  out_f, out_u8)
+    level = np.float32(0.0 if mode == "layer" else trim_level())
+    k.canvas_rows(wide, *rows, np.array((y0, y1, x0, x1), np.int64), level, data, index,
+                  MODES.index(mode), target2, out_f, out_u8)
     return (out_f if mode == "layer" else out_u8).reshape(H, W, 3)
+
+
+def trim_level() -> float:
+    """Where both coarse rows behind an output row stay below this in magnitude
+    (from either end of the row), the compiled composite and encode leave the
+    columns out: their blend stays below ``composite.NO_VISIBLE_CHANGE``, so no
+    8-bit code changes there (tested) and the bytes are those of the NumPy twin."""
+    from lfw.composite import NO_VISIBLE_CHANGE
+    return NO_VISIBLE_CHANGE / 2
 
 
 def _canvas_pass_numpy(wide, rows, box, patches, W, H, mode, target):

@@ -7,7 +7,12 @@ concrete spec of each light), ``composite``, ``lfw_version`` and the run
 settings; with ``--origin auto`` also ``lamps`` (per light the detected lamp
 under it, ``x``/``y``/``radius``/``score``/``color``, or null for a random
 origin). Lines are appended after the sample's files are in place, each
-flushed and fsynced, so a killed run leaves at most one partial last line.
+flushed (one write), so a killed run leaves at most one partial last line;
+the log is fsynced when the run ends. A line lost to a power cut (not yet on
+disk) only means its sample is rendered again on resume; an fsync a line
+would cost 0.4 ms of CPU and up to milliseconds of wall time a sample, and
+would not make the images it names durable (they are renamed into place,
+not fsynced).
 """
 from __future__ import annotations
 
@@ -73,7 +78,7 @@ def find_record(path: Path, index: int) -> dict:
 
 
 class MetadataLog:
-    """Append-only log: ``append(record)`` writes one line, flush + fsync."""
+    """Append-only log: ``append(record)`` writes one line and flushes it; ``close()`` fsyncs."""
 
     def __init__(self, path: Path):
         self.path = Path(path)
@@ -82,11 +87,16 @@ class MetadataLog:
     def append(self, record: dict) -> None:
         self._f.write(dumps_record(record) + "\n")
         self._f.flush()
-        os.fsync(self._f.fileno())
 
     def close(self) -> None:
         if not self._f.closed:
-            self._f.close()
+            try:
+                self._f.flush()
+                os.fsync(self._f.fileno())
+            except OSError:
+                pass  # a full or failing disk: what was flushed stays; resume re-checks the files
+            finally:
+                self._f.close()
 
     def __enter__(self):
         return self

@@ -90,13 +90,20 @@ NOTES: dict[str, dict[str, dict]] = {t: dict(getattr(m, "NOTES", {})) for t, m i
 
 
 def element_props(element_type: str) -> dict[str, Prop]:
-    """All properties a type accepts (every shared one, then its own), with its defaults and notes."""
-    props = {**COMMON, **SPECIAL[element_type]}
-    for name, changes in NOTES[element_type].items():
-        props[name] = replace(props[name], **changes)
-    for name, value in TYPE_DEFAULTS[element_type].items():
-        props[name] = replace(props[name], default=value)
-    return props
+    """All properties a type accepts (every shared one, then its own), with its defaults and notes
+    (a new dict each call; the Prop objects are frozen and built once per type)."""
+    props = _ELEMENT_PROPS.get(element_type)
+    if props is None:
+        props = {**COMMON, **SPECIAL[element_type]}
+        for name, changes in NOTES[element_type].items():
+            props[name] = replace(props[name], **changes)
+        for name, value in TYPE_DEFAULTS[element_type].items():
+            props[name] = replace(props[name], default=value)
+        _ELEMENT_PROPS[element_type] = props
+    return dict(props)
+
+
+_ELEMENT_PROPS: dict[str, dict[str, Prop]] = {}  # sample_spec asks for every element of every sample
 
 
 def honoured_props(element_type: str) -> dict[str, Prop]:

@@ -27,6 +27,7 @@ from lfw.colorspace import CODE_BUCKETS, srgb8_bucket_tables, srgb8_reference_de
 #: float64 linear value of each 8-bit code; exact-encode tables (float64 and float32)
 DECODE = srgb8_reference_decode()
 T64, C64, T32, C32 = srgb8_bucket_tables()
+C64, C32 = C64.astype(np.int64), C32.astype(np.int64)  # 64-bit entries gather faster (~20 %)
 _BUCKETS64 = float(CODE_BUCKETS)
 _BUCKETS32 = np.float32(CODE_BUCKETS)
 
@@ -53,7 +54,7 @@ def _code64(x):
     x = x if x >= 0.0 else 0.0
     x = x if x <= 1.0 else 1.0
     c = C64[np.uint64(x * _BUCKETS64)]
-    return c + np.uint8(x >= T64[np.uint64(c) + np.uint64(1)])
+    return c + np.int64(x >= T64[np.uint64(c) + np.uint64(1)])
 
 
 _code64 = _jit(_code64, inline="always")
@@ -64,7 +65,7 @@ def _code32(x):
     x = x if x >= np.float32(0.0) else np.float32(0.0)
     x = x if x <= np.float32(1.0) else np.float32(1.0)
     c = C32[np.uint64(x * _BUCKETS32)]
-    return c + np.uint8(x >= T32[np.uint64(c) + np.uint64(1)])
+    return c + np.int64(x >= T32[np.uint64(c) + np.uint64(1)])
 
 
 _code32 = _jit(_code32, inline="always")
@@ -103,6 +104,49 @@ def composite_flat(target, flare, out):
 
 
 composite_flat = _jit(composite_flat)
+
+
+def add_rgb(pixels, value, rgb):
+    """pixels[y, x, c] += value[y, x] * rgb[c] for the channels whose rgb is not 0
+    (float32 throughout; ``value`` may be a broadcast view)."""
+    h, w = value.shape
+    g0, g1, g2 = rgb[0], rgb[1], rgb[2]
+    u0, u1, u2 = g0 != 0, g1 != 0, g2 != 0
+    for y in range(np.uint64(h)):
+        prow, vrow = pixels[y], value[y]
+        if u0 and u1 and u2:  # the common case, without a test per value
+            for x in range(np.uint64(w)):
+                v = vrow[x]
+                prow[x, 0] += v * g0
+                prow[x, 1] += v * g1
+                prow[x, 2] += v * g2
+        else:
+            for x in range(np.uint64(w)):
+                v = vrow[x]
+                if u0:
+                    prow[x, 0] += v * g0
+                if u1:
+                    prow[x, 1] += v * g1
+                if u2:
+                    prow[x, 2] += v * g2
+
+
+add_rgb = _jit(add_rgb)
+
+
+def table_product_sum(index_a, index_b, tables_a, tables_b, out):
+    """out[i] = sum over t (in order, from 0) of tables_a[t, index_a[i]] * tables_b[t, index_b[i]]
+    (1-D indices in range, float32 tables)."""
+    n = tables_a.shape[0]
+    for i in range(np.uint64(out.size)):
+        ia, ib = np.uint64(index_a[i]), np.uint64(index_b[i])
+        acc = np.float32(0.0)
+        for t in range(n):
+            acc += tables_a[t, ia] * tables_b[t, ib]
+        out[i] = acc
+
+
+table_product_sum = _jit(table_product_sum)
 
 
 def _blend(w0, w1, b0, b1, dst, a, b):

@@ -36,13 +36,11 @@ def rotate(dx, dy, angle: float):
 
 
 def add_rgb(region: Region, value: np.ndarray, rgb: np.ndarray) -> None:
-    """region += value[..., None] * rgb (in place, float32)."""
+    """region += value[..., None] * rgb (in place, float32; see kernels.add_rgb)."""
     if region.empty:
         return
-    value = np.broadcast_to(value, region.pixels.shape[:2])
-    for ch in range(3):
-        if rgb[ch] != 0:
-            region.pixels[..., ch] += value * np.float32(rgb[ch])
+    from lfw.render.kernels import add_rgb as add
+    add(region.pixels, value, rgb)
 
 
 def arc_mask(theta: np.ndarray, completion: float, feather: float, gap_angle: float) -> np.ndarray | float:

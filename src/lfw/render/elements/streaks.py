@@ -24,6 +24,7 @@ from lfw.render.context import (
 )
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._grid import add_rgb, box_region, offsets_units
+from lfw.render.kernels import table_product_sum
 
 PROPERTIES = {
     "streaks_count": integer(1, 1, 30, "bars through the light (2 rays each)"),
@@ -88,11 +89,9 @@ def render(el: dict, ctx, canvas) -> None:
         # (the radial table is log-spaced in d): the cost stays bounded with 30 streaks.
         a_index = _angle_index(theta, ANGLE_BINS)
         d_index, d_grid = _log_distance_index(d, eps, float(d.max()))
-        total = np.zeros(d.shape, np.float32)
-        for angle, length in zip(angles, lengths):
-            a_table = angular_table(np.array([angle]), w, ANGLE_BINS)
-            r_table = _radial(d_grid, sx * length, p, el["interpolation"]).astype(np.float32)
-            total += a_table[a_index] * r_table[d_index]
+        a_tables = [angular_table(np.array([angle]), w, ANGLE_BINS) for angle in angles]
+        r_tables = [_radial(d_grid, sx * length, p, el["interpolation"]).astype(np.float32) for length in lengths]
+        total = table_product_sum(a_index, d_index, a_tables, r_tables)  # compiled: one pass
     add_rgb(region, total, rgb)
 
 

@@ -351,3 +351,24 @@ def test_streaks_of_unequal_lengths_render_the_same_compiled_and_in_numpy(monkey
     monkeypatch.setenv("LFW_NO_NUMBA", "1")
     twin = render_flare(spec, 320, 180, (120.0, 80.0))
     assert compiled.max() > 0.1 and np.array_equal(compiled, twin)
+
+
+@pytest.mark.parametrize("props", [{}, {"scale_x": 0.1, "scale_y": 0.05, "rotation": 0.7},
+                                   {"light_falloff": 1.3, "bloom": 0.0},
+                                   {"light_falloff": 6.0, "intensity": 500.0, "temperature": 2700.0},
+                                   {"scale_x": 0.001}])
+def test_light_source_renders_the_same_compiled_and_in_numpy(monkeypatch, props):
+    """LIGHT_SOURCE's compiled disc and bloom (kernels.lamp_draw) against its NumPy code, bit for bit,
+    with the light inside, at the border and outside the frame (the coarse tail alone)."""
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    from lfw.render import render_flare
+    from lfw.spec import parse_spec
+    spec = sample_spec(parse_spec({"globals": {"detect_borders": 0},
+                                   "elements": [{"type": "LIGHT_SOURCE", **props}]}), 1)
+    for light in ((160.0, 90.0), (10.0, 170.0), (-1.5, 40.0)):
+        compiled = render_flare(spec, 320, 180, light)
+        monkeypatch.setenv("LFW_NO_NUMBA", "1")
+        twin = render_flare(spec, 320, 180, light)
+        monkeypatch.delenv("LFW_NO_NUMBA")
+        assert compiled.max() > 0 and np.array_equal(compiled, twin), light

@@ -20,6 +20,7 @@ than it saves there).
 """
 from __future__ import annotations
 
+import math
 import os
 import threading
 from contextlib import contextmanager
@@ -199,6 +200,28 @@ def table_product_sum(index_a: np.ndarray, index_b: np.ndarray, tables_a, tables
     for a, b in zip(tables_a, tables_b):
         total += np.asarray(a, np.float32)[index_a] * np.asarray(b, np.float32)[index_b]
     return total
+
+
+def lamp_draw(region, center_px, unit: float, sx: float, sy: float, rotation: float, falloff: float,
+              reach: float, inner: tuple[float, float], white, colour, outer: bool) -> bool:
+    """LIGHT_SOURCE's disc and bloom added into ``region`` by the compiled kernels
+    (``light_source._draw`` is the NumPy twin: the same float32 operations in the
+    same order, and the same NumPy ``r ** n``, so the same bytes); False, with
+    nothing drawn, when the kernels are not in use."""
+    k = compiled()
+    if k is None or region.pixels.dtype != np.float32:
+        return False
+    f32 = np.float32
+    r = np.empty(region.pixels.shape[:2], np.float32)
+    k.elliptic_radius(np.ascontiguousarray(region.xs, np.float32), np.ascontiguousarray(region.ys, np.float32),
+                      f32(center_px[0]), f32(center_px[1]), f32(unit), f32(math.cos(rotation)),
+                      f32(math.sin(rotation)), f32(sx), f32(sy), r)
+    with np.errstate(over="ignore"):  # r^n -> inf far out (steep falloffs): the profile is 0 there
+        rn = r ** f32(max(falloff, 0.5))
+    coloured = colour is not None
+    k.lamp_add(region.pixels, r, rn, f32(reach), f32(inner[1]), f32(inner[1] - inner[0]), bool(outer),
+               np.asarray(white, np.float32), np.asarray(colour if coloured else (0, 0, 0), np.float32), coloured)
+    return True
 
 
 def upsample_weights(n_out: int, n_in: int, r: int):

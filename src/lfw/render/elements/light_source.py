@@ -28,6 +28,7 @@ from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._grid import add_rgb, box_region, offsets_units, rotate
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
 from lfw.render.elements._lamp import LAMP, lamp_rgb
+from lfw.render.kernels import lamp_draw
 
 _OVAL = {"scale_y": 0.015}  # a round disc does not show its rotation
 PROPERTIES = {
@@ -76,6 +77,9 @@ def _inner_weight(r: np.ndarray) -> np.ndarray:
 def _draw(region, center, unit, sx, sy, rotation, falloff, white, colour, part) -> None:
     if region.empty:
         return
+    if lamp_draw(region, center, unit, sx, sy, rotation, falloff, reach(falloff), INNER, white, colour,
+                 part == "outer"):
+        return  # compiled: the same float32 operations as below, in one pass
     dx, dy = offsets_units(region, center, unit)
     u, v = rotate(dx, dy, rotation)
     r = np.sqrt((u / np.float32(sx)) ** 2 + (v / np.float32(sy)) ** 2)

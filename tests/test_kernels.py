@@ -372,3 +372,24 @@ def test_light_source_renders_the_same_compiled_and_in_numpy(monkeypatch, props)
         twin = render_flare(spec, 320, 180, light)
         monkeypatch.delenv("LFW_NO_NUMBA")
         assert compiled.max() > 0 and np.array_equal(compiled, twin), light
+
+
+@pytest.mark.parametrize("props", [{}, {"shimmer_complexity": 90, "shimmer_length": 0.6, "scale_x": 1.2,
+                                        "interpolation2": 2, "light_falloff": 2.0},
+                                   {"shimmer_complexity": 3, "shimmer_width": 7.0, "rotation": 2.5,
+                                    "circular_completion": 0.4},
+                                   {"shimmer_complexity": 1000, "scale_x": 3.0}])
+def test_shimmer_renders_the_same_compiled_and_in_numpy(monkeypatch, props):
+    """SHIMMER's ray layers in one compiled pass (kernels.ray_layers) against its NumPy loop, bit for bit."""
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    from lfw.render import render_flare
+    from lfw.spec import parse_spec
+    spec = sample_spec(parse_spec({"globals": {"detect_borders": 0},
+                                   "elements": [{"type": "SHIMMER", **props}]}), 1)
+    for light in ((160.0, 90.0), (10.0, 170.0), (-1.5, 40.0)):
+        compiled = render_flare(spec, 320, 180, light)
+        monkeypatch.setenv("LFW_NO_NUMBA", "1")
+        twin = render_flare(spec, 320, 180, light)
+        monkeypatch.delenv("LFW_NO_NUMBA")
+        assert compiled.max() > 0.05 and np.array_equal(compiled, twin), light

@@ -110,6 +110,12 @@ def warm() -> bool:
     encode_srgb8(f, np.empty(f.shape, np.uint8))
     encode_srgb8(f.astype(np.float64), np.empty(f.shape, np.uint8))
     composite_linear(np.zeros(f.shape, np.uint8), f)
+    plane = np.zeros((2, 2), np.float32)
+    for pixels in (f, np.zeros((2, 4, 3), np.float32)[:, 1:3]):  # a patch, a window of a level
+        k.elliptic_radius(plane[0].copy(), plane[0].copy(), *np.ones(7, np.float32), plane)
+        k.lamp_add(pixels, plane, plane, *np.ones(3, np.float32), True, f[0, 0], f[0, 0], True)
+    ray_layers(f[..., 0], f[..., 0], [(np.float32(0), np.ones(3, np.float32), np.float32(1))],
+               np.ones(4, np.float32), np.ones(4, np.float32), 1.0, 1.0, f[..., 0].copy())
     for index in (np.zeros((2, 2), np.int32), np.zeros((2, 2), np.int64)):
         table_product_sum(index, index, [f[0, 0]], [f[0, 0]])
     big = np.zeros((2, 4, 3), np.float32)
@@ -179,6 +185,15 @@ def add_rgb(pixels: np.ndarray, value, rgb) -> None:
             pixels[..., ch] += value * gains[ch]
 
 
+def _plane(x, shape, dtype=None) -> np.ndarray:
+    """``x`` as a writable C-contiguous array of ``shape`` (broadcast and copied only
+    when needed): one array type a kernel argument, so one compiled signature."""
+    x = np.asarray(x, dtype)
+    if x.shape == tuple(shape) and x.flags.writeable:
+        return np.ascontiguousarray(x)
+    return np.array(np.broadcast_to(x, shape), order="C")
+
+
 def table_product_sum(index_a: np.ndarray, index_b: np.ndarray, tables_a, tables_b) -> np.ndarray:
     """``sum_t tables_a[t][index_a] * tables_b[t][index_b]``, float32, summed in order
     from 0 (a sum of separable terms, each two 1-D table look-ups per value):
@@ -192,8 +207,7 @@ def table_product_sum(index_a: np.ndarray, index_b: np.ndarray, tables_a, tables
         ta = np.ascontiguousarray(np.stack([np.asarray(t, np.float32) for t in tables_a]))
         tb = np.ascontiguousarray(np.stack([np.asarray(t, np.float32) for t in tables_b]))
         out = np.empty(shape, np.float32)
-        k.table_product_sum(np.ascontiguousarray(np.broadcast_to(index_a, shape)).reshape(-1),
-                            np.ascontiguousarray(np.broadcast_to(index_b, shape)).reshape(-1), ta, tb,
+        k.table_product_sum(_plane(index_a, shape).reshape(-1), _plane(index_b, shape).reshape(-1), ta, tb,
                             out.reshape(-1))
         return out
     total = np.zeros(shape, np.float32)
@@ -221,6 +235,23 @@ def lamp_draw(region, center_px, unit: float, sx: float, sy: float, rotation: fl
     coloured = colour is not None
     k.lamp_add(region.pixels, r, rn, f32(reach), f32(inner[1]), f32(inner[1] - inner[0]), bool(outer),
                np.asarray(white, np.float32), np.asarray(colour if coloured else (0, 0, 0), np.float32), coloured)
+    return True
+
+
+def ray_layers(theta: np.ndarray, d: np.ndarray, layers, radial_table: np.ndarray, across_table: np.ndarray,
+               inv_step, last, total: np.ndarray) -> bool:
+    """SHIMMER's ray layers added into ``total`` by the compiled kernel (the NumPy
+    loop in ``shimmer.render`` is its twin: the same float32 operations, the same
+    bytes); ``layers``: (offset, 1 / reach per ray, gain) each. False, with nothing
+    added, when the kernels are not in use."""
+    k = compiled()
+    if k is None or not layers:
+        return False
+    shape = total.shape
+    k.ray_layers(_plane(theta, shape, np.float32), _plane(d, shape, np.float32),
+                 np.array([o for o, _, _ in layers], np.float32), np.stack([r for _, r, _ in layers]).astype(np.float32),
+                 np.array([g for _, _, g in layers], np.float32), np.ascontiguousarray(radial_table, np.float32),
+                 np.ascontiguousarray(across_table, np.float32), np.float32(inv_step), np.float32(last), total)
     return True
 
 

@@ -20,6 +20,7 @@ from lfw.render.context import (
 )
 from lfw.render.elements._declare import COLOURED, CURVES, GAIN, PLACED, PROFILE, TURNED, choice, integer, number, seed
 from lfw.render.elements._grid import COMPLETION, add_rgb, arc_mask, box_region, offsets_units
+from lfw.render.kernels import ray_layers
 
 PROPERTIES = {
     "shimmer_complexity": integer(16, 3, 1000, "rays per layer", ui=(3.0, 200.0)),
@@ -69,17 +70,21 @@ def render(el: dict, ctx, canvas) -> None:
     radial_table = profile_table(el["interpolation"], max(el["light_falloff"], 1e-3))
     across_table = profile_table(el["interpolation2"], sharp)
     last = np.float32(PROFILE_BINS - 1)
+    layers = []  # (offset, 1 / reach of each ray, gain) per layer
     for layer, layer_gain in enumerate(LAYER_GAINS):
-        offset = rotation + layer * step / 2
-        k = (theta - np.float32(offset)) * np.float32(1 / step)
+        lengths = 1.0 - el["shimmer_length"] * np.abs(cell_noise(el["shimmer_length_seed"] + np.arange(n) + 1000 * layer))
+        layers.append((np.float32(rotation + layer * step / 2),
+                       (1.0 / np.maximum(sx * lengths, 1e-9)).astype(np.float32), np.float32(layer_gain)))
+    if ray_layers(theta, d, layers, radial_table, across_table, np.float32(1 / step), last, total):
+        layers = []  # compiled: the same float32 operations as below, in one pass
+    for offset, inv_reach, layer_gain in layers:
+        k = (theta - offset) * np.float32(1 / step)
         nearest = np.round(k)
         a = np.abs(k - nearest)  # 0 on a ray, 0.5 half way to the next
         index = nearest.astype(np.int32) % n
-        lengths = 1.0 - el["shimmer_length"] * np.abs(cell_noise(el["shimmer_length_seed"] + np.arange(n) + 1000 * layer))
-        inv_reach = (1.0 / np.maximum(sx * lengths, 1e-9)).astype(np.float32)[index]
-        v = np.clip(np.float32(1.0) - d * inv_reach, 0.0, 1.0)
+        v = np.clip(np.float32(1.0) - d * inv_reach[index], 0.0, 1.0)
         radial = radial_table[(v * last + np.float32(0.5)).astype(np.int32)]
         across = across_table[((np.float32(1.0) - np.float32(2.0) * a) * last + np.float32(0.5)).astype(np.int32)]
-        total += np.float32(layer_gain) * radial * across
+        total += layer_gain * radial * across
     total *= arc_mask(theta, el["circular_completion"], el["completion_feather"], rotation - math.pi / 2)
     add_rgb(region, total, element_color(el, ctx) * gain)

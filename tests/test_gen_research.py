@@ -90,19 +90,24 @@ def test_flare7k_default_size_is_1440(tmp_path, spec_file):
 
 
 def test_pairs_gt_is_the_decoded_source_exactly_and_input_is_png(tmp_path, spec_file):
+    from PIL import Image
     src = photo_sources(tmp_path / "src")
     out = tmp_path / "out"
     assert gen("-lf", spec_file, "-s", src, "-o", out, "--pairs", "--seed", 3) == 0
-    for source, stem in ((src / "p.png", "p"), (src / "j.jpg", "j")):
-        decoded = cv2.imread(str(source))  # what every reader of the source sees
-        gt = cv2.imread(str(out / "gt" / f"{stem}.png"), cv2.IMREAD_UNCHANGED)
-        assert gt.dtype == np.uint8 and np.array_equal(gt, decoded)
+    recs = {r["file_name"]: r for r in log_records(out)}
+    for source, stem, gt_name in ((src / "p.png", "p", "gt/p.png"), (src / "j.jpg", "j", "gt/j.jpg")):
+        assert recs[f"input/{stem}.png"]["gt_file_name"] == gt_name
+        # gt is the source file itself: every reader decodes it to the pixels the flare went onto
+        assert (out / gt_name).read_bytes() == source.read_bytes()
+        decoded = cv2.imread(str(source))
+        assert np.array_equal(cv2.imread(str(out / gt_name), cv2.IMREAD_UNCHANGED), decoded)
+        assert np.array_equal(np.asarray(Image.open(out / gt_name))[..., ::-1], decoded)
         assert (out / "input" / f"{stem}.png").is_file()
     # --format jpg: the flared image is JPEG, gt stays exact
     out_jpg = tmp_path / "out_jpg"
     assert gen("-lf", spec_file, "-s", src, "-o", out_jpg, "--pairs", "--format", "jpg", "--seed", 3) == 0
     assert sorted(p.name for p in (out_jpg / "input").iterdir()) == ["j.jpg", "p.jpg"]
-    assert np.array_equal(cv2.imread(str(out_jpg / "gt" / "j.png")), cv2.imread(str(src / "j.jpg")))
+    assert (out_jpg / "gt" / "j.jpg").read_bytes() == (src / "j.jpg").read_bytes()
 
 
 def test_hdr_is_linear_unclipped_and_consistent_with_input_and_gt(tmp_path, spec_file):
@@ -111,9 +116,9 @@ def test_hdr_is_linear_unclipped_and_consistent_with_input_and_gt(tmp_path, spec
     assert gen("-lf", spec_file, "-s", src, "-o", out, "--pairs", "--hdr", "--seed", 5, "--origin", "60,50") == 0
     rec = log_records(out)[0]
     assert rec["flare_hdr_file_name"] == "flare_hdr/j.exr"
-    for stem in ("j", "p"):
+    for stem, gt_name in (("j", "j.jpg"), ("p", "p.png")):
         hdr = decode_exr((out / "flare_hdr" / f"{stem}.exr").read_bytes())
-        gt, inp = rgb(out / "gt" / f"{stem}.png"), rgb(out / "input" / f"{stem}.png")
+        gt, inp = rgb(out / "gt" / gt_name), rgb(out / "input" / f"{stem}.png")
         assert hdr.shape == gt.shape and hdr.dtype == np.float32
         assert hdr.max() > 2.0 and hdr.min() >= 0  # unclipped: the light core is far above 1
         assert hdr[50, 60].min() > 1.0

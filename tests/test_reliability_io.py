@@ -345,13 +345,20 @@ def test_resume_renders_again_a_sample_with_a_member_missing(tmp_path, capsys):
     out = tmp_path / "out"
     args = ["gen", "-s", str(src), "-o", str(out), "--pairs", "--seed", "4", "--workers", "1"]
     assert main(args) == 0
-    before = (out / "gt" / "b.png").read_bytes()
+    before = (out / "gt" / "b.jpg").read_bytes()  # the JPEG source's copy
+    assert before == (src / "b.jpg").read_bytes()
     (out / "mask" / "b.png").unlink()
     capsys.readouterr()
     assert main(args) == 0
     assert "wrote 1 image" in capsys.readouterr().err
-    assert (out / "mask" / "b.png").is_file() and (out / "gt" / "b.png").read_bytes() == before
+    assert (out / "mask" / "b.png").is_file() and (out / "gt" / "b.jpg").read_bytes() == before
     assert len((out / "metadata.jsonl").read_text().splitlines()) == 2
+    (out / "gt" / "a.jpg").unlink()  # a copied gt missing: that sample again, nothing else
+    capsys.readouterr()
+    assert main(args) == 0
+    assert "wrote 1 image" in capsys.readouterr().err
+    assert (out / "gt" / "a.jpg").read_bytes() == (src / "a.jpg").read_bytes()
+    assert not (out / "gt" / "a.png").exists() and len((out / "metadata.jsonl").read_text().splitlines()) == 2
 
 
 # --- temporary folders ---------------------------------------------------------------------

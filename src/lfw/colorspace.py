@@ -159,12 +159,13 @@ def srgb8_codes(x: np.ndarray) -> np.ndarray:
     return code
 
 
-def encode_srgb16(linear: np.ndarray) -> np.ndarray:
-    """Linear-light float32 image -> 16-bit sRGB (clipped, rounded; NaN -> 0).
+def srgb16_formula(linear: np.ndarray) -> np.ndarray:
+    """The definition of the 16-bit encode (float32, slow): linear light ->
+    ``rint(65535 * linear_to_srgb(clip(linear, 0, 1)))`` as uint16, NaN -> 0.
 
-    ``round(65535 * linear_to_srgb(linear))`` to within one code, in float32
-    with OpenCV's vectorised ``pow`` (about 3x faster than NumPy's ``where``
-    and ``power``).
+    Float32 arithmetic with OpenCV's vectorised ``pow``; on every float32 from
+    0 to 1 it rises by at most one code per step (checked for all of them), so
+    the table look-up of :func:`srgb16_code_tables` reproduces it exactly.
     """
     shape = np.shape(linear)
     v = np.clip(np.asarray(linear, np.float32), np.float32(0.0), np.float32(1.0)).reshape(-1, 1)
@@ -178,6 +179,87 @@ def encode_srgb16(linear: np.ndarray) -> np.ndarray:
     cv2.copyTo(v * np.float32(12.92 * 65535.0), dark, s)
     np.rint(s, out=s)
     return s.astype(np.uint16).reshape(shape)
+
+
+#: The 16-bit encode looks the code up by a float32's top 24 bits (sign,
+#: exponent, 15 mantissa bits: a bucket 1/32768 of an octave wide, never
+#: wider than the gap between two 16-bit thresholds; 680,317 entries from
+#: threshold 1 to 1.0, 1.3 MB), then compares once.
+CODE16_SHIFT = 8
+_CODE16_TABLES = None
+
+
+def srgb16_code_tables() -> tuple[np.ndarray, np.ndarray, int] | None:
+    """(thresholds, bucket table, base) of the exact 16-bit encode (float32),
+    or None where the formula jumps a code between two floats (OpenCV's
+    ``pow`` is not the same everywhere): callers then use the formula.
+
+    ``thresholds[k]`` (float32, k = 1..65535) is the smallest float32 that
+    :func:`srgb16_formula` encodes to code k or above (found by bisection on
+    the bit patterns, ~30 ms once), ``thresholds[0] = -inf`` and
+    ``thresholds[65536] = nan``; ``table`` (uint16) holds the code at the start
+    of each bucket from ``base`` (the bucket of threshold 1) to 1.0:
+    ``i = clip((bits(x) >> CODE16_SHIFT) - base, 0, len(table) - 1)``,
+    ``code = table[i] + (x >= thresholds[table[i] + 1])``, NaN -> 0.
+    """
+    global _CODE16_TABLES
+    if _CODE16_TABLES is None:
+        _CODE16_TABLES = _build_code16_tables() or False
+    return _CODE16_TABLES or None
+
+
+def _build_code16_tables():
+    k = np.arange(1, 65536)
+    one = int(np.float32(1.0).view(np.int32))
+    lo = np.zeros(k.size, np.int64)        # bit patterns: code(lo) < k
+    hi = np.full(k.size, one, np.int64)    # code(hi) >= k
+    while np.any(hi - lo > 1):
+        mid = (lo + hi) // 2
+        up = srgb16_formula(mid.astype(np.int32).view(np.float32)) >= k
+        hi, lo = np.where(up, mid, hi), np.where(up, lo, mid)
+    thresholds = np.empty(65537, np.float32)
+    thresholds[0], thresholds[65536] = -np.inf, np.nan
+    thresholds[1:65536] = hi.astype(np.int32).view(np.float32)
+    buckets = hi >> CODE16_SHIFT
+    if np.any(np.diff(buckets) <= 0):  # two thresholds in a bucket, or a code skipped
+        return None
+    base = int(buckets[0])
+    starts = (np.arange(base, (one >> CODE16_SHIFT) + 1, dtype=np.int64) << CODE16_SHIFT).astype(np.int32)
+    table = np.searchsorted(thresholds[1:65536], starts.view(np.float32), side="right").astype(np.uint16)
+    return thresholds, table, base
+
+
+def srgb16_codes(x: np.ndarray) -> np.ndarray:
+    """Exact 16-bit codes (uint16) of float32 linear values, NumPy (the table
+    look-up of :func:`srgb16_code_tables`; equals :func:`srgb16_formula`)."""
+    x = np.asarray(x, np.float32)
+    tables = srgb16_code_tables()
+    if tables is None:
+        return srgb16_formula(x)
+    thresholds, table, base = tables
+    i = (x.view(np.int32) >> CODE16_SHIFT) - np.int32(base)
+    np.clip(i, 0, table.size - 1, out=i)
+    code = table[i]
+    code += x >= thresholds[code.astype(np.intp) + 1]
+    nan = x != x
+    if nan.any():
+        code[nan] = 0
+    return code
+
+
+def encode_srgb16(linear: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """Linear-light image -> 16-bit sRGB (clipped, rounded; NaN -> 0): exactly
+    :func:`srgb16_formula` of it (float32), by table look-up; the compiled
+    kernel when Numba is available (about 10 ms at 1920 x 1080 x 3, the formula 60)."""
+    from lfw.render import kernels
+
+    linear = np.asarray(linear)
+    if linear.dtype != np.float32:
+        linear = linear.astype(np.float32)
+    if out is None:
+        out = np.empty(linear.shape, dtype=np.uint16)
+    kernels.encode_srgb16(linear, out)
+    return out
 
 
 def hsv_to_linear_rgb(hue_deg: float, saturation: float, value: float) -> tuple[float, float, float]:

@@ -10,16 +10,16 @@ the dataset runner's (:mod:`lfw.dataset.worker`).
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from lfw.imageio import IMAGE_SUFFIXES, read_rgb8
-from lfw.pipeline import SampleOptions, draw_sample, render_sample as render_drawn
+from lfw.imageio import IMAGE_SUFFIXES, PNG_LEVELS, exact_copy_suffix, read_rgb8_and_bytes
+from lfw.pipeline import RenderedSample, SampleOptions, draw_sample, render_sample as render_drawn
 from lfw.spec import FlareTemplate, sample_seed
 
-__all__ = ["LAYOUTS", "GenOptions", "Rendered", "Sample", "list_source_images",
+__all__ = ["LAYOUTS", "GenOptions", "Rendered", "Sample", "default_png_level", "list_source_images",
            "plan_black", "plan_folder", "render_arrays", "render_sample", "same_folder"]
 
 LAYOUTS = ("paper", "pairs", "flare7k")
@@ -36,6 +36,10 @@ class GenOptions:
     ``flare7k`` (a Flare7K++ flare library). With pairs: ``hdr`` adds
     flare_hdr/ (OpenEXR), ``components`` adds light/, scatter/ and reflect/,
     ``gt_light`` keeps the light source in gt/.
+    ``png_level``: the PNG files' compression, 0 (stored: fastest, largest)
+    to 9 (zlib; see :func:`lfw.imageio.png_params`); None: 0 for pairs (the
+    files that make them slow: input, gt, flare, components), 1 otherwise;
+    ``mask/`` is always compressed (tiny, cheap).
     ``max_pixels``: the image-size limit in the workers (None: their own
     default, see :mod:`lfw.imagelimits`).
     """
@@ -58,6 +62,7 @@ class GenOptions:
     hdr: bool = False
     components: bool = False
     gt_light: bool = False
+    png_level: int | None = None
 
     def __post_init__(self):
         if self.layout not in LAYOUTS:
@@ -65,6 +70,11 @@ class GenOptions:
         if self.pairs and self.layout == "paper":
             self.layout = "pairs"
         self.pairs = self.layout == "pairs"
+        if self.png_level is None:
+            self.png_level = default_png_level(self.layout)
+        if isinstance(self.png_level, bool) or self.png_level not in PNG_LEVELS:
+            raise ValueError(f"png_level must be an integer 0-9, got {self.png_level!r}")
+        self.png_level = int(self.png_level)
 
     def sampling(self) -> SampleOptions:
         """The options :func:`lfw.pipeline.draw_sample` needs."""
@@ -87,22 +97,26 @@ class Sample:
     out_name: str
 
 
-@dataclass
-class Rendered:
-    """One sample's arrays: ``image`` flared (flare-only on black) uint8 RGB
-    (None for the flare7k layout, which writes no flared image), ``clean`` the
-    source uint8 RGB (None on black), ``flare`` the linear float32 flare layer
-    (None when not asked for: ``keep_flare=False``), ``record`` the sample's
-    parameters; ``layers`` the flare by component (``source``, ``scattering``,
-    ``reflective``; None unless ``options.layered``) and ``gt`` the target:
-    ``clean``, or with ``gt_light`` clean + light source."""
+def default_png_level(layout: str) -> int:
+    """The PNG level of a layout when none is given: 0 (stored) for pairs, 1 otherwise."""
+    return 0 if layout == "pairs" else 1
 
-    image: np.ndarray | None
-    clean: np.ndarray | None
-    flare: np.ndarray | None
-    record: dict
-    layers: dict | None = None
-    gt: np.ndarray | None = None
+
+@dataclass
+class Rendered(RenderedSample):
+    """A :class:`lfw.pipeline.RenderedSample` (``image``, ``flare``, ``layers``,
+    ``gt``: its fields, as there) with what ``lfw gen`` writes besides:
+    ``clean`` the source uint8 RGB (None on black), ``record`` the sample's
+    log parameters, and ``gt_file`` (suffix, bytes): the source file itself
+    when it can stand as gt/ (:func:`lfw.imageio.exact_copy_suffix`; pairs
+    without ``gt_light``), else None. ``image`` is None for the flare7k layout
+    (no flared image), ``flare`` None when not asked for (``keep_flare=False``)."""
+
+    sample: object = None
+    flare: np.ndarray | None = None
+    clean: np.ndarray | None = None
+    record: dict = field(default_factory=dict)
+    gt_file: tuple[str, bytes] | None = None
 
 
 def list_source_images(folder: Path, regular_only: bool = True) -> list[Path]:
@@ -138,13 +152,15 @@ def plan_black(count: int, fmt: str, pairs: bool = False) -> list[Sample]:
 
 
 def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int, height: int,
-                  seed: int, options: GenOptions, keep_flare: bool = True) -> Rendered:
+                  seed: int, options: GenOptions, keep_flare: bool = True, source_file: bytes | None = None) -> Rendered:
     """Render one sample from an already-loaded source (or None for black), through
     :mod:`lfw.pipeline`, with the products the run's layout needs.
 
     Without ``keep_flare``, for the paper layout with a linear composite (or
     on black), the image comes straight from the canvas in one pass and
     ``flare`` is None: the same bytes, without the float layer.
+    ``source_file``: the bytes ``clean`` was decoded from (pairs copy them to
+    gt/ where they can stand for it).
     """
     sample = draw_sample(template, seed, width, height, options.sampling(), clean, layered=options.layered)
     out = render_drawn(sample, clean, options.mode, image=options.layout != "flare7k",
@@ -153,20 +169,26 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
     tail = {k: record.pop(k) for k in ("lamps", "layered") if k in record}
     record["composite"] = options.mode if clean is not None else None
     record.update(tail)
-    return Rendered(image=out.image, clean=clean, flare=out.flare, record=record, layers=out.layers,
-                    gt=out.gt if options.gt_light else clean)
+    gt_file = None
+    if options.pairs and not options.gt_light and source_file is not None:
+        suffix = exact_copy_suffix(source_file)
+        gt_file = (suffix, source_file) if suffix else None
+    return Rendered(sample=sample, image=out.image, flare=out.flare, layers=out.layers, gt=out.gt,
+                    clean=clean, record=record, gt_file=gt_file)
 
 
 def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> Rendered:
     """Render one sample (reads its source). ``size`` (w, h) is for samples on
     black; folder samples take the source's own size."""
     seed = sample_seed(options.seed, sample.key)
-    clean = read_rgb8(sample.source) if sample.source is not None else None
-    if clean is not None:
+    clean = data = None
+    if sample.source is not None:  # read once: decoded, and copied to gt/ where it can be
+        clean, data = read_rgb8_and_bytes(sample.source)
         h, w = clean.shape[:2]
     else:
         w, h = size or (options.res_x, options.res_y)
-    return render_arrays(template, clean, w, h, seed, options, keep_flare=options.layout != "paper")
+    return render_arrays(template, clean, w, h, seed, options, keep_flare=options.layout != "paper",
+                         source_file=data)
 
 
 def same_folder(a: Path, b: Path) -> bool:

@@ -38,44 +38,130 @@ def read_image(path: str | os.PathLike, flags: int = cv2.IMREAD_COLOR, what: str
 
 def read_rgb8(path: str | os.PathLike) -> np.ndarray:
     """Image file -> uint8 RGB array (H, W, 3); 16-bit and alpha are reduced."""
-    img = read_image(path, cv2.IMREAD_COLOR)
-    return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
+    return read_rgb8_and_bytes(path)[0]
 
 
-def png_params(dtype) -> list[int]:
-    """Fast lossless PNG settings (zlib level 1 and one fixed row filter).
+def read_rgb8_and_bytes(path: str | os.PathLike) -> tuple[np.ndarray, bytes]:
+    """Image file -> (uint8 RGB array, as :func:`read_rgb8`; the file's bytes it was decoded from)."""
+    what = str(path)
+    data = read_image_bytes(path, what)
+    return cv2.cvtColor(decode_image(data, what, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB), data
 
-    At 1920x1080 (``benchmarks/bench_encode.py``) these encode 8-bit images
-    1.5-3x faster than level 1 with adaptive filters, and no larger (the RLE
-    strategy with the Sub filter); 16-bit layers use the Up filter (on
-    rendered flare layers 4-7 % smaller and ~20 % faster than Paeth). OpenCV
-    < 4.10 lacks the filter options and gets plain level 1.
+
+#: PNG compression levels (``lfw gen --png-level``): 0 stored, 1-9 zlib
+PNG_LEVELS = range(10)
+
+
+def png_params(dtype, level: int = 1) -> list[int]:
+    """OpenCV PNG settings for ``level`` (0-9).
+
+    0: stored deflate blocks and no row filter (a valid PNG every decoder
+    reads; at 1920x1080 about 7 ms and 6.2 MB for 8-bit RGB, 17 ms and 12.4 MB
+    for 16-bit, ``benchmarks/bench_encode.py``). 1-9: zlib at that level with
+    one fixed row filter, no adaptive filtering: 8-bit with the Sub filter and
+    the RLE strategy (level 1: 1.5-3x faster than with adaptive filters, and
+    no larger), 16-bit with the Up filter (on rendered flare layers 4-7 %
+    smaller and ~20 % faster than Paeth). OpenCV < 4.10 lacks the filter
+    options and gets plain zlib at ``level``.
     """
-    params = [cv2.IMWRITE_PNG_COMPRESSION, 1]
+    level = int(level)
+    if level not in PNG_LEVELS:
+        raise ValueError(f"PNG level must be 0-9, got {level}")
+    params = [cv2.IMWRITE_PNG_COMPRESSION, level]
     if not hasattr(cv2, "IMWRITE_PNG_FILTER"):
         return params
+    if level == 0:
+        return params + [cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_NONE]
     if np.dtype(dtype) == np.uint8:
         return params + [cv2.IMWRITE_PNG_STRATEGY, cv2.IMWRITE_PNG_STRATEGY_RLE,
                          cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_SUB]
     return params + [cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_UP]
 
 
-def encode_image(rgb: np.ndarray, suffix: str, quality: int = 95) -> bytes:
+def encode_image(rgb: np.ndarray, suffix: str, quality: int = 95, png_level: int = 1) -> bytes:
     """RGB (uint8 or uint16) -> encoded bytes for ``suffix`` (.jpg/.png/...)."""
-    suffix = suffix.lower()
     bgr = cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR) if rgb.ndim == 3 else rgb
+    return encode_bgr(bgr, suffix, quality, png_level).tobytes()
+
+
+def encode_bgr(bgr: np.ndarray, suffix: str, quality: int = 95, png_level: int = 1) -> memoryview:
+    """OpenCV-order (BGR, or one channel) uint8/uint16 image -> the encoded
+    file for ``suffix``, as a read-only buffer (no copy of a 12 MB file)."""
+    suffix = suffix.lower()
     params = []
     if suffix in (".jpg", ".jpeg"):
         params = [cv2.IMWRITE_JPEG_QUALITY, int(quality)]
     elif suffix == ".png":
-        params = png_params(rgb.dtype)
+        params = png_params(bgr.dtype, png_level)
     ok, buf = cv2.imencode(suffix, bgr, params)
     if not ok:
         raise OSError(f"could not encode image as {suffix}")
-    return buf.tobytes()
+    return memoryview(buf.reshape(-1)).toreadonly()
 
 
 def write_image(path: str | os.PathLike, rgb: np.ndarray, quality: int = 95) -> None:
     """Encode and write an RGB image atomically; the format follows the suffix."""
     p = Path(path)
     atomic_write_bytes(p, encode_image(rgb, p.suffix, quality))
+
+
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+_EXIF_ORIENTATION = 0x0112
+
+
+def exact_copy_suffix(data: bytes) -> str | None:
+    """``".jpg"`` or ``".png"`` when the image file ``data`` can stand for its
+    own decoded pixels: every decoder reads it as the 8-bit RGB array that
+    :func:`read_rgb8` gives (so a byte copy of it is an exact ``gt/`` file),
+    else None.
+
+    That is an 8-bit RGB PNG (colour type 2: no palette, grey, alpha or
+    ``tRNS``; not animated) or a JPEG with three 8-bit colour components, and
+    no EXIF orientation but 1 (OpenCV turns the pixels by it, Pillow does not).
+    Only the header is read.
+    """
+    try:
+        if data[:8] == _PNG_SIGNATURE:
+            return ".png" if _plain_rgb8_png(data) else None
+        if data[:3] == b"\xff\xd8\xff":
+            return ".jpg" if _plain_rgb8_jpeg(data) else None
+    except Exception:  # noqa: BLE001 - a header we cannot read: encode the pixels instead
+        return None
+    return None
+
+
+def _plain_rgb8_png(data: bytes) -> bool:
+    import struct
+    pos, first = 8, True
+    while pos + 8 <= len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if first and (kind != b"IHDR" or body[8:10] != b"\x08\x02"):  # bit depth 8, colour type 2
+            return False
+        first = False
+        if kind in (b"tRNS", b"acTL"):
+            return False
+        if kind == b"eXIf" and _orientation(body) != 1:
+            return False
+        if kind == b"IDAT":
+            return True
+        pos += 12 + length
+    return False
+
+
+def _plain_rgb8_jpeg(data: bytes) -> bool:
+    import io
+    import warnings
+
+    from PIL import JpegImagePlugin
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        im = JpegImagePlugin.JpegImageFile(io.BytesIO(data))  # the plugin: no decompression-bomb check
+        return im.mode == "RGB" and getattr(im, "bits", 8) == 8 and im.getexif().get(_EXIF_ORIENTATION, 1) == 1
+
+
+def _orientation(exif: bytes) -> int:
+    from PIL import Image
+    tags = Image.Exif()
+    tags.load(exif)
+    return tags.get(_EXIF_ORIENTATION, 1)

@@ -203,7 +203,8 @@ class RenderedSample:
     for), ``layers`` the flare by component (``source``, ``scattering``,
     ``reflective``; None unless asked for), ``image`` the composite (uint8, or
     float32 for a float background; None when not asked for) and ``gt`` the
-    background plus the light-source layer (``gt_light``)."""
+    training target: the background (None on black), or with ``gt_light`` the
+    background plus the light-source layer, composited as the image."""
 
     sample: FlareSample
     flare: np.ndarray | None
@@ -230,8 +231,8 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
 
     ``background``: uint8 or float32 (0..1 sRGB) RGB of the sample's size, or
     None (the image is the flare encoded on black). ``layers`` (default: the
-    sample's ``layered``) adds the per-component layers; ``gt_light`` the
-    background plus the light-source layer, composited as the image. Without
+    sample's ``layered``) adds the per-component layers; ``gt_light`` makes
+    ``gt`` the background plus the light-source layer, composited as the image. Without
     ``keep_flare``, where only the image is wanted (no layers, and a linear
     composite onto 8 bits or black), the image comes from the canvas in one
     fused pass and ``flare`` is None: the same bytes, faster.
@@ -247,9 +248,9 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
     if fused:
         canvas = render_canvas(sample.flares, sample.width, sample.height)
         composed = canvas.encode_srgb8() if background is None else canvas.composite_onto(background)
-        return RenderedSample(sample=sample, flare=None, image=composed)
+        return RenderedSample(sample=sample, flare=None, image=composed, gt=background)
     flare, parts = render_flare_of(sample, layered)
-    out = RenderedSample(sample=sample, flare=flare, layers=parts)
+    out = RenderedSample(sample=sample, flare=flare, layers=parts, gt=background)
     if image:
         out.image = encode_srgb8(flare) if background is None else composite_image(background, flare, mode)
     if gt_light:

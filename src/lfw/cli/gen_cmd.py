@@ -22,9 +22,13 @@ OUTPUT/metadata.jsonl (seed, light positions, the full sampled spec); a run
 stopped at any point and started again with the same arguments writes only
 what is missing.
 
---pairs writes input/ (flared, PNG), gt/ (the source exactly, PNG), flare/
-(flare layer, 16-bit sRGB PNG: read it with cv2.IMREAD_UNCHANGED) and mask/
-(light core, 8-bit PNG) with matching names; --hdr adds flare_hdr/ (OpenEXR,
+--pairs writes input/ (flared, PNG), gt/ (the source exactly: a copy of an
+8-bit RGB JPEG or PNG source, else PNG), flare/ (flare layer, 16-bit sRGB
+PNG: read it with cv2.IMREAD_UNCHANGED) and mask/ (light core, 8-bit PNG)
+with matching names. Their PNGs are stored uncompressed by default
+(--png-level 0: at 1920x1080 about 7 ms and 6.2 MB an 8-bit file, 17 ms and
+12.4 MB the 16-bit flare/); --png-level 1 compresses them to ~3.5 and ~4 MB
+at ~55 and ~125 ms. --hdr adds flare_hdr/ (OpenEXR,
 linear, unclipped), --components adds light/, scatter/ and reflect/, and
 --gt-light keeps the light source in gt/. --layout flare7k writes a Flare7K++
 flare library (Scattering_Flare/Compound_Flare, Scattering_Flare/Light_Source,
@@ -76,6 +80,11 @@ def register(sub) -> None:
     p.add_argument("--gt-light", "--gt_light", dest="gt_light", action="store_true",
                    help="with --pairs: gt/ keeps the light source (source + light layer), the "
                         "Flare7K++ convention")
+    p.add_argument("--png-level", "--png_level", dest="png_level", default=None, metavar="N",
+                   help="PNG compression 0-9: 0 stores the pixels uncompressed (fastest, largest; no row "
+                        "filter), 1-9 zlib levels (1: ~7x slower, about half the size for photos; "
+                        "more: slower, a little smaller). Default 0 with --pairs, 1 otherwise; mask/ is "
+                        "always compressed")
     p.add_argument("--origin", default=None, metavar="random|auto|centre|X,Y",
                    help="light position: random (default, the paper), auto (the image's own lamps: small, "
                         "clipped, glowing sources, not lit walls or glints; random where there are none), "
@@ -106,6 +115,19 @@ def parse_lights(text: str) -> tuple[int, int]:
     if not 1 <= lo <= hi <= 64:
         raise UsageError(f"--lights must be between 1 and 64 with A <= B, got {text!r}")
     return lo, hi
+
+
+def parse_png_level(text: str | None) -> int | None:
+    """``--png-level``: an integer 0-9 (None when not given: the layout's default)."""
+    if text is None:
+        return None
+    try:
+        level = int(text.strip())
+    except ValueError:
+        level = None
+    if level is None or not 0 <= level <= 9:
+        raise UsageError(f"--png-level must be an integer from 0 (stored, fastest) to 9 (smallest), got {text!r}")
+    return level
 
 
 def resolve_layout(args) -> tuple[str, str]:
@@ -158,6 +180,7 @@ def run(args) -> int:
     if not 1 <= args.quality <= 100:
         raise UsageError(f"--quality must be between 1 and 100, got {args.quality}")
     lights = parse_lights(args.lights)
+    png_level = parse_png_level(args.png_level)
     layout, fmt = resolve_layout(args)
     template = load_template(args.lf_params, args.strict)
     source, output = Path(args.source), Path(args.output).absolute()
@@ -206,7 +229,7 @@ def run(args) -> int:
                          outside_image=args.outside_image, seed=seed, mode=args.composite, fmt=fmt,
                          quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
                          layout=layout, hdr=args.hdr, components=args.components, gt_light=args.gt_light,
-                         color_mode=args.color, max_pixels=max_pixels())
+                         color_mode=args.color, max_pixels=max_pixels(), png_level=png_level)
 
     def progress(total, initial):
         from tqdm import tqdm

@@ -18,7 +18,7 @@ def generate(source, output, spec=None, *, seed: int = 0, size=None, pairs: bool
              workers: int | None = None, scheduler: str | None = None, mode: str = "linear",
              fmt: str | None = None, quality: int = 95, outside_image: float = 20.0, origin=None,
              lights=1, color="spec", progress=None, layout: str | None = None, hdr: bool = False,
-             components: bool = False, gt_light: bool = False) -> GenReport:
+             components: bool = False, gt_light: bool = False, png_level: int | None = None) -> GenReport:
     """Library form of ``lfw gen``.
 
     ``source``: a folder of images or an int N (N images on black of
@@ -30,7 +30,8 @@ def generate(source, output, spec=None, *, seed: int = 0, size=None, pairs: bool
     a lamp takes the lamp's halo colour). ``layout``: ``"paper"``, ``"pairs"``
     (= ``pairs=True``) or ``"flare7k"``; ``hdr``, ``components``, ``gt_light``
     add to pairs as the CLI flags do. ``fmt``: ``"jpg"`` or ``"png"`` (default
-    png for pairs and flare7k, else jpg).
+    png for pairs and flare7k, else jpg). ``png_level``: 0 (stored) to 9, as
+    ``--png-level`` (default 0 for pairs, 1 otherwise).
     """
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder
     from lfw.pipeline import COLOR_MODES
@@ -49,7 +50,8 @@ def generate(source, output, spec=None, *, seed: int = 0, size=None, pairs: bool
     options = GenOptions(output=Path(output).absolute(), res_x=size[0], res_y=size[1],
                          outside_image=outside_image, seed=seed, mode=mode, fmt=fmt, quality=quality,
                          origin=fixed, origin_mode="fixed" if fixed else origin, lights=lights,
-                         layout=layout, hdr=hdr, components=components, gt_light=gt_light, color_mode=color)
+                         layout=layout, hdr=hdr, components=components, gt_light=gt_light, color_mode=color,
+                         png_level=png_level)
     pairs = options.pairs
     if isinstance(source, int):
         samples, run_size = plan_black(source, fmt, pairs), tuple(size)

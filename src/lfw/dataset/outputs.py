@@ -33,13 +33,14 @@ A sample's files are one set: (path, encoder) pairs from
 """
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
 from lfw.atomicio import write_file_set
 from lfw.colorspace import encode_srgb8, encode_srgb16
-from lfw.imageio import encode_image
+from lfw.imageio import encode_bgr, encode_image
 
 PAIR_FOLDERS = ("input", "gt", "flare", "mask")
 HDR_FOLDER = "flare_hdr"
@@ -52,14 +53,18 @@ FLARE7K_FOLDERS = {"input": "Scattering_Flare/Compound_Flare", "light": "Scatter
 ALL_FOLDERS = PAIR_FOLDERS + (HDR_FOLDER,) + tuple(COMPONENT_FOLDERS) + tuple(FLARE7K_FOLDERS.values())
 
 
-def sample_files(sample, options) -> dict[str, str]:
-    """Role -> path relative to the output folder (always has ``input``, the flared image)."""
+def sample_files(sample, options, gt_suffix: str = ".png") -> dict[str, str]:
+    """Role -> path relative to the output folder (always has ``input``, the flared image).
+
+    ``gt_suffix``: ``.jpg`` where gt/ is a copy of a JPEG source
+    (:attr:`lfw.generate.Rendered.gt_file`), else ``.png``.
+    """
     if options.layout == "flare7k":
         return {role: f"{folder}/{sample.out_name}" for role, folder in FLARE7K_FOLDERS.items()}
     if options.layout != "pairs":
         return {"input": sample.out_name}
     stem = Path(sample.out_name).stem
-    files = {"input": f"input/{sample.out_name}", "gt": f"gt/{stem}.png",
+    files = {"input": f"input/{sample.out_name}", "gt": f"gt/{stem}{gt_suffix}",
              "flare": f"flare/{stem}.png", "mask": f"mask/{stem}.png"}
     if options.hdr:
         files["flare_hdr"] = f"{HDR_FOLDER}/{stem}.exr"
@@ -76,24 +81,31 @@ def make_folders(output: Path, files: dict[str, str]) -> None:
 
 
 def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, object]]:
-    """(path, encoder) for every file of a sample (every role of ``files``), ``input`` last.
+    """(path, payload) for every file of a sample (every role of ``files``), ``input`` last.
 
-    An encoder is a function returning the file's bytes; each layer is encoded
-    once, when its file is written. A new layer joins the set by adding its
-    role to :func:`sample_files` and its encoder to :func:`_encoders`.
+    A payload is the file's bytes (gt/ copied from the source) or a function
+    returning them: each layer is encoded once, when its file is written. A
+    new layer joins the set by adding its role to :func:`sample_files` and
+    its encoder to :func:`_encoders`.
     """
     encoders = _encoders(rendered, options)
     roles = [r for r in files if r != "input"] + ["input"]
     return [(output / files[role], encoders[role](Path(files[role]).suffix)) for role in roles]
 
 
-def _encoders(rendered, options) -> dict:
-    """Role -> (suffix -> function returning the file's bytes)."""
-    from lfw.exr import encode_exr
-    from lfw.lights import light_mask
+#: Mask files are compressed whatever ``--png-level``: mostly zeros, 4 ms and ~10 kB at 1080p.
+MASK_PNG_LEVEL = 1
 
-    def image(get_rgb, quality=95):
-        return lambda suffix: (lambda: encode_image(get_rgb(), suffix, quality))
+
+def _encoders(rendered, options) -> dict:
+    """Role -> (suffix -> payload: the file's bytes, or a function returning them)."""
+    from lfw.exr import encode_exr
+    from lfw.render.kernels import flare16_bgr_mask
+
+    level = options.png_level
+
+    def image(get_rgb, quality=95, png_level=level):
+        return lambda suffix: (lambda: encode_image(get_rgb(), suffix, quality, png_level))
 
     layers = rendered.layers
     if options.layout == "flare7k":  # 8-bit sRGB on black; compound + reflective = the flare
@@ -101,17 +113,41 @@ def _encoders(rendered, options) -> dict:
                 "light": image(lambda: encode_srgb8(layers["source"])),
                 "reflect": image(lambda: encode_srgb8(layers["reflective"]))}
 
-    def gt():
-        return rendered.gt if rendered.gt is not None else np.zeros_like(rendered.image)
+    flare_files = []  # flare/ and mask/ pixels, made in one pass when the first is written
+
+    def flare_file(index, png_level):
+        def encode():
+            if not flare_files:
+                flare_files.extend(flare16_bgr_mask(rendered.flare))
+            return encode_bgr(flare_files[index], ".png", png_level=png_level)
+        return lambda suffix: encode
 
     encoders = {"input": image(lambda: rendered.image, options.quality),
-                "gt": image(gt),
-                "flare": image(lambda: encode_srgb16(rendered.flare)),
-                "mask": image(lambda: light_mask(rendered.flare)),
+                "gt": _gt_encoder(rendered, level),
+                "flare": flare_file(0, level),
+                "mask": flare_file(1, MASK_PNG_LEVEL),
                 HDR_FOLDER: lambda suffix: (lambda: encode_exr(rendered.flare))}
     for folder, component in COMPONENT_FOLDERS.items():
         encoders[folder] = image(lambda c=component: encode_srgb16(layers[c]))
     return encoders
+
+
+def _gt_encoder(rendered, level: int):
+    """gt/: the source file's own bytes where they stand for its pixels; the
+    target encoded as PNG at ``level`` otherwise; black (no source) compressed
+    once per size and reused: the same few kB for every sample."""
+    if rendered.gt_file is not None:
+        data = rendered.gt_file[1]
+        return lambda suffix: data
+    if rendered.gt is not None:
+        return lambda suffix: (lambda: encode_image(rendered.gt, suffix, png_level=level))
+    h, w = rendered.image.shape[:2]
+    return lambda suffix: (lambda: _black_png(w, h))
+
+
+@lru_cache(maxsize=4)
+def _black_png(width: int, height: int) -> bytes:
+    return encode_bgr(np.zeros((height, width, 3), np.uint8), ".png", png_level=MASK_PNG_LEVEL).tobytes()
 
 
 def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:

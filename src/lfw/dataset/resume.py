@@ -18,6 +18,7 @@ from lfw.dataset.outputs import ALL_FOLDERS, files_present, sample_files
 
 def run_fingerprint(template, options, size) -> str:
     """Short hash of every setting that changes a sample's pixels or files."""
+    from lfw.generate import default_png_level
     from lfw.spec import template_to_json
 
     settings = {"spec": template_to_json(template), "seed": int(options.seed), "size": list(size or ()),
@@ -28,8 +29,11 @@ def run_fingerprint(template, options, size) -> str:
     # settings added later count only when used, so earlier runs keep their fingerprint
     if getattr(options, "color_mode", "spec") != "spec":
         settings["color_mode"] = options.color_mode
-    if options.pairs:
-        settings["gt_format"] = "png"  # gt/ was JPEG before it became an exact copy of the source
+    if options.pairs:  # gt/ was JPEG, then PNG; now the source file itself where it can be
+        settings["gt_format"] = "source"
+    writes_png = options.layout != "paper" or options.fmt == "png"
+    if writes_png and options.png_level != default_png_level(options.layout):
+        settings["png_level"] = options.png_level
     for name, default in (("layout", "pairs" if options.pairs else "paper"), ("hdr", False),
                           ("components", False), ("gt_light", False)):
         if getattr(options, name) != default:

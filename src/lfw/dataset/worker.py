@@ -40,7 +40,7 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
             rendered = render_sample(template, sample, options, size)
     except ImageReadError as exc:
         return SampleResult(sample, False, str(exc), error="unreadable")
-    files = sample_files(sample, options)
+    files = sample_files(sample, options, rendered.gt_file[0] if rendered.gt_file else ".png")
     try:
         write_sample(Path(options.output), files, rendered, options)
     except OSError as exc:  # FileWriteError names the file that failed
@@ -57,6 +57,8 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
                    "lfw_version": __version__})
     if options.pairs:
         record["flare_encoding"] = "srgb16"
+    if any(rel.endswith(".png") for rel in files.values()):
+        record["png_level"] = options.png_level
     if options.layout != "paper":
         record["layout"] = options.layout
     if options.gt_light:

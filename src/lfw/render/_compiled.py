@@ -152,3 +152,42 @@ def canvas_rows(wide, rows, box, patch_data, patch_index, mode, target,
 
 
 canvas_rows = _jit(canvas_rows)
+
+
+def encode16_flat(values, out, table, thresholds, base, shift):
+    """16-bit sRGB codes of float32 linear values (1-D; NaN -> 0): the tables
+    of ``lfw.colorspace.srgb16_code_tables``."""
+    bits = values.view(np.int32)
+    top = np.int32(table.size - 1)
+    for i in range(values.size):
+        b = min(max((bits[i] >> shift) - base, np.int32(0)), top)
+        c = np.int32(table[b])
+        x = values[i]
+        c += np.int32(x >= thresholds[c + np.int32(1)])
+        out[i] = c if x == x else 0
+
+
+encode16_flat = _jit(encode16_flat)
+
+
+def flare16_bgr_mask(values, out, mask, table, thresholds, base, shift, weights, limit):
+    """One pass over a flare layer (float32 RGB pixels, flat): ``out`` its
+    16-bit sRGB codes in BGR order (as ``encode16_flat``), ``mask`` 255 where
+    the float32 luminance ``(r * wr + g * wg) + b * wb`` is >= ``limit``, else 0."""
+    bits = values.view(np.int32)
+    top = np.int32(table.size - 1)
+    wr, wg, wb = weights[0], weights[1], weights[2]
+    for p in range(mask.size):
+        i = 3 * p
+        lum = values[i] * wr + values[i + 1] * wg
+        lum = lum + values[i + 2] * wb
+        mask[p] = 255 if lum >= limit else 0
+        for ch in range(3):
+            b = min(max((bits[i + ch] >> shift) - base, np.int32(0)), top)
+            c = np.int32(table[b])
+            x = values[i + ch]
+            c += np.int32(x >= thresholds[c + np.int32(1)])
+            out[i + 2 - ch] = c if x == x else 0
+
+
+flare16_bgr_mask = _jit(flare16_bgr_mask)

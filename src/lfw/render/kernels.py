@@ -5,7 +5,10 @@
   full-resolution patches, then either the float32 layer, or the flare
   composited onto an image, or encoded on black;
 * :func:`encode_srgb8` / :func:`composite_linear` - the same encode and
-  composite for a flare already at full resolution.
+  composite for a flare already at full resolution;
+* :func:`encode_srgb16` / :func:`flare16_bgr_mask` - the exact 16-bit encode
+  (:func:`lfw.colorspace.srgb16_code_tables`), and the ``--pairs`` flare
+  file's pixels (BGR, as OpenCV writes them) with the light-core mask, in one pass.
 
 The encode is exact: it equals :func:`lfw.colorspace.srgb8_reference_codes`
 (float64, round half up) of ``decode(target) + flare`` bit for bit, via
@@ -27,7 +30,8 @@ import cv2
 import numpy as np
 
 from lfw.colorspace import (
-    CODE_SHIFT, srgb8_code_tables, srgb8_code_tables32, srgb8_codes, srgb8_reference_decode,
+    CODE16_SHIFT, REC709_LUMINANCE, CODE_SHIFT, srgb8_code_tables, srgb8_code_tables32, srgb8_codes,
+    srgb8_reference_decode, srgb16_code_tables, srgb16_codes,
 )
 
 BAND_VALUES = 1 << 16  # values per band of the NumPy twins (stays in cache)
@@ -115,6 +119,8 @@ def warm() -> bool:
     encode_srgb8(f, np.empty(f.shape, np.uint8))
     encode_srgb8(f.astype(np.float64), np.empty(f.shape, np.uint8))
     composite_linear(np.zeros(f.shape, np.uint8), f)
+    encode_srgb16(f, np.empty(f.shape, np.uint16))
+    flare16_bgr_mask(f)
     for mode in ("layer", "composite", "encode"):
         canvas_pass(f[::1, ::1].copy(), 2, (0, 2, 0, 2), [(0, 0, f)], 2, 2, mode,
                     np.zeros(f.shape, np.uint8) if mode == "composite" else None)
@@ -136,6 +142,47 @@ def encode_srgb8(linear: np.ndarray, out: np.ndarray) -> None:
     values = np.asarray(linear).reshape(-1)
     for s in range(0, values.size, BAND_VALUES):
         flat_out[s:s + BAND_VALUES] = srgb8_codes(values[s:s + BAND_VALUES])
+
+
+def encode_srgb16(linear: np.ndarray, out: np.ndarray) -> None:
+    """out[...] = exact 16-bit sRGB codes of float32 ``linear``
+    (:func:`lfw.colorspace.srgb16_formula`, by table look-up)."""
+    flat_out = out.reshape(-1)
+    k, tables = compiled(), srgb16_code_tables()
+    if k is not None and tables is not None:
+        k.encode16_flat(np.ascontiguousarray(linear).reshape(-1), flat_out, *_tables16(tables))
+        return
+    values = np.asarray(linear).reshape(-1)
+    for s in range(0, values.size, BAND_VALUES):
+        flat_out[s:s + BAND_VALUES] = srgb16_codes(values[s:s + BAND_VALUES])
+
+
+def flare16_bgr_mask(flare: np.ndarray, limit: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """-> (16-bit sRGB codes of the float32 RGB layer ``flare`` in BGR order,
+    uint16 (H, W, 3); its light-core mask, uint8 (H, W): 255 where the
+    luminance is >= ``limit``), in one pass: what ``--pairs`` writes to
+    ``flare/`` and ``mask/``. Equals ``encode_srgb16(flare)[..., ::-1]`` and
+    :func:`lfw.lights.light_mask` exactly."""
+    flare = np.ascontiguousarray(flare, np.float32)
+    h, w = flare.shape[:2]
+    out = np.empty((h, w, 3), np.uint16)
+    mask = np.empty((h, w), np.uint8)
+    k, tables = compiled(), srgb16_code_tables()
+    if k is not None and tables is not None:
+        k.flare16_bgr_mask(flare.reshape(-1), out.reshape(-1), mask.reshape(-1), *_tables16(tables),
+                           np.array(REC709_LUMINANCE, np.float32), np.float32(limit))
+        return out, mask
+    from lfw.lights import light_mask
+    codes = np.empty((h, w, 3), np.uint16)
+    encode_srgb16(flare, codes)
+    out[...] = codes[..., ::-1]
+    mask[...] = light_mask(flare, limit)
+    return out, mask
+
+
+def _tables16(tables):
+    thresholds, table, base = tables
+    return table, thresholds, np.int32(base), np.int32(CODE16_SHIFT)
 
 
 def composite_linear(target_u8: np.ndarray, flare: np.ndarray) -> np.ndarray:

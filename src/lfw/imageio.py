@@ -80,8 +80,19 @@ def png_params(dtype, level: int = 1) -> list[int]:
 
 def encode_image(rgb: np.ndarray, suffix: str, quality: int = 95, png_level: int = 1) -> bytes:
     """RGB (uint8 or uint16) -> encoded bytes for ``suffix`` (.jpg/.png/...)."""
+    return encode_rgb(rgb, suffix, quality, png_level).tobytes()
+
+
+def encode_rgb(rgb: np.ndarray, suffix: str, quality: int = 95, png_level: int = 1) -> memoryview:
+    """As :func:`encode_image`, as a read-only buffer (no copy of the file).
+    PNG level 0 is written by :mod:`lfw.pngstore` (RGB as it is: no conversion)."""
+    if suffix.lower() == ".png" and int(png_level) == 0:
+        from lfw.pngstore import encode_stored_png
+        stored = encode_stored_png(rgb)
+        if stored is not None:
+            return stored
     bgr = cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR) if rgb.ndim == 3 else rgb
-    return encode_bgr(bgr, suffix, quality, png_level).tobytes()
+    return encode_bgr(bgr, suffix, quality, png_level)
 
 
 def encode_bgr(bgr: np.ndarray, suffix: str, quality: int = 95, png_level: int = 1) -> memoryview:

@@ -40,7 +40,7 @@ import numpy as np
 
 from lfw.atomicio import write_file_set
 from lfw.colorspace import encode_srgb8, encode_srgb16
-from lfw.imageio import encode_bgr, encode_image
+from lfw.imageio import encode_bgr, encode_rgb
 
 PAIR_FOLDERS = ("input", "gt", "flare", "mask")
 HDR_FOLDER = "flare_hdr"
@@ -100,12 +100,11 @@ MASK_PNG_LEVEL = 1
 def _encoders(rendered, options) -> dict:
     """Role -> (suffix -> payload: the file's bytes, or a function returning them)."""
     from lfw.exr import encode_exr
-    from lfw.render.kernels import flare16_bgr_mask
 
     level = options.png_level
 
     def image(get_rgb, quality=95, png_level=level):
-        return lambda suffix: (lambda: encode_image(get_rgb(), suffix, quality, png_level))
+        return lambda suffix: (lambda: encode_rgb(get_rgb(), suffix, quality, png_level))
 
     layers = rendered.layers
     if options.layout == "flare7k":  # 8-bit sRGB on black; compound + reflective = the flare
@@ -113,23 +112,35 @@ def _encoders(rendered, options) -> dict:
                 "light": image(lambda: encode_srgb8(layers["source"])),
                 "reflect": image(lambda: encode_srgb8(layers["reflective"]))}
 
-    flare_files = []  # flare/ and mask/ pixels, made in one pass when the first is written
+    flare_files = []  # flare/ and mask/ files, made in one pass when the first is written
 
-    def flare_file(index, png_level):
+    def flare_file(index):
         def encode():
             if not flare_files:
-                flare_files.extend(flare16_bgr_mask(rendered.flare))
-            return encode_bgr(flare_files[index], ".png", png_level=png_level)
+                flare_files.extend(_flare_and_mask_files(rendered.flare, level))
+            return flare_files[index]
         return lambda suffix: encode
 
     encoders = {"input": image(lambda: rendered.image, options.quality),
                 "gt": _gt_encoder(rendered, level),
-                "flare": flare_file(0, level),
-                "mask": flare_file(1, MASK_PNG_LEVEL),
+                "flare": flare_file(0),
+                "mask": flare_file(1),
                 HDR_FOLDER: lambda suffix: (lambda: encode_exr(rendered.flare))}
     for folder, component in COMPONENT_FOLDERS.items():
         encoders[folder] = image(lambda c=component: encode_srgb16(layers[c]))
     return encoders
+
+
+def _flare_and_mask_files(flare: np.ndarray, level: int) -> tuple:
+    """(flare/ file, mask/ file) of a float32 layer: 16-bit sRGB PNG at
+    ``level`` (0: the codes go straight into the stored file) and the 8-bit mask PNG."""
+    from lfw.pngstore import finish, layout
+    from lfw.render.kernels import flare16_mask
+
+    png = layout(flare.shape[0], flare.shape[1], 3, np.uint16) if level == 0 else None
+    codes, mask = flare16_mask(flare, png)
+    flare_file = finish(png) if png is not None else encode_bgr(codes, ".png", png_level=level)
+    return flare_file, encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
 
 
 def _gt_encoder(rendered, level: int):
@@ -140,7 +151,7 @@ def _gt_encoder(rendered, level: int):
         data = rendered.gt_file[1]
         return lambda suffix: data
     if rendered.gt is not None:
-        return lambda suffix: (lambda: encode_image(rendered.gt, suffix, png_level=level))
+        return lambda suffix: (lambda: encode_rgb(rendered.gt, suffix, png_level=level))
     h, w = rendered.image.shape[:2]
     return lambda suffix: (lambda: _black_png(w, h))
 

@@ -6,9 +6,10 @@
   composited onto an image, or encoded on black;
 * :func:`encode_srgb8` / :func:`composite_linear` - the same encode and
   composite for a flare already at full resolution;
-* :func:`encode_srgb16` / :func:`flare16_bgr_mask` - the exact 16-bit encode
+* :func:`encode_srgb16` / :func:`flare16_mask` - the exact 16-bit encode
   (:func:`lfw.colorspace.srgb16_code_tables`), and the ``--pairs`` flare
-  file's pixels (BGR, as OpenCV writes them) with the light-core mask, in one pass.
+  file's pixels (straight into an uncompressed PNG, :mod:`lfw.pngstore`, or
+  BGR for OpenCV) with the light-core mask, in one pass.
 
 The encode is exact: it equals :func:`lfw.colorspace.srgb8_reference_codes`
 (float64, round half up) of ``decode(target) + flare`` bit for bit, via
@@ -120,7 +121,7 @@ def warm() -> bool:
     encode_srgb8(f.astype(np.float64), np.empty(f.shape, np.uint8))
     composite_linear(np.zeros(f.shape, np.uint8), f)
     encode_srgb16(f, np.empty(f.shape, np.uint16))
-    flare16_bgr_mask(f)
+    flare16_mask(f)
     for mode in ("layer", "composite", "encode"):
         canvas_pass(f[::1, ::1].copy(), 2, (0, 2, 0, 2), [(0, 0, f)], 2, 2, mode,
                     np.zeros(f.shape, np.uint8) if mode == "composite" else None)
@@ -157,27 +158,48 @@ def encode_srgb16(linear: np.ndarray, out: np.ndarray) -> None:
         flat_out[s:s + BAND_VALUES] = srgb16_codes(values[s:s + BAND_VALUES])
 
 
-def flare16_bgr_mask(flare: np.ndarray, limit: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """-> (16-bit sRGB codes of the float32 RGB layer ``flare`` in BGR order,
-    uint16 (H, W, 3); its light-core mask, uint8 (H, W): 255 where the
-    luminance is >= ``limit``), in one pass: what ``--pairs`` writes to
-    ``flare/`` and ``mask/``. Equals ``encode_srgb16(flare)[..., ::-1]`` and
-    :func:`lfw.lights.light_mask` exactly."""
+#: byte positions of R, G, B's (high, low) bytes in a 6-byte pixel: PNG
+#: (RGB, big-endian) and OpenCV (BGR, little-endian uint16)
+PNG_BYTES = ((0, 2, 4), (1, 3, 5))
+BGR16_BYTES = ((5, 3, 1), (4, 2, 0))
+
+
+def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.ndarray | None, np.ndarray]:
+    """The flare file's pixels and the light-core mask of the float32 RGB layer
+    ``flare``, in one pass (what ``--pairs`` writes to ``flare/`` and ``mask/``).
+
+    -> (16-bit sRGB codes in BGR order, uint16 (H, W, 3), as OpenCV writes
+    them; or None when ``png``, a :class:`lfw.pngstore.StoredPng` of the
+    layer's size, was given: the codes are then written into its rows;
+    mask, uint8 (H, W): 255 where the luminance is >= ``limit``). The codes
+    equal ``encode_srgb16(flare)`` and the mask :func:`lfw.lights.light_mask`
+    exactly.
+    """
     flare = np.ascontiguousarray(flare, np.float32)
     h, w = flare.shape[:2]
-    out = np.empty((h, w, 3), np.uint16)
     mask = np.empty((h, w), np.uint8)
+    codes = None if png is not None else np.empty((h, w, 3), np.uint16)
     k, tables = compiled(), srgb16_code_tables()
     if k is not None and tables is not None:
-        k.flare16_bgr_mask(flare.reshape(-1), out.reshape(-1), mask.reshape(-1), *_tables16(tables),
-                           np.array(REC709_LUMINANCE, np.float32), np.float32(limit))
-        return out, mask
+        if png is not None:
+            out, offsets, (hi, lo) = png.buffer, png.row_offsets, PNG_BYTES
+        else:
+            out, offsets, (hi, lo) = codes.reshape(-1).view(np.uint8), np.arange(h, dtype=np.int64) * (w * 6), \
+                BGR16_BYTES
+        k.flare16_mask(flare.reshape(-1), w, out, offsets, np.array(hi, np.int64), np.array(lo, np.int64),
+                       mask.reshape(-1), *_tables16(tables), np.array(REC709_LUMINANCE, np.float32),
+                       np.float32(limit))
+        return codes, mask
     from lfw.lights import light_mask
-    codes = np.empty((h, w, 3), np.uint16)
-    encode_srgb16(flare, codes)
-    out[...] = codes[..., ::-1]
+    from lfw.pngstore import fill_rows
+    rgb = np.empty((h, w, 3), np.uint16)
+    encode_srgb16(flare, rgb)
+    if png is not None:
+        fill_rows(png, rgb)
+    else:
+        codes[...] = rgb[..., ::-1]
     mask[...] = light_mask(flare, limit)
-    return out, mask
+    return codes, mask
 
 
 def _tables16(tables):

@@ -1,0 +1,132 @@
+"""Uncompressed PNG files, fast: ``--png-level 0``'s writer.
+
+A PNG whose zlib stream holds *stored* deflate blocks (no compression) and
+whose rows all use filter 0 (none) is a valid PNG that every decoder reads;
+its pixels then lie in the file as they are in memory, a few bytes between
+blocks. This module lays such a file out (:func:`layout`), lets the pixels be
+written straight into it (:func:`fill_rows`, or a compiled kernel given
+:attr:`StoredPng.row_offsets`), and completes it (:func:`finish`: the zlib
+Adler-32 and the chunk CRC, with :mod:`zlib`). At 1920 x 1080 that takes
+about half the time of OpenCV's level 0 (which copies the rows through
+libpng and zlib) and no conversion from RGB to BGR.
+
+File: signature, ``IHDR``, one ``IDAT`` (``78 01``, stored blocks of whole
+rows, Adler-32), ``IEND``. Rows longer than a stored block (65,535 bytes:
+wider than 21,845 px for 8-bit RGB, 10,922 px for 16-bit) cannot be laid
+out so: :func:`layout` returns None and callers use OpenCV.
+"""
+from __future__ import annotations
+
+import struct
+import zlib
+from dataclasses import dataclass
+
+import numpy as np
+
+SIGNATURE = b"\x89PNG\r\n\x1a\n"
+MAX_BLOCK = 65535  # bytes of data in one stored deflate block
+_IEND = struct.pack(">I", 0) + b"IEND" + struct.pack(">I", zlib.crc32(b"IEND"))
+_COLOUR_TYPE = {1: 0, 3: 2}  # channels -> PNG colour type (grey, truecolour)
+
+
+@dataclass
+class StoredPng:
+    """A laid-out file: ``buffer`` (uint8, the whole file once filled and
+    finished), ``row_offsets`` (int64, where each row's first pixel byte
+    is), ``blocks`` ((start, end) of each stored block's data) and where the
+    IDAT chunk's type and data end are (for its CRC)."""
+
+    buffer: np.ndarray
+    row_offsets: np.ndarray
+    blocks: list[tuple[int, int]]
+    idat_type: int
+    idat_end: int
+    shape: tuple[int, ...]
+    dtype: np.dtype
+
+
+def layout(height: int, width: int, channels: int, dtype) -> StoredPng | None:
+    """The file for an image of this size (uint8 or uint16, 1 or 3 channels),
+    with everything but the pixel bytes and checksums written; None when a
+    row is too long for a stored block."""
+    dtype = np.dtype(dtype)
+    if channels not in _COLOUR_TYPE or dtype not in (np.uint8, np.uint16) or height < 1 or width < 1:
+        raise ValueError(f"cannot lay out a PNG of {height}x{width}x{channels} {dtype}")
+    row = 1 + width * channels * dtype.itemsize  # filter byte + pixels
+    if row > MAX_BLOCK:
+        return None
+    per_block = MAX_BLOCK // row
+    n_blocks = -(-height // per_block)
+    data = 2 + 5 * n_blocks + row * height + 4  # zlib header, block headers, rows, Adler-32
+    ihdr = struct.pack(">IIBBBBB", width, height, 8 * dtype.itemsize, _COLOUR_TYPE[channels], 0, 0, 0)
+    head = SIGNATURE + _chunk(b"IHDR", ihdr) + struct.pack(">I", data) + b"IDAT" + b"\x78\x01"
+    total = len(head) + data - 2 + 4 + len(_IEND)
+    buf = np.empty(total, np.uint8)
+    buf[:len(head)] = np.frombuffer(head, np.uint8)
+    idat_type = len(SIGNATURE) + 25 + 4
+    offsets = np.empty(height, np.int64)
+    blocks = []
+    pos = len(head)
+    for b in range(n_blocks):
+        rows = min(per_block, height - b * per_block)
+        size = rows * row
+        final = 1 if b == n_blocks - 1 else 0
+        buf[pos:pos + 5] = np.frombuffer(struct.pack("<BHH", final, size, size ^ 0xFFFF), np.uint8)
+        start = pos + 5
+        blocks.append((start, start + size))
+        first = np.arange(rows, dtype=np.int64) * row + start
+        buf[first] = 0  # filter: none
+        offsets[b * per_block:b * per_block + rows] = first + 1
+        pos = start + size
+    idat_end = pos + 4
+    buf[idat_end + 4:] = np.frombuffer(_IEND, np.uint8)
+    return StoredPng(buf, offsets, blocks, idat_type, idat_end, (height, width, channels), dtype)
+
+
+def fill_rows(png: StoredPng, pixels: np.ndarray) -> None:
+    """Write ``pixels`` ((H, W) or (H, W, C), the laid-out size and dtype;
+    RGB order, as PNG stores them) into the file (16-bit big-endian)."""
+    h, w, c = png.shape
+    item = png.dtype.itemsize
+    row = w * c * item
+    pixels = np.asarray(pixels).reshape(h, w * c)
+    start = 0
+    for b0, b1 in png.blocks:
+        rows = (b1 - b0) // (row + 1)
+        dest = png.buffer[b0:b1].reshape(rows, row + 1)[:, 1:]
+        src = pixels[start:start + rows]
+        if item == 1:
+            dest[...] = src
+        else:  # big-endian: high byte first
+            pair = dest.reshape(rows, w * c, 2)
+            pair[..., 0] = src >> 8
+            pair[..., 1] = src & 0xFF
+        start += rows
+
+
+def finish(png: StoredPng) -> memoryview:
+    """Write the Adler-32 of the rows and the IDAT chunk's CRC; -> the file (read-only)."""
+    buf = png.buffer
+    adler = 1
+    for b0, b1 in png.blocks:
+        adler = zlib.adler32(buf[b0:b1], adler)
+    end = png.idat_end
+    buf[end - 4:end] = np.frombuffer(struct.pack(">I", adler), np.uint8)
+    buf[end:end + 4] = np.frombuffer(struct.pack(">I", zlib.crc32(buf[png.idat_type:end])), np.uint8)
+    return memoryview(buf).toreadonly()
+
+
+def encode_stored_png(pixels: np.ndarray) -> memoryview | None:
+    """uint8/uint16 grey (H, W) or RGB (H, W, 3) -> an uncompressed PNG file
+    (None when a row is too long; see the module docstring)."""
+    pixels = np.asarray(pixels)
+    h, w = pixels.shape[:2]
+    png = layout(h, w, 1 if pixels.ndim == 2 else pixels.shape[2], pixels.dtype)
+    if png is None:
+        return None
+    fill_rows(png, pixels)
+    return finish(png)
+
+
+def _chunk(kind: bytes, data: bytes) -> bytes:
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))

@@ -168,7 +168,10 @@ def srgb16_formula(linear: np.ndarray) -> np.ndarray:
     the table look-up of :func:`srgb16_code_tables` reproduces it exactly.
     """
     shape = np.shape(linear)
+    n = int(np.prod(shape))
     v = np.clip(np.asarray(linear, np.float32), np.float32(0.0), np.float32(1.0)).reshape(-1, 1)
+    if n < 2:  # OpenCV reads a 1x1 array as a scalar
+        v = np.concatenate([v, np.zeros((2 - n, 1), np.float32)])
     nan = v != v
     if nan.any():
         v[nan] = 0.0
@@ -178,7 +181,7 @@ def srgb16_formula(linear: np.ndarray) -> np.ndarray:
     dark = cv2.compare(v, 0.0031308, cv2.CMP_LE)
     cv2.copyTo(v * np.float32(12.92 * 65535.0), dark, s)
     np.rint(s, out=s)
-    return s.astype(np.uint16).reshape(shape)
+    return s[:n].astype(np.uint16).reshape(shape)
 
 
 #: The 16-bit encode looks the code up by a float32's top 24 bits (sign,

@@ -12,7 +12,7 @@ libpng and zlib) and no conversion from RGB to BGR.
 
 File: signature, ``IHDR``, one ``IDAT`` (``78 01``, stored blocks of whole
 rows, Adler-32), ``IEND``. Rows longer than a stored block (65,535 bytes:
-wider than 21,845 px for 8-bit RGB, 10,922 px for 16-bit) cannot be laid
+wider than 21,844 px for 8-bit RGB, 10,922 px for 16-bit) cannot be laid
 out so: :func:`layout` returns None and callers use OpenCV.
 """
 from __future__ import annotations

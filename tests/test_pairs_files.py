@@ -1,0 +1,255 @@
+"""The --pairs files: the exact 16-bit encode, the flare/mask pass, uncompressed PNGs, --png-level."""
+import io
+import json
+
+import cv2
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+from hypothesis.extra import numpy as hnp
+from PIL import Image
+
+from lfw.cli.main import main
+from lfw.colorspace import encode_srgb16, srgb16_code_tables, srgb16_codes, srgb16_formula
+from lfw.lights import light_mask
+from lfw.pngstore import encode_stored_png, finish, layout
+from lfw.render import kernels
+
+
+@pytest.fixture(params=["numba", "numpy"])
+def path(request, monkeypatch):
+    """Run a test on the compiled kernels and on the NumPy fallback."""
+    if request.param == "numba":
+        if kernels.compiled() is None:
+            pytest.skip("numba not importable")
+    else:
+        monkeypatch.setenv("LFW_NO_NUMBA", "1")
+        assert kernels.compiled() is None
+    return request.param
+
+
+def edge_floats() -> np.ndarray:
+    """Every 16-bit threshold and its float32 neighbours (3 ulps either side),
+    special values, and a sample of all float32 from 0 to 1 (every 4099th)."""
+    thresholds = srgb16_code_tables()[0][1:65536]
+    near = [thresholds]
+    for direction in (-np.inf, np.inf):
+        x = thresholds
+        for _ in range(3):
+            x = np.nextafter(x, np.float32(direction))
+            near.append(x)
+    one = int(np.float32(1.0).view(np.int32))
+    spread = (np.arange(0, one + 1, 4099, dtype=np.int64)).astype(np.int32).view(np.float32)
+    special = np.array([0.0, -0.0, 1.0, np.nextafter(1, 2), np.nextafter(1, 0), 1e-45, -1e-45, 0.0031308,
+                        -1.0, 2.0, 1e30, -1e30, np.inf, -np.inf, np.finfo(np.float32).max], np.float32)
+    return np.concatenate(near + [spread, special]).astype(np.float32)
+
+
+def test_the_16bit_tables_hold_one_threshold_a_bucket_and_rise_one_code_at_a_time():
+    thresholds, table, base = srgb16_code_tables()
+    t = thresholds[1:65536]
+    assert (np.diff(t) > 0).all()
+    codes = srgb16_formula(t).astype(np.int64)
+    below = srgb16_formula(np.nextafter(t, np.float32(-np.inf))).astype(np.int64)
+    assert np.array_equal(codes, np.arange(1, 65536)) and np.array_equal(below, np.arange(0, 65535))
+    assert table[0] == 0 and table[-1] == 65535
+
+
+def test_encode16_equals_the_formula_at_every_threshold_and_edge_value(path):
+    x = edge_floats()
+    assert np.array_equal(encode_srgb16(x), srgb16_formula(x))
+    assert np.array_equal(srgb16_codes(x), srgb16_formula(x))
+
+
+def test_encode16_maps_nan_to_black_and_clips(path):
+    x = np.array([np.nan, -np.nan, np.inf, -np.inf, -3.0, 7.0, 0.5], np.float32)
+    out = encode_srgb16(x)
+    assert out.tolist()[:6] == [0, 0, 65535, 0, 0, 65535] and out[6] == srgb16_formula(x[6:])[0]
+
+
+@settings(max_examples=60, deadline=None)
+@given(hnp.arrays(np.float32, st.integers(1, 400),
+                  elements=st.one_of(st.floats(-2, 3, width=32), st.floats(width=32), st.just(np.nan))))
+def test_encode16_equals_the_formula_for_any_values(values):
+    assert np.array_equal(srgb16_codes(values), srgb16_formula(values))
+    assert np.array_equal(encode_srgb16(values), srgb16_formula(values))
+
+
+def test_flare_pass_gives_the_encode_and_the_light_mask_exactly(path):
+    rng = np.random.default_rng(3)
+    flare = (rng.random((37, 53, 3), dtype=np.float32) ** 4 * 3).astype(np.float32)
+    flare[0, 0] = (np.nan, 1.0, 5.0)
+    flare[1, 1] = (1.0, 1.0, 1.0)  # luminance exactly at the limit
+    codes, mask = kernels.flare16_mask(flare)
+    assert np.array_equal(codes, srgb16_formula(flare)[..., ::-1])
+    assert np.array_equal(mask, light_mask(flare)) and mask[1, 1] == 255 and 0 < mask.mean() < 255
+    png = layout(37, 53, 3, np.uint16)
+    none, mask2 = kernels.flare16_mask(flare, png)
+    assert none is None and np.array_equal(mask2, mask)
+    decoded = cv2.imdecode(np.frombuffer(finish(png), np.uint8), cv2.IMREAD_UNCHANGED)
+    assert np.array_equal(decoded, codes)
+
+
+def read_both(data):
+    """(cv2 decode as RGB, PIL decode) of PNG bytes."""
+    cv = cv2.imdecode(np.frombuffer(bytes(data), np.uint8), cv2.IMREAD_UNCHANGED)
+    return (cv[..., ::-1] if cv.ndim == 3 else cv), np.asarray(Image.open(io.BytesIO(bytes(data))))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(1, 70), st.integers(1, 90), st.sampled_from([1, 3]), st.sampled_from([np.uint8, np.uint16]),
+       st.integers(0, 2**32 - 1))
+def test_stored_png_decodes_to_the_pixels_in_opencv_and_pillow(h, w, channels, dtype, seed):
+    shape = (h, w) if channels == 1 else (h, w, channels)
+    pixels = np.random.default_rng(seed).integers(0, np.iinfo(dtype).max + 1, shape, dtype=dtype)
+    cv, pil = read_both(encode_stored_png(pixels))
+    assert cv.dtype == dtype and np.array_equal(cv, pixels)
+    if dtype == np.uint8 or channels == 1:
+        assert np.array_equal(pil, pixels)
+    else:  # Pillow reads 16-bit RGB as 8 bits: the high bytes
+        assert np.array_equal(pil, (pixels >> 8).astype(np.uint8))
+
+
+def test_stored_png_of_a_1080p_frame_spans_many_blocks_and_falls_back_when_rows_are_too_long():
+    frame = np.random.default_rng(1).integers(0, 256, (1080, 1920, 3), dtype=np.uint8)
+    data = encode_stored_png(frame)
+    assert len(data) < frame.nbytes * 1.002  # stored: the pixels and a few bytes
+    cv, pil = read_both(data)
+    assert np.array_equal(cv, frame) and np.array_equal(pil, frame)
+    assert layout(2, 21844, 3, np.uint8) is not None and layout(2, 21845, 3, np.uint8) is None
+    assert encode_stored_png(np.zeros((2, 10923, 3), np.uint16)) is None
+
+
+def sources(folder, n=3, w=96, h=64):
+    folder.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(2)
+    for i in range(n):
+        img = np.clip(rng.normal(90, 30, (h, w, 3)), 0, 255).astype(np.uint8)
+        cv2.imwrite(str(folder / f"s{i}.jpg"), img)
+    return folder
+
+
+@pytest.mark.parametrize("level", [None, "0", "1", "6"])
+def test_png_level_is_recorded_and_every_level_decodes_to_the_same_pixels(tmp_path, level):
+    src = sources(tmp_path / "src")
+    ref = tmp_path / "ref"
+    assert main(["gen", "-s", str(src), "-o", str(ref), "--pairs", "--seed", "4", "--workers", "1",
+                 "--png-level", "9"]) == 0
+    out = tmp_path / "out"
+    extra = [] if level is None else ["--png-level", level]
+    assert main(["gen", "-s", str(src), "-o", str(out), "--pairs", "--seed", "4", "--workers", "1"] + extra) == 0
+    recs = [json.loads(x) for x in (out / "metadata.jsonl").read_text().splitlines()]
+    assert [r["png_level"] for r in recs] == [int(level or 0)] * 3
+    for rec in recs:
+        for role in ("file_name", "flare_file_name", "mask_file_name"):
+            a = cv2.imread(str(out / rec[role]), cv2.IMREAD_UNCHANGED)
+            b = cv2.imread(str(ref / rec[role]), cv2.IMREAD_UNCHANGED)
+            assert a is not None and a.dtype == b.dtype and np.array_equal(a, b), rec[role]
+        stored = (out / rec["flare_file_name"]).stat().st_size
+        if level in (None, "0"):  # 16-bit RGB, uncompressed
+            assert stored >= 96 * 64 * 6
+        else:
+            assert stored < 96 * 64 * 6
+        assert (out / rec["mask_file_name"]).stat().st_size < 1000  # always compressed
+
+
+def test_png_level_of_a_paper_png_run_defaults_to_1_and_jpg_runs_record_none(tmp_path):
+    src = sources(tmp_path / "src", n=1)
+    assert main(["gen", "-s", str(src), "-o", str(tmp_path / "p"), "--format", "png", "--seed", "1",
+                 "--workers", "1"]) == 0
+    assert json.loads((tmp_path / "p" / "metadata.jsonl").read_text())["png_level"] == 1
+    assert main(["gen", "-s", str(src), "-o", str(tmp_path / "j"), "--seed", "1", "--workers", "1"]) == 0
+    assert "png_level" not in json.loads((tmp_path / "j" / "metadata.jsonl").read_text())
+
+
+@pytest.mark.parametrize("value", ["10", "-1", "1.5", "fast", ""])
+def test_bad_png_level_is_one_clear_line_and_exit_2(tmp_path, capsys, value):
+    assert main(["gen", "-s", "1", "-o", str(tmp_path / "o"), "--pairs", "--png-level", value]) == 2
+    err = capsys.readouterr().err
+    assert f"--png-level must be an integer from 0 (stored, fastest) to 9 (smallest), got {value!r}" in err
+    assert "Traceback" not in err and not (tmp_path / "o").exists()
+
+
+def test_changing_png_level_renders_a_resumed_run_again(tmp_path, capsys):
+    src = sources(tmp_path / "src", n=2)
+    out = tmp_path / "out"
+    args = ["gen", "-s", str(src), "-o", str(out), "--pairs", "--seed", "3", "--workers", "1"]
+    assert main(args) == 0
+    capsys.readouterr()
+    assert main(args) == 0
+    assert "wrote 0 images" in capsys.readouterr().err
+    assert main(args + ["--png-level", "1"]) == 0
+    assert "wrote 2 images" in capsys.readouterr().err
+
+
+def pil_bytes(img, fmt, **kw):
+    buf = io.BytesIO()
+    img.save(buf, fmt, **kw)
+    return buf.getvalue()
+
+
+def test_gt_is_a_copy_of_plain_jpeg_and_png_sources_and_decodes_to_what_the_flare_went_onto(tmp_path):
+    from lfw.imageio import read_rgb8
+    src = tmp_path / "src"
+    src.mkdir()
+    rng = np.random.default_rng(5)
+    photo = np.clip(rng.normal(100, 40, (72, 104, 3)), 0, 255).astype(np.uint8)
+    cv2.imwrite(str(src / "cv420.jpg"), photo)  # OpenCV: 4:2:0
+    pil = Image.fromarray(photo)
+    (src / "pil444.jpeg").write_bytes(pil_bytes(pil, "JPEG", quality=90, subsampling=0))
+    (src / "progressive.JPG").write_bytes(pil_bytes(pil, "JPEG", quality=80, progressive=True))
+    cv2.imwrite(str(src / "plain.png"), photo)
+    (src / "jpeg_named.png").write_bytes(pil_bytes(pil, "JPEG"))  # content decides the suffix
+    before = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in src.iterdir()}
+    out = tmp_path / "out"
+    assert main(["gen", "-s", str(src), "-o", str(out), "--pairs", "--seed", "2", "--workers", "1"]) == 0
+    recs = {json.loads(x)["source"]: json.loads(x) for x in (out / "metadata.jsonl").read_text().splitlines()}
+    expected = {"cv420.jpg": "gt/cv420.jpg", "pil444.jpeg": "gt/pil444.jpg", "progressive.JPG": "gt/progressive.jpg",
+                "plain.png": "gt/plain.png", "jpeg_named.png": "gt/jpeg_named.jpg"}
+    for name, gt_name in expected.items():
+        rec = recs[str(src / name)]
+        assert rec["gt_file_name"] == gt_name
+        assert (out / gt_name).read_bytes() == before[name][0]
+        composited_onto = read_rgb8(src / name)
+        assert np.array_equal(cv2.imread(str(out / gt_name))[..., ::-1], composited_onto)
+        assert np.array_equal(np.asarray(Image.open(out / gt_name).convert("RGB")), composited_onto)
+        flared = cv2.imread(str(out / rec["file_name"]))
+        assert flared.shape == composited_onto.shape and not np.array_equal(flared[..., ::-1], composited_onto)
+    assert sorted(p.name for p in (out / "gt").iterdir()) == sorted(v[3:] for v in expected.values())
+    assert {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in src.iterdir()} == before
+
+
+def test_gt_is_encoded_where_a_copy_would_not_decode_to_the_same_rgb_pixels(tmp_path):
+    from lfw.imageio import read_rgb8
+    src = tmp_path / "src"
+    src.mkdir()
+    rng = np.random.default_rng(6)
+    photo = rng.integers(0, 256, (40, 56, 3), dtype=np.uint8)
+    pil = Image.fromarray(photo)
+    turned = Image.Exif()
+    turned[0x0112] = 6  # rotate 90: OpenCV turns the pixels, Pillow does not
+    (src / "rotated.jpg").write_bytes(pil_bytes(pil, "JPEG", exif=turned.tobytes()))
+    (src / "grey.jpg").write_bytes(pil_bytes(pil.convert("L"), "JPEG"))
+    (src / "cmyk.jpg").write_bytes(pil_bytes(pil.convert("CMYK"), "JPEG"))
+    (src / "alpha.png").write_bytes(pil_bytes(pil.convert("RGBA"), "PNG"))
+    (src / "palette.png").write_bytes(pil_bytes(pil.convert("P"), "PNG"))
+    cv2.imwrite(str(src / "deep.png"), photo.astype(np.uint16) * 257)
+    cv2.imwrite(str(src / "bitmap.bmp"), photo)
+    out = tmp_path / "out"
+    assert main(["gen", "-s", str(src), "-o", str(out), "--pairs", "--seed", "2", "--workers", "1"]) == 0
+    recs = [json.loads(x) for x in (out / "metadata.jsonl").read_text().splitlines()]
+    assert len(recs) == 7
+    for rec in recs:
+        stem = rec["file_name"][len("input/"):-len(".png")]
+        assert rec["gt_file_name"] == f"gt/{stem}.png"
+        gt = cv2.imread(str(out / rec["gt_file_name"]), cv2.IMREAD_UNCHANGED)
+        assert gt.dtype == np.uint8 and np.array_equal(gt[..., ::-1], read_rgb8(rec["source"])), stem
+    assert cv2.imread(str(out / "gt" / "rotated.png")).shape == (56, 40, 3)  # as OpenCV turned it
+
+
+def test_gt_light_writes_png_even_for_a_jpeg_source(tmp_path):
+    src = sources(tmp_path / "src", n=1)
+    out = tmp_path / "out"
+    assert main(["gen", "-s", str(src), "-o", str(out), "--pairs", "--gt-light", "--seed", "1", "--workers", "1"]) == 0
+    rec = json.loads((out / "metadata.jsonl").read_text())
+    assert rec["gt_file_name"] == "gt/s0.png" and (out / "gt" / "s0.png").is_file()

@@ -1,10 +1,14 @@
 """What the lossless pair files cost: encode time and size at 1920x1080, one OpenCV thread.
 
 A photo-like 1080p image with a flare composited on it (the ``input/`` file;
-smooth, and with sensor-like grain), encoded as JPEG q95, as lfw's PNG
-(level 1, RLE, Sub filter) and as PNG with adaptive filters at zlib levels; the 16-bit ``flare/``
-PNG; the float32 ``flare_hdr/`` OpenEXR (uncompressed and ZIP). Prints the
-median milliseconds and the size of each.
+smooth, and with sensor-like grain), encoded as JPEG q95, as lfw's PNG at
+``--png-level`` 0 (stored, written by ``lfw.pngstore``; and OpenCV's level 0
+without row filters, for comparison) and 1 (RLE, Sub filter), and as PNG with
+adaptive filters at zlib levels; the 16-bit ``flare/`` PNG (level 0: the
+codes written straight into the stored file, with the mask, in one pass;
+level 1: Up filter), ``mask/``; the 16-bit encode itself (the float32
+formula and the exact table look-up); the float32 ``flare_hdr/`` OpenEXR
+(uncompressed and ZIP). Prints the median milliseconds and the size of each.
 
     python benchmarks/bench_encode.py [--repeats 7]
 """
@@ -54,10 +58,25 @@ def main() -> None:
     def enc(img, ext, params):
         return lambda: cv2.imencode(ext, img, params)[1]
 
-    from lfw.imageio import png_params
+    from lfw.colorspace import srgb16_formula
+    from lfw.imageio import encode_rgb, png_params
+    from lfw.lights import light_mask
+    from lfw.pngstore import finish, layout
+    from lfw.render.kernels import flare16_mask, warm
+
+    warm()
     black = cv2.cvtColor(encode_srgb8(flare), cv2.COLOR_RGB2BGR)
+    flared_rgb = cv2.cvtColor(flared, cv2.COLOR_BGR2RGB)
+
+    def flare_level0():
+        png = layout(h, w, 3, np.uint16)
+        flare16_mask(flare, png)
+        return finish(png)
+
     rows = [("input JPEG q95", enc(flared, ".jpg", [cv2.IMWRITE_JPEG_QUALITY, 95])),
-            ("input PNG, lfw (level 1 RLE Sub)", enc(flared, ".png", png_params(np.uint8)))]
+            ("input PNG, lfw level 0 (stored)", lambda: encode_rgb(flared_rgb, ".png", png_level=0)),
+            ("input PNG, cv2 level 0 no filter", enc(flared, ".png", png_params(np.uint8, 0))),
+            ("input PNG, lfw level 1 (RLE Sub)", enc(flared, ".png", png_params(np.uint8)))]
     rows += [(f"input PNG level {lvl} adaptive", enc(flared, ".png", [cv2.IMWRITE_PNG_COMPRESSION, lvl]))
              for lvl in (1, 3, 6)]
     rows += [("grainy input JPEG q95", enc(grainy, ".jpg", [cv2.IMWRITE_JPEG_QUALITY, 95])),
@@ -65,7 +84,13 @@ def main() -> None:
              ("grainy input PNG level 1 adaptive", enc(grainy, ".png", [cv2.IMWRITE_PNG_COMPRESSION, 1])),
              ("on black PNG, lfw", enc(black, ".png", png_params(np.uint8))),
              ("on black PNG level 1 adaptive", enc(black, ".png", [cv2.IMWRITE_PNG_COMPRESSION, 1])),
-             ("flare/ 16-bit PNG, lfw (Up)", enc(flare16, ".png", png_params(np.uint16))),
+             ("flare/ + mask pass, lfw level 0", flare_level0),
+             ("flare/ 16-bit PNG, cv2 level 0", enc(flare16, ".png", png_params(np.uint16, 0))),
+             ("flare/ 16-bit PNG, lfw level 1 (Up)", enc(flare16, ".png", png_params(np.uint16))),
+             ("encode_srgb16, float32 formula", lambda: srgb16_formula(flare).reshape(-1).view(np.uint8)),
+             ("encode_srgb16, exact table", lambda: encode_srgb16(flare).reshape(-1).view(np.uint8)),
+             ("mask/ PNG level 1 (from light_mask)", lambda: cv2.imencode(".png", light_mask(flare),
+                                                                      png_params(np.uint8))[1]),
              ("flare/ 16-bit PNG level 1 adaptive", enc(flare16, ".png", [cv2.IMWRITE_PNG_COMPRESSION, 1])),
              ("flare_hdr/ EXR float32, none", lambda: encode_exr(flare)),
              ("flare_hdr/ EXR float32, ZIP", lambda: encode_exr(flare, ZIP_COMPRESSION))]

@@ -33,12 +33,12 @@ _COLOUR_TYPE = {1: 0, 3: 2}  # channels -> PNG colour type (grey, truecolour)
 class StoredPng:
     """A laid-out file: ``buffer`` (uint8, the whole file once filled and
     finished), ``row_offsets`` (int64, where each row's first pixel byte
-    is), ``blocks`` ((start, end) of each stored block's data) and where the
+    is), ``blocks`` ((start, end) of each stored block's data, int64 (n, 2)) and where the
     IDAT chunk's type and data end are (for its CRC)."""
 
     buffer: np.ndarray
     row_offsets: np.ndarray
-    blocks: list[tuple[int, int]]
+    blocks: np.ndarray
     idat_type: int
     idat_end: int
     shape: tuple[int, ...]
@@ -48,39 +48,55 @@ class StoredPng:
 def layout(height: int, width: int, channels: int, dtype) -> StoredPng | None:
     """The file for an image of this size (uint8 or uint16, 1 or 3 channels),
     with everything but the pixel bytes and checksums written; None when a
-    row is too long for a stored block."""
+    row is too long for a stored block.
+
+    8-bit rows are packed as many to a block as fit; 16-bit ones get a block
+    each, so that every row's pixels start at an even offset (after an empty
+    first block where the header would leave them odd): a compiled kernel
+    can then store whole 16-bit values (:func:`uint16_view`).
+    """
     dtype = np.dtype(dtype)
     if channels not in _COLOUR_TYPE or dtype not in (np.uint8, np.uint16) or height < 1 or width < 1:
         raise ValueError(f"cannot lay out a PNG of {height}x{width}x{channels} {dtype}")
     row = 1 + width * channels * dtype.itemsize  # filter byte + pixels
     if row > MAX_BLOCK:
         return None
-    per_block = MAX_BLOCK // row
+    per_block = MAX_BLOCK // row if dtype.itemsize == 1 else 1
     n_blocks = -(-height // per_block)
-    data = 2 + 5 * n_blocks + row * height + 4  # zlib header, block headers, rows, Adler-32
+    head_size = len(SIGNATURE) + 25 + 8 + 2
+    pad = dtype.itemsize == 2 and (head_size + 5 + 1) % 2 == 1  # an empty stored block aligns the rows
+    data = 2 + 5 * (n_blocks + pad) + row * height + 4  # zlib header, block headers, rows, Adler-32
     ihdr = struct.pack(">IIBBBBB", width, height, 8 * dtype.itemsize, _COLOUR_TYPE[channels], 0, 0, 0)
     head = SIGNATURE + _chunk(b"IHDR", ihdr) + struct.pack(">I", data) + b"IDAT" + b"\x78\x01"
-    total = len(head) + data - 2 + 4 + len(_IEND)
+    if pad:
+        head += struct.pack("<BHH", 0, 0, 0xFFFF)
+    total = len(head) + n_blocks * 5 + row * height + 4 + 4 + len(_IEND)
     buf = np.empty(total, np.uint8)
     buf[:len(head)] = np.frombuffer(head, np.uint8)
-    idat_type = len(SIGNATURE) + 25 + 4
-    offsets = np.empty(height, np.int64)
-    blocks = []
-    pos = len(head)
-    for b in range(n_blocks):
-        rows = min(per_block, height - b * per_block)
-        size = rows * row
-        final = 1 if b == n_blocks - 1 else 0
-        buf[pos:pos + 5] = np.frombuffer(struct.pack("<BHH", final, size, size ^ 0xFFFF), np.uint8)
-        start = pos + 5
-        blocks.append((start, start + size))
-        first = np.arange(rows, dtype=np.int64) * row + start
-        buf[first] = 0  # filter: none
-        offsets[b * per_block:b * per_block + rows] = first + 1
-        pos = start + size
-    idat_end = pos + 4
+    rows = np.minimum(per_block, height - np.arange(n_blocks, dtype=np.int64) * per_block)
+    sizes = rows * row
+    headers = len(head) + np.concatenate([[0], np.cumsum(5 + sizes[:-1])])  # where each block begins
+    buf[headers] = 0
+    buf[headers[-1]] = 1  # the final block
+    for k, byte in enumerate((sizes & 0xFF, sizes >> 8, ~sizes & 0xFF, (~sizes >> 8) & 0xFF)):
+        buf[headers + 1 + k] = byte
+    r = np.arange(height, dtype=np.int64)
+    row_starts = headers[r // per_block] + 5 + (r % per_block) * row
+    buf[row_starts] = 0  # filter: none
+    idat_end = int(headers[-1] + 5 + sizes[-1] + 4)
     buf[idat_end + 4:] = np.frombuffer(_IEND, np.uint8)
-    return StoredPng(buf, offsets, blocks, idat_type, idat_end, (height, width, channels), dtype)
+    blocks = np.stack([headers + 5, headers + 5 + sizes], axis=1)
+    return StoredPng(buf, row_starts + 1, blocks, len(SIGNATURE) + 25 + 4, idat_end, (height, width, channels), dtype)
+
+
+def uint16_view(png: StoredPng) -> tuple[np.ndarray, np.ndarray]:
+    """(the file as uint16 values, each row's first pixel index in it) of a
+    16-bit layout; a value stored there is written in memory order, so store
+    the byte-swapped (big-endian) sample on little-endian machines."""
+    if png.dtype != np.uint16 or (png.row_offsets % 2).any():
+        raise ValueError("not a 16-bit layout with aligned rows")
+    buf = png.buffer
+    return buf[:buf.size // 2 * 2].view(np.uint16), png.row_offsets // 2
 
 
 def fill_rows(png: StoredPng, pixels: np.ndarray) -> None:
@@ -91,7 +107,7 @@ def fill_rows(png: StoredPng, pixels: np.ndarray) -> None:
     row = w * c * item
     pixels = np.asarray(pixels).reshape(h, w * c)
     start = 0
-    for b0, b1 in png.blocks:
+    for b0, b1 in png.blocks.tolist():
         rows = (b1 - b0) // (row + 1)
         dest = png.buffer[b0:b1].reshape(rows, row + 1)[:, 1:]
         src = pixels[start:start + rows]
@@ -108,7 +124,7 @@ def finish(png: StoredPng) -> memoryview:
     """Write the Adler-32 of the rows and the IDAT chunk's CRC; -> the file (read-only)."""
     buf = png.buffer
     adler = 1
-    for b0, b1 in png.blocks:
+    for b0, b1 in png.blocks.tolist():
         adler = zlib.adler32(buf[b0:b1], adler)
     end = png.idat_end
     buf[end - 4:end] = np.frombuffer(struct.pack(">I", adler), np.uint8)

@@ -170,26 +170,25 @@ def encode16_flat(values, out, table, thresholds, base, shift):
 encode16_flat = _jit(encode16_flat)
 
 
-def flare16_mask(values, width, out, row_offsets, hi_at, lo_at, mask, table, thresholds, base, shift,
-                 weights, limit):
+def flare16_mask(values, width, out, row_offsets, png, mask, table, thresholds, base, shift, weights, limit):
     """One pass over a flare layer (float32 RGB pixels, flat, ``width`` per
-    row): its 16-bit sRGB codes (as ``encode16_flat``) written as bytes into
-    ``out`` (uint8): channel ``ch`` of pixel x of row y at
-    ``row_offsets[y] + 6 x + hi_at[ch]`` (high byte) and ``lo_at[ch]`` (low
-    byte); ``mask`` 255 where the float32 luminance ``(r * wr + g * wg) + b * wb``
+    row): its 16-bit sRGB codes (as ``encode16_flat``) stored in ``out``
+    (uint16) from ``row_offsets[y]`` for row y: with ``png`` in RGB order and
+    byte-swapped (big-endian on this little-endian machine), else in BGR
+    order; ``mask`` 255 where the float32 luminance ``(r * wr + g * wg) + b * wb``
     is >= ``limit``, else 0."""
     bits = values.view(np.int32)
     top = np.int32(table.size - 1)
     wr, wg, wb = weights[0], weights[1], weights[2]
     for y in range(row_offsets.size):
         row = row_offsets[y]
+        p0 = y * width
         for x in range(width):
-            p = y * width + x
-            i = 3 * p
+            i = 3 * (p0 + x)
             lum = values[i] * wr + values[i + 1] * wg
             lum = lum + values[i + 2] * wb
-            mask[p] = 255 if lum >= limit else 0
-            o = row + 6 * x
+            mask[p0 + x] = 255 if lum >= limit else 0
+            o = row + 3 * x
             for ch in range(3):
                 b = min(max((bits[i + ch] >> shift) - base, np.int32(0)), top)
                 c = np.int32(table[b])
@@ -197,8 +196,10 @@ def flare16_mask(values, width, out, row_offsets, hi_at, lo_at, mask, table, thr
                 c += np.int32(v >= thresholds[c + np.int32(1)])
                 if v != v:
                     c = 0
-                out[o + hi_at[ch]] = c >> 8
-                out[o + lo_at[ch]] = c & 0xFF
+                if png:
+                    out[o + ch] = ((c & 0xFF) << 8) | (c >> 8)
+                else:
+                    out[o + 2 - ch] = c
 
 
 flare16_mask = _jit(flare16_mask)

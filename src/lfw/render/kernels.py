@@ -24,6 +24,7 @@ than it saves there).
 from __future__ import annotations
 
 import os
+import sys
 import threading
 from contextlib import contextmanager
 
@@ -158,12 +159,6 @@ def encode_srgb16(linear: np.ndarray, out: np.ndarray) -> None:
         flat_out[s:s + BAND_VALUES] = srgb16_codes(values[s:s + BAND_VALUES])
 
 
-#: byte positions of R, G, B's (high, low) bytes in a 6-byte pixel: PNG
-#: (RGB, big-endian) and OpenCV (BGR, little-endian uint16)
-PNG_BYTES = ((0, 2, 4), (1, 3, 5))
-BGR16_BYTES = ((5, 3, 1), (4, 2, 0))
-
-
 def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.ndarray | None, np.ndarray]:
     """The flare file's pixels and the light-core mask of the float32 RGB layer
     ``flare``, in one pass (what ``--pairs`` writes to ``flare/`` and ``mask/``).
@@ -180,15 +175,14 @@ def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.nd
     mask = np.empty((h, w), np.uint8)
     codes = None if png is not None else np.empty((h, w, 3), np.uint16)
     k, tables = compiled(), srgb16_code_tables()
-    if k is not None and tables is not None:
+    if k is not None and tables is not None and sys.byteorder == "little":
         if png is not None:
-            out, offsets, (hi, lo) = png.buffer, png.row_offsets, PNG_BYTES
+            from lfw.pngstore import uint16_view
+            out, offsets = uint16_view(png)
         else:
-            out, offsets, (hi, lo) = codes.reshape(-1).view(np.uint8), np.arange(h, dtype=np.int64) * (w * 6), \
-                BGR16_BYTES
-        k.flare16_mask(flare.reshape(-1), w, out, offsets, np.array(hi, np.int64), np.array(lo, np.int64),
-                       mask.reshape(-1), *_tables16(tables), np.array(REC709_LUMINANCE, np.float32),
-                       np.float32(limit))
+            out, offsets = codes.reshape(-1), np.arange(h, dtype=np.int64) * (w * 3)
+        k.flare16_mask(flare.reshape(-1), w, out, offsets, png is not None, mask.reshape(-1), *_tables16(tables),
+                       np.array(REC709_LUMINANCE, np.float32), np.float32(limit))
         return codes, mask
     from lfw.lights import light_mask
     from lfw.pngstore import fill_rows

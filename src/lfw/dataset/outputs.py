@@ -7,15 +7,22 @@ Paired layout (``--pairs``), one file per folder with the same stem:
 
 * ``input/<stem>.<fmt>`` the flared image (8-bit sRGB; flare-only on black);
   PNG unless ``--format jpg``;
-* ``gt/<stem>.png``      the clean source exactly as decoded (lossless PNG at
-  the same size; black on black); with ``--gt-light`` the source plus the
-  light-source layer, composited as ``input``;
+* ``gt/<stem>.jpg|.png`` the clean source exactly as decoded, at its own
+  size: the source file itself (a byte copy) where every decoder reads it
+  as those pixels (an 8-bit RGB JPEG or PNG without EXIF rotation:
+  :func:`lfw.imageio.exact_copy_suffix`), else a lossless PNG of the decoded
+  pixels; black on black (one compressed PNG, made once per size); with
+  ``--gt-light`` the source plus the light-source layer, composited as
+  ``input`` (PNG);
 * ``flare/<stem>.png``   the flare layer alone, **16-bit sRGB-encoded** PNG:
-  ``linear_to_srgb(clip(flare, 0, 1)) * 65535``. For ``--composite linear``,
+  :func:`lfw.colorspace.encode_srgb16` of the layer (``rint(65535 *
+  linear_to_srgb(clip(flare, 0, 1)))`` in float32, exactly). For
+  ``--composite linear``,
   ``input == encode_srgb8(decode_srgb8(gt) + srgb_to_linear(flare / 65535))``
   up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
 * ``mask/<stem>.png``    8-bit single-channel light-core mask, 255 where the
-  flare alone saturates (linear luminance >= 1), else 0;
+  flare alone saturates (linear luminance >= 1), else 0; always compressed
+  (:data:`MASK_PNG_LEVEL`);
 * ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
   float32 RGB OpenEXR;
 * ``light/``, ``scatter/``, ``reflect/`` ``<stem>.png`` (``--components``)
@@ -28,7 +35,14 @@ Flare7K++ layout (``--layout flare7k``), 8-bit sRGB PNGs on black:
 ``Reflective_Flare/<name>`` (reflective); compound + reflective, in linear
 light, is the whole flare.
 
-A sample's files are one set: (path, encoder) pairs from
+PNG files (but ``mask/``) are written at ``--png-level`` (``options.png_level``):
+0, the pairs default, stores them uncompressed (:mod:`lfw.pngstore`: at
+1920x1080 about 4 ms and 6.2 MB an 8-bit file, 12.4 MB the 16-bit flare,
+whose codes the compiled flare pass writes straight into the file); 1-9
+compress them with zlib (:func:`lfw.imageio.png_params`: ~55 ms and ~125 ms,
+about half and a third of the size).
+
+A sample's files are one set: (path, payload) pairs from
 :func:`sample_payloads`, written by :func:`write_sample`.
 """
 from __future__ import annotations

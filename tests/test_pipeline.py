@@ -195,10 +195,10 @@ def test_a_non_finite_render_is_an_error_on_the_fused_path_too(monkeypatch):
     from lfw.render import renderer
     from lfw.spec import SpecError
 
-    def broken(el, ctx, canvas):
+    def broken(layout, canvas):
         canvas.whole(2).pixels[:] = np.nan
 
-    monkeypatch.setitem(renderer.ELEMENT_RENDERERS, "GLOW", broken)
+    monkeypatch.setattr(renderer.ELEMENT_RENDERERS["GLOW"], "draw", broken)
     sample = draw_sample(parse_spec([{"type": "GLOW"}]), 0, W, H)
     for keep_flare in (True, False):
         with pytest.raises(SpecError, match=r"elements\[0\] \(GLOW\)"):

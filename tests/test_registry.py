@@ -94,7 +94,7 @@ def test_every_module_is_in_the_table_and_declares_itself():
     files = {p.stem for p in folder.glob("*.py") if not p.stem.startswith("_")}
     assert files == {m.__name__.rsplit(".", 1)[-1] for m in ELEMENT_MODULES.values()}, "a module not in the table"
     for etype, module in ELEMENT_MODULES.items():
-        assert callable(module.render) and module.COMPONENT in COMPONENTS, etype
+        assert callable(module.layout) and callable(module.draw) and module.COMPONENT in COMPONENTS, etype
         assert SPECIAL[etype] == module.PROPERTIES, etype
         assert set(module.HONOURS) <= set(COMMON) and "hide" in HONOURS[etype], etype
         assert TYPE_DEFAULTS[etype] == getattr(module, "DEFAULTS", {}), etype

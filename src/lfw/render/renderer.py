@@ -143,8 +143,10 @@ def _render_into(canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
     for element in spec.elements:
         if element.get("hide"):
             continue
-        renderer = ELEMENT_RENDERERS.get(element["type"])
-        if renderer is None:
+        module = ELEMENT_RENDERERS.get(element["type"])
+        if module is None:
             raise NotImplementedError(f"element type {element['type']} has no renderer yet")
-        target = canvas[ELEMENT_COMPONENTS[element["type"]]] if isinstance(canvas, dict) else canvas
-        renderer(element, ctx, target)
+        layout = module.layout(element, ctx)  # spec + context -> plain numbers in pixels
+        if layout is not None:  # None: the element adds no light
+            target = canvas[ELEMENT_COMPONENTS[element["type"]]] if isinstance(canvas, dict) else canvas
+            module.draw(layout, target)  # the kernel: pixel numbers -> light in the canvas

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -42,32 +43,55 @@ def warp_texture(tex: np.ndarray, region, center_px, rx_px: float, ry_px: float,
     return cv2.warpAffine(tex, m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
 
 
-def draw_sprite(canvas, texture: str, center_px, radii_units, rotation: float, rgb: np.ndarray,
-                softness: float = 0.0, rim: float = 0.0) -> None:
-    """Add ``texture * rgb`` on an ellipse of ``radii_units`` at ``center_px``.
+SAMPLES = 3  # canvas samples across the sprite's softest edge
 
-    The texture's square covers [-r, r] in both axes; ``rotation`` in radians,
-    counter-clockwise. ``softness`` (edge width, fraction of the radius) and
-    ``rim`` (brighter band inside the edge) give a ghost an optical edge
-    (see :func:`lfw.textures.library.ghost_texture`); 0 and 0 draw the
-    texture as it is.
+
+@dataclass(frozen=True)
+class SpriteLayout:
+    """One textured sprite in pixel numbers: all :func:`draw_sprite` reads."""
+
+    texture: str                   # built-in texture name or image path
+    center: tuple[float, float]    # px (column, row)
+    radii_px: tuple[float, float]  # px: the texture's square covers [-r, r] in both axes
+    rotation: float                # radians, counter-clockwise
+    rgb: np.ndarray                # linear gain x colour (3,)
+    softness: float                # optical edge width, fraction of the radius (quantised to 0.025)
+    rim: float                     # brighter band inside the edge (quantised to 0.05)
+
+
+def sprite_layout(texture: str, center_px, radii_px, rotation: float, rgb: np.ndarray,
+                  softness: float = 0.0, rim: float = 0.0) -> SpriteLayout | None:
+    """``texture * rgb`` on an ellipse of ``radii_px`` at ``center_px``, or None when it
+    draws nothing (smaller than a quarter pixel, or black).
+
+    ``softness`` (edge width, fraction of the radius) and ``rim`` (brighter band
+    inside the edge) give a ghost an optical edge (see
+    :func:`lfw.textures.library.ghost_texture`); 0 and 0 draw the texture as it is.
     """
-    unit = canvas.frame.unit
-    rx, ry = radii_units[0] * unit, radii_units[1] * unit
+    rx, ry = radii_px
     if rx < 0.25 or ry < 0.25 or not np.any(rgb):
-        return
-    soft = _edge_softness(texture)
+        return None
     if softness > 0 or rim > 0:
         # quantised (0.025, 0.05): a few dozen cached textures per shape serve every ghost
         softness, rim = round(float(softness) * 40) / 40, round(float(rim) * 20) / 20
+    return SpriteLayout(texture=texture, center=center_px, radii_px=(rx, ry), rotation=rotation, rgb=rgb,
+                        softness=softness, rim=rim)
+
+
+def draw_sprite(sprite: SpriteLayout, canvas) -> None:
+    """Add ``texture * rgb`` on the sprite's ellipse into the canvas."""
+    texture, (rx, ry), rotation = sprite.texture, sprite.radii_px, sprite.rotation
+    softness, rim = sprite.softness, sprite.rim
+    soft = _edge_softness(texture)
+    if softness > 0 or rim > 0:
         base, extent = ghost_texture(texture, softness, rim)
         rx, ry = rx * extent, ry * extent
         soft = max(soft, softness / extent)
     else:
         base = None
     feature = max(1.0, min(rx, ry) * max(soft, 0.02) * 4)
-    factor = canvas.level_for(feature, 3)
-    cx, cy = center_px
+    factor = canvas.level_for(feature, SAMPLES)
+    cx, cy = sprite.center
     c, s = math.cos(rotation), math.sin(rotation)
     ext_x = abs(c) * rx + abs(s) * ry
     ext_y = abs(s) * rx + abs(c) * ry
@@ -80,8 +104,8 @@ def draw_sprite(canvas, texture: str, center_px, radii_units, rotation: float, r
     while shape[0] / 2 ** (level + 1) >= 2 * target and level < 6:
         level += 1
     tex = texture_mip(texture, level) if base is None else ghost_texture_mip(texture, softness, rim, level)
-    warped = warp_texture(tex, region, center_px, rx, ry, rotation)
-    rgb = rgb.astype(np.float32)
+    warped = warp_texture(tex, region, sprite.center, rx, ry, rotation)
+    rgb = sprite.rgb.astype(np.float32)
     if warped.ndim == 2:
         for ch in np.flatnonzero(rgb):
             view = region.pixels[..., ch]

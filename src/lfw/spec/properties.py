@@ -68,7 +68,7 @@ GLOBAL = {
 
 def _check(name: str, module) -> None:
     """A module's declaration is complete and names only shared properties that exist."""
-    for attr in ("PROPERTIES", "HONOURS", "COMPONENT", "render"):
+    for attr in ("PROPERTIES", "HONOURS", "COMPONENT", "layout", "draw"):
         if not hasattr(module, attr):
             raise TypeError(f"element module {module.__name__} ({name}) declares no {attr}")
     shared = set(module.HONOURS) | set(getattr(module, "NOTES", {}))

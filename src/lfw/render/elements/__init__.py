@@ -2,8 +2,13 @@
 
 Each module declares its type completely:
 
-* ``render(element: dict, ctx: FlareContext, canvas: Canvas)`` adds the
-  element's linear light into the canvas;
+* ``layout(element: dict, ctx: FlareContext) -> <Type>Layout | None``: the
+  element and the flare's context turned into plain numbers in pixels (a
+  frozen dataclass: centre, extents, rotation, RGB gain, profile settings,
+  the feature size that picks a canvas level); None when it adds no light;
+* ``draw(layout, canvas: Canvas)``: the kernel, which adds the layout's
+  linear light into the canvas and reads nothing but the layout (the canvas
+  and ``_grid`` pick the level and region and accumulate);
 * ``COMPONENT``: which part of a real flare it models, one of :data:`COMPONENTS` —
   ``source``: the light itself (its clipped core and bloom);
   ``scattering``: light scattered around the source (glare, streaks, starburst);
@@ -43,6 +48,7 @@ ELEMENT_MODULES = {
     "SCATTER_STREAK": scatter_streak,
 }
 
-ELEMENT_RENDERERS = {name: module.render for name, module in ELEMENT_MODULES.items()}
+
+ELEMENT_RENDERERS = dict(ELEMENT_MODULES)  # the types that render (editor, benchmarks): type -> module
 ELEMENT_COMPONENTS = {name: module.COMPONENT for name, module in ELEMENT_MODULES.items()}
 assert set(ELEMENT_COMPONENTS.values()) <= set(COMPONENTS), ELEMENT_COMPONENTS

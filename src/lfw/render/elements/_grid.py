@@ -24,6 +24,15 @@ def offsets_units(region: Region, center_px: tuple[float, float], unit: float):
     return dx, dy
 
 
+def offsets_px(region: Region, center_px: tuple[float, float]):
+    """Offsets of a region's sample centres from ``center_px``, in pixels (x right, y up).
+
+    Returns ``dx`` with shape (1, w) and ``dy`` with shape (h, 1); ``dx / unit``
+    is :func:`offsets_units` (the same float32 values).
+    """
+    return (region.xs - center_px[0])[None, :], (center_px[1] - region.ys)[:, None]
+
+
 def box_region(canvas: Canvas, factor: int, center_px, half_w_px: float, half_h_px: float) -> Region:
     cx, cy = center_px
     return canvas.region(factor, cx - half_w_px, cy - half_h_px, cx + half_w_px, cy + half_h_px)

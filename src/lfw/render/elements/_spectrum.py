@@ -17,20 +17,27 @@ SPECTRUM = {
 }
 
 
-def add_tinted(region, value: np.ndarray, rgb: np.ndarray, el: dict, across) -> None:
+def spectrum_tint(el: dict) -> tuple[float, float, int]:
+    """The element's rainbow settings as plain numbers: (use_spectrum, spectrum_offset,
+    spectrum_interpolation), what :func:`add_tinted` reads."""
+    return float(el["use_spectrum"]), float(el["spectrum_offset"]), int(el["spectrum_interpolation"])
+
+
+def add_tinted(region, value: np.ndarray, rgb: np.ndarray, tint: tuple[float, float, int], across) -> None:
     """``region += value * rgb``, blended by ``use_spectrum`` towards a rainbow.
 
+    ``tint`` is :func:`spectrum_tint`'s (amount 0..1, repeats, hue curve);
     ``across()`` gives the place (0..1, red .. violet reversed) of every
-    sample across the element; it is only evaluated with ``use_spectrum`` > 0.
+    sample across the element; it is only evaluated with an amount > 0.
     """
     rgb = rgb.astype(np.float32)
-    s = el["use_spectrum"]
+    s, repeats, curve = tint
     if s <= 0:
         region.pixels += value[..., None] * rgb
         return
     t = np.clip(across(), 0.0, 1.0)
-    if el["spectrum_offset"] > 1:
-        t = (t * np.float32(el["spectrum_offset"])) % 1.0
-    t = shape_curve(t, el["spectrum_interpolation"])
+    if repeats > 1:
+        t = (t * np.float32(repeats)) % 1.0
+    t = shape_curve(t, curve)
     tint = (1 - s) + s * (spectrum(1.0 - t) * np.float32(SPECTRUM_GAIN))
     region.pixels += (value[..., None] * tint) * rgb

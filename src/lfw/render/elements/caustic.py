@@ -14,12 +14,14 @@ from __future__ import annotations
 
 COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from lfw.render.context import placement, element_color, element_rotation, shape_curve
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, number
-from lfw.render.elements._grid import box_region, offsets_units, rotate
-from lfw.render.elements._spectrum import SPECTRUM, add_tinted
+from lfw.render.elements._grid import box_region, offsets_px, rotate
+from lfw.render.elements._spectrum import SPECTRUM, add_tinted, spectrum_tint
 
 CUSP_GAIN = 1.5
 
@@ -46,31 +48,69 @@ def caustic_distance(x: np.ndarray, y: np.ndarray, shape: float) -> np.ndarray:
     return ((F - 1.0) / np.maximum(grad, np.float32(1e-6))).astype(np.float32)
 
 
-def render(el: dict, ctx, canvas) -> None:
+SAMPLES = 3  # canvas samples across the line
+
+
+@dataclass(frozen=True)
+class CausticLayout:
+    """One caustic in pixel numbers: all :func:`draw` reads."""
+
+    center: tuple[float, float]       # px (column, row)
+    half_extent: tuple[float, float]  # px: half width and height of the drawn box
+    feature_px: float                 # line width, px (picks the canvas level)
+    unit: float                       # px per unit
+    radii: tuple[float, float]        # curve radii, units (the profile's maths is in units)
+    radius_px: float                  # the smaller radius, px
+    rotation: float                   # radians, counter-clockwise
+    shape: float                      # 0 circle .. 1 astroid
+    thickness: float                  # line width, fraction of the radius
+    falloff: float                    # power of the fade across the line
+    interpolation: int                # curve of the fade
+    rgb: np.ndarray                   # linear gain x colour, float32 (3,)
+    spectrum: tuple[float, float, int]  # rainbow tint (see _spectrum.spectrum_tint)
+
+
+def layout(el: dict, ctx) -> CausticLayout | None:
     placed = placement(el, ctx)
     if placed is None:
-        return
+        return None
     gain, sx, sy, unit, center = placed
     r_px = min(sx, sy) * unit
     thick = el["caustic_thikness"]
     if r_px < 0.5 or thick <= 0:
-        return
-    factor = canvas.level_for(max(thick * r_px, 1.0), 3)
+        return None
     reach = 1.0 + thick + 2.0 / r_px
-    region = box_region(canvas, factor, center, sx * unit * reach, sy * unit * reach)
-    if region.empty:
-        return
-    dx, dy = offsets_units(region, center, unit)
-    u, v = rotate(dx, dy, element_rotation(el, ctx))
-    x, y = u / np.float32(sx), v / np.float32(sy)
-    shape = float(np.clip(el["caustic_shape"], 0.0, 1.0))
+    half_extent = (sx * unit * reach, sy * unit * reach)
+    return CausticLayout(center=center, half_extent=half_extent, feature_px=max(thick * r_px, 1.0), unit=unit,
+                         radii=(sx, sy), radius_px=r_px, rotation=element_rotation(el, ctx),
+                         shape=float(np.clip(el["caustic_shape"], 0.0, 1.0)), thickness=thick,
+                         falloff=el["light_falloff"], interpolation=el["interpolation"],
+                         rgb=element_color(el, ctx) * gain, spectrum=spectrum_tint(el))
+
+
+def profile(lay: CausticLayout, dx: np.ndarray, dy: np.ndarray, spacing_px: float = 1.0):
+    """(brightness, place across the line 0..1 as a function) at pixel offsets ``dx``, ``dy``
+    from the centre (x right, y up), sampled every ``spacing_px`` pixels (the line is
+    never thinner than 1.5 samples)."""
+    u, v = rotate(dx / lay.unit, dy / lay.unit, lay.rotation)
+    x, y = u / np.float32(lay.radii[0]), v / np.float32(lay.radii[1])
+    shape, thick = lay.shape, lay.thickness
     d = caustic_distance(x, y, shape)
-    px = factor / r_px  # one sample, in radii
+    px = spacing_px / lay.radius_px  # one sample, in radii
     half = max(thick / 2, px * 0.75)
-    profile = np.clip(1.0 - np.abs(d) / np.float32(half), 0.0, 1.0)
-    profile = shape_curve(profile, el["interpolation"]) ** np.float32(max(el["light_falloff"], 1e-3))
-    value = profile * np.float32(min(1.0, (thick / 2) / half))
+    value = np.clip(1.0 - np.abs(d) / np.float32(half), 0.0, 1.0)
+    value = shape_curve(value, lay.interpolation) ** np.float32(max(lay.falloff, 1e-3))
+    value = value * np.float32(min(1.0, (thick / 2) / half))
     if shape > 0:
         cusp = np.abs(x * x - y * y) / np.maximum(x * x + y * y, np.float32(1e-12))  # |cos 2 theta|
         value = value * (np.float32(1.0) + np.float32(CUSP_GAIN * shape) * cusp ** 6)
-    add_tinted(region, value, element_color(el, ctx) * gain, el, lambda: d / np.float32(2 * half) + 0.5)
+    return value, lambda: d / np.float32(2 * half) + 0.5
+
+
+def draw(lay: CausticLayout, canvas) -> None:
+    factor = canvas.level_for(lay.feature_px, SAMPLES)
+    region = box_region(canvas, factor, lay.center, *lay.half_extent)
+    if region.empty:
+        return
+    value, across = profile(lay, *offsets_px(region, lay.center), factor)
+    add_tinted(region, value, lay.rgb, lay.spectrum, across)

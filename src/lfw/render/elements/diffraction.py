@@ -17,6 +17,7 @@ from __future__ import annotations
 COMPONENT = "scattering"  # light scattered around the source
 
 import math
+from dataclasses import dataclass
 from functools import lru_cache
 
 import cv2
@@ -94,22 +95,14 @@ def source_psf(key: tuple, radius: float) -> np.ndarray:
     return out
 
 
-def element_psf(el: dict, source_radius: float = 0.0) -> np.ndarray:
-    """The element's PSF at rotation 0 (the image is rotated when drawn).
-
-    Continuous parameters are quantised for the cache key (roundness 0.05,
-    temperature 100 K, dust and scratch sizes 0.01, defocus 0.25 waves), so
-    a preset with ranges re-uses a handful of PSFs instead of computing one
-    FFT stack per sample. ``source_radius``: the light's radius in PSF
-    samples (quantised to 0.5).
-    """
-    lamp = LAMPS[int(el["light_spectrum"]) % len(LAMPS)]
-    # a disc wider than the PSF grid only blurs it into a blob: capped, so a tiny element's kernel stays small
-    return source_psf(psf_key(el, lamp), round(min(source_radius, PSF_SIZE) * 2) / 2)
-
-
 def psf_key(el: dict, lamp: str) -> tuple:
-    """Quantised arguments of :func:`cached_psf` for an element."""
+    """Quantised arguments of :func:`cached_psf` for an element (its PSF at rotation 0: the
+    image is rotated when drawn).
+
+    Continuous parameters are quantised (roundness 0.05, temperature 100 K, dust and
+    scratch sizes 0.01, defocus 0.25 waves), so a preset with ranges re-uses a handful
+    of PSFs instead of computing one FFT stack per sample.
+    """
     blades = int(el["aperture_blades"])
     blades = blades if blades >= 3 else 0  # 1 or 2 blades cannot close a polygon: a circular aperture
     return (blades, round(el["aperture_roundness"] * 20) / 20, 0.0,
@@ -119,26 +112,52 @@ def psf_key(el: dict, lamp: str) -> tuple:
                       round(el["temperature"] / 100) * 100.0)
 
 
-def render(el: dict, ctx, canvas) -> None:
+SAMPLES = 3  # canvas samples across 4 PSF samples
+
+
+@dataclass(frozen=True)
+class DiffractionLayout:
+    """The starburst in pixel numbers: all :func:`draw` reads."""
+
+    center: tuple[float, float]      # px (column, row)
+    half_grid_px: tuple[float, float]  # px from the centre to the PSF grid's edge, in x and y
+    rotation: float                  # radians, counter-clockwise
+    psf_key: tuple                   # quantised arguments of cached_psf (numbers and the lamp's name)
+    source_radius: float             # the light's disc radius, PSF samples (quantised to 0.5)
+    feature_px: float                # four PSF samples, px (picks the canvas level)
+    rgb: np.ndarray                  # linear gain x colour, float32 (3,)
+
+
+def layout(el: dict, ctx) -> DiffractionLayout | None:
     placed = placement(el, ctx)
     if placed is None:
-        return
+        return None
     gain, sx, sy, unit, center = placed
     reach = max(el["f_number"], 0.1) / 8.0
     rx, ry = sx * reach * unit, sy * reach * unit  # px from the centre to the grid's edge
     px_per_sample = 2 * min(rx, ry) / PSF_SIZE
-    psf = element_psf(el, el["source_size"] / 2 * unit / px_per_sample)
-    rgb = (element_color(el, ctx) * gain).astype(np.float32)
-    cx, cy = center
-    factor = canvas.level_for(px_per_sample * 4, 3)
+    source_radius = el["source_size"] / 2 * unit / px_per_sample
+    lamp = LAMPS[int(el["light_spectrum"]) % len(LAMPS)]
+    return DiffractionLayout(center=center, half_grid_px=(rx, ry), rotation=element_rotation(el, ctx),
+                             psf_key=psf_key(el, lamp),
+                             # a disc wider than the PSF grid only blurs it into a blob: capped, so a tiny
+                             # element's kernel stays small
+                             source_radius=round(min(source_radius, PSF_SIZE) * 2) / 2, feature_px=px_per_sample * 4,
+                             rgb=(element_color(el, ctx) * gain).astype(np.float32))
+
+
+def draw(lay: DiffractionLayout, canvas) -> None:
+    rx, ry = lay.half_grid_px
+    psf = source_psf(lay.psf_key, lay.source_radius)
+    cx, cy = lay.center
+    factor = canvas.level_for(lay.feature_px, SAMPLES)
     r = max(rx, ry)
     region = canvas.region(factor, cx - r, cy - r, cx + r, cy + r)
     if region.empty:
         return
     f = float(factor)
     # PSF sample u (centre u + 0.5) -> pixel (cx, cy) + R D (u + 0.5 - S/2), R: counter-clockwise on screen
-    angle = element_rotation(el, ctx)
-    c, s = math.cos(angle), math.sin(angle)
+    c, s = math.cos(lay.rotation), math.sin(lay.rotation)
     rot = np.array([[c, s], [-s, c]])
     scale = np.diag([2 * rx / PSF_SIZE, 2 * ry / PSF_SIZE])
     a = rot @ scale / f
@@ -147,4 +166,4 @@ def render(el: dict, ctx, canvas) -> None:
     m = np.hstack([a, t[:, None]])
     h, w = region.pixels.shape[:2]
     warped = cv2.warpAffine(psf, m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-    region.pixels += warped * rgb
+    region.pixels += warped * lay.rgb

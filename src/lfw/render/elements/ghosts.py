@@ -22,6 +22,7 @@ from __future__ import annotations
 COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,7 +34,7 @@ from lfw.render.context import (
 from lfw.render.elements._declare import (
     COLOURED, GAIN, PLACED, SIZED, TURNED, choice, colour, integer, number, offset, seed, texture,
 )
-from lfw.render.sprite import draw_sprite
+from lfw.render.sprite import SpriteLayout, draw_sprite, sprite_layout
 
 _POLYGON = {"image": "Poly_hexagon_smt1.png"}  # a round ghost does not show its rotation
 _RAMP = {"use_global_color": 0.0}  # the global colour replaces the ramp (a multiply-mix)
@@ -118,23 +119,42 @@ def chroma_offsets(el: dict, ctx, center) -> list[tuple[int, float, float]]:
     return [(ch, center[0] * k * t, center[1] * k * t) for ch, ts in enumerate(CHROMA_SAMPLES) for t in ts]
 
 
-def render(el: dict, ctx, canvas) -> None:
+@dataclass(frozen=True)
+class GhostsLayout:
+    """The chain in pixel numbers: one sprite per ghost (per spectral sub-image with
+    ``ghosts_chroma``), in drawing order; all :func:`draw` reads."""
+
+    sprites: tuple[SpriteLayout, ...]
+
+
+def layout(el: dict, ctx) -> GhostsLayout | None:
     gain = element_gain(el, ctx)
     if gain <= 0:
-        return
+        return None
     soft, rim = el["ghosts_softness"], el["ghosts_rim"]
+    frame = ctx.frame
+    unit = frame.unit
+    sprites = []
     for ghost in ghost_layout(el, ctx):
         if ghost["tint"] is None:
             rgb = element_color(el, ctx, base=ghost["base"]) * gain
         else:  # the light's colour through the coating's residual reflectance
             rgb = element_color(el, ctx) * ghost["tint"] * gain
         cx, cy = ghost["center"]
+        radii_px = (ghost["radius"][0] * unit, ghost["radius"][1] * unit)
         if el["ghosts_chroma"] == 0:
-            draw_sprite(canvas, el["image"], ctx.frame.to_px(cx, cy), ghost["radius"],
-                        ghost["rotation"], rgb, soft, rim)
+            sprites.append(sprite_layout(el["image"], frame.to_px(cx, cy), radii_px, ghost["rotation"], rgb,
+                                         soft, rim))
             continue
         for ch, dx, dy in chroma_offsets(el, ctx, (cx, cy)):
             one = np.zeros(3, np.float32)
             one[ch] = rgb[ch] / len(CHROMA_SAMPLES[ch])
-            draw_sprite(canvas, el["image"], ctx.frame.to_px(cx + dx, cy + dy), ghost["radius"],
-                        ghost["rotation"], one, soft, rim)
+            sprites.append(sprite_layout(el["image"], frame.to_px(cx + dx, cy + dy), radii_px,
+                                         ghost["rotation"], one, soft, rim))
+    sprites = tuple(s for s in sprites if s is not None)
+    return GhostsLayout(sprites) if sprites else None
+
+
+def draw(lay: GhostsLayout, canvas) -> None:
+    for sprite in lay.sprites:
+        draw_sprite(sprite, canvas)

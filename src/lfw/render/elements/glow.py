@@ -8,6 +8,7 @@ from __future__ import annotations
 COMPONENT = "scattering"  # light scattered around the source
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -15,7 +16,7 @@ from lfw.render.context import (
     placement, element_color, element_rotation, shape_curve,
 )
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED
-from lfw.render.elements._grid import add_rgb, box_region, offsets_units, rotate
+from lfw.render.elements._grid import add_rgb, box_region, offsets_px, rotate
 
 PROPERTIES = {}
 HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
@@ -23,22 +24,48 @@ DEFAULTS = {"light_falloff": 2.0}
 NOTES = {"rotation": {"needs": {"scale_y": 0.5}}, "track_target": {"needs": {"scale_y": 0.5}}}
 
 
-def render(el: dict, ctx, canvas) -> None:
+SAMPLES = 4  # canvas samples across the finest feature (half the smaller radius)
+
+
+@dataclass(frozen=True)
+class GlowLayout:
+    """One glow in pixel numbers: all :func:`draw` reads."""
+
+    center: tuple[float, float]       # px (column, row)
+    half_extent: tuple[float, float]  # px: half width and height of the rotated ellipse's box
+    feature_px: float                 # finest detail, px (picks the canvas level)
+    unit: float                       # px per unit
+    radii: tuple[float, float]        # ellipse radii, units (the profile's maths is in units)
+    rotation: float                   # radians, counter-clockwise
+    rgb: np.ndarray                   # linear gain x colour, float32 (3,)
+    falloff: float                    # power of the fade (light_falloff)
+    interpolation: int                # curve of the fade (shape_curve mode)
+
+
+def layout(el: dict, ctx) -> GlowLayout | None:
     placed = placement(el, ctx)
     if placed is None:
-        return
+        return None
     gain, sx, sy, unit, center = placed
-    factor = canvas.level_for(min(sx, sy) * unit * 0.5, 4)
     rotation = element_rotation(el, ctx)
     c, s = math.cos(rotation), math.sin(rotation)
     # bounding box of the rotated ellipse (a thin glow only costs its own strip)
     half_w = math.hypot(sx * c, sy * s) * unit
     half_h = math.hypot(sx * s, sy * c) * unit
-    region = box_region(canvas, factor, center, half_w, half_h)
+    return GlowLayout(center=center, half_extent=(half_w, half_h), feature_px=min(sx, sy) * unit * 0.5, unit=unit,
+                      radii=(sx, sy), rotation=rotation, rgb=element_color(el, ctx) * gain,
+                      falloff=float(el["light_falloff"]), interpolation=int(el["interpolation"]))
+
+
+def profile(lay: GlowLayout, dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """Brightness (0..1) at pixel offsets ``dx``, ``dy`` from the centre (x right, y up)."""
+    u, v = rotate(dx / lay.unit, dy / lay.unit, lay.rotation)
+    r = np.sqrt((u / np.float32(lay.radii[0])) ** 2 + (v / np.float32(lay.radii[1])) ** 2)
+    return shape_curve(np.clip(1.0 - r, 0.0, 1.0), lay.interpolation) ** np.float32(lay.falloff)
+
+
+def draw(lay: GlowLayout, canvas) -> None:
+    region = box_region(canvas, canvas.level_for(lay.feature_px, SAMPLES), lay.center, *lay.half_extent)
     if region.empty:
         return
-    dx, dy = offsets_units(region, center, unit)
-    u, v = rotate(dx, dy, rotation)
-    r = np.sqrt((u / np.float32(sx)) ** 2 + (v / np.float32(sy)) ** 2)
-    value = shape_curve(np.clip(1.0 - r, 0.0, 1.0), el["interpolation"]) ** np.float32(el["light_falloff"])
-    add_rgb(region, value, element_color(el, ctx) * gain)
+    add_rgb(region, profile(lay, *offsets_px(region, lay.center)), lay.rgb)

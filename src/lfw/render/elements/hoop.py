@@ -1,6 +1,6 @@
 """HOOP: a large partial chromatic arc shifted past the frame centre.
 
-Same parameters as RING (see :func:`lfw.render.elements.ring.render_ring`).
+Same parameters and kernel as RING (see :func:`lfw.render.elements.ring.ring_layout`).
 The hoop's centre sits on the light-centre axis (``position`` 1.5 by default:
 half-way past the centre, on the side away from the light) and its arc
 turns with the light: the cut (``circular_completion`` of the circle) is
@@ -16,7 +16,7 @@ import math
 
 from lfw.render.context import element_center, element_rotation, reduce_angle
 from lfw.render.elements import ring
-from lfw.render.elements.ring import render_ring
+from lfw.render.elements.ring import RingLayout, draw, ring_layout  # noqa: F401 - HOOP draws with RING's kernel
 
 PROPERTIES = ring.PROPERTIES
 HONOURS = ring.HONOURS
@@ -33,6 +33,6 @@ def hoop_gap_angle(el: dict, ctx, center_units) -> float:
     return reduce_angle(towards_light + el["rotation"])
 
 
-def render(el: dict, ctx, canvas) -> None:
+def layout(el: dict, ctx) -> RingLayout | None:
     center = element_center(el, ctx)
-    render_ring(el, ctx, canvas, center, element_rotation(el, ctx), gap_angle=hoop_gap_angle(el, ctx, center))
+    return ring_layout(el, ctx, center, element_rotation(el, ctx), gap_angle=hoop_gap_angle(el, ctx, center))

@@ -14,6 +14,7 @@ from __future__ import annotations
 COMPONENT = "scattering"  # light scattered around the source
 
 import math
+from dataclasses import dataclass
 from functools import lru_cache
 
 import cv2
@@ -21,6 +22,7 @@ import numpy as np
 
 from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
+from lfw.render.elements._grid import offsets_px
 from lfw.render.sprite import warp_texture
 from lfw.textures import load_texture, texture_mip
 
@@ -61,57 +63,85 @@ def feathered_texture(name: str, level: int, feather: float) -> tuple[np.ndarray
     return blurred, padded.shape[1] / tex.shape[1]
 
 
-def render(el: dict, ctx, canvas) -> None:
+SAMPLES = 3  # canvas samples across the sprite's softest feature
+
+
+@dataclass(frozen=True)
+class ImageLayout:
+    """One sprite in pixel numbers: all :func:`draw` reads."""
+
+    texture: str                      # built-in texture name or image path
+    center: tuple[float, float]       # px (column, row)
+    radii_px: tuple[float, float]     # px: the texture's square covers [-r, r] in both axes
+    rotation: float                   # radians, counter-clockwise
+    half_extent: tuple[float, float]  # px: half width and height of the (blurred, rotated) box
+    feature_px: float                 # finest detail, px (picks the canvas level)
+    feather: float                    # blur, percent of the texture width (rounded to 0.001)
+    unit: float                       # px per unit
+    fade_distance: float              # units; 0 = no fade along the axis
+    fade_direction: tuple[float, float]  # unit vector from the light towards the frame centre (y up)
+    rgb: np.ndarray                   # linear gain x colour, float32 (3,)
+
+
+def layout(el: dict, ctx) -> ImageLayout | None:
     gain = element_gain(el, ctx)
     sx, sy = element_scale(el, ctx)
     rgb = (element_color(el, ctx) * gain).astype(np.float32)
     unit = ctx.frame.unit
     if gain <= 0 or not np.any(rgb) or sx * unit < 0.25 or sy * unit < 0.25:
-        return
+        return None
     name = el["image"]
     feather = float(el["feather"])
-    base = load_texture(name)
     rx, ry = sx * unit, sy * unit
     grow = 1.0 + 6 * feather / 100.0
     # smooth sprites (soft glow or strong feather) go to a coarse level
     soft = 0.3 if name.lower() == "glow.jpg" else 0.02
     feature = max(1.0, min(rx, ry) * max(soft, feather / 100.0) * 4)
-    factor = canvas.level_for(feature, 3)
     center = ctx.frame.to_px(*element_center(el, ctx))
     rotation = element_rotation(el, ctx)
     c, s = math.cos(rotation), math.sin(rotation)
     ext_x = (abs(c) * rx + abs(s) * ry) * grow
     ext_y = (abs(s) * rx + abs(c) * ry) * grow
-    region = canvas.region(factor, center[0] - ext_x, center[1] - ext_y, center[0] + ext_x, center[1] + ext_y)
-    if region.empty:
-        return
-    target = 2 * max(rx, ry) / factor
-    level = 0
-    while base.shape[0] / 2 ** (level + 1) >= 2 * target and level < 6:
-        level += 1
-    tex, growth = feathered_texture(name, level, round(feather, 3))
-    warped = warp_texture(tex, region, center, rx * growth, ry * growth, rotation)
-    fade = _axis_fade(el, ctx, region, center)
-    if fade is not None:
-        warped = warped * (fade if warped.ndim == 2 else fade[..., None])
-    if warped.ndim == 2:
-        region.pixels += warped[..., None] * rgb
-    else:
-        region.pixels += warped * rgb
-
-
-def _axis_fade(el: dict, ctx, region, center_px):
-    """Linear fade past the sprite centre along the light-centre axis, or None."""
-    dist = el["fade_distance"]
-    if dist <= 0:
-        return None
+    dist, direction = el["fade_distance"], (0.0, 0.0)
     lx, ly = ctx.light
     norm = math.hypot(lx, ly)
-    if norm < 1e-9:
-        return None
-    ax, ay = -lx / norm, -ly / norm  # unit vector from the light towards the centre (y up)
-    unit = ctx.frame.unit
-    dx = ((region.xs - center_px[0]) / unit)[None, :]
-    dy = ((center_px[1] - region.ys) / unit)[:, None]
-    along = dx * np.float32(ax) + dy * np.float32(ay)
-    return np.clip(1.0 - np.maximum(along, 0.0) / np.float32(dist), 0.0, 1.0).astype(np.float32)
+    if dist <= 0 or norm < 1e-9:
+        dist = 0.0
+    else:
+        direction = (-lx / norm, -ly / norm)
+    return ImageLayout(texture=name, center=center, radii_px=(rx, ry), rotation=rotation, half_extent=(ext_x, ext_y),
+                       feature_px=feature, feather=round(feather, 3), unit=unit, fade_distance=dist,
+                       fade_direction=direction, rgb=rgb)
+
+
+def draw(lay: ImageLayout, canvas) -> None:
+    factor = canvas.level_for(lay.feature_px, SAMPLES)
+    cx, cy = lay.center
+    ext_x, ext_y = lay.half_extent
+    region = canvas.region(factor, cx - ext_x, cy - ext_y, cx + ext_x, cy + ext_y)
+    if region.empty:
+        return
+    rx, ry = lay.radii_px
+    target = 2 * max(rx, ry) / factor
+    level = 0
+    base = load_texture(lay.texture)
+    while base.shape[0] / 2 ** (level + 1) >= 2 * target and level < 6:
+        level += 1
+    tex, growth = feathered_texture(lay.texture, level, lay.feather)
+    warped = warp_texture(tex, region, lay.center, rx * growth, ry * growth, lay.rotation)
+    if lay.fade_distance > 0:
+        fade = axis_fade(lay, *offsets_px(region, lay.center))
+        warped = warped * (fade if warped.ndim == 2 else fade[..., None])
+    if warped.ndim == 2:
+        region.pixels += warped[..., None] * lay.rgb
+    else:
+        region.pixels += warped * lay.rgb
+
+
+def axis_fade(lay: ImageLayout, dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """Linear fade past the sprite centre along the light-centre axis at pixel offsets
+    ``dx``, ``dy`` from the centre (x right, y up): 1 on the light's side, 0 from
+    ``fade_distance`` units on."""
+    ax, ay = lay.fade_direction
+    along = (dx / lay.unit) * np.float32(ax) + (dy / lay.unit) * np.float32(ay)
+    return np.clip(1.0 - np.maximum(along, 0.0) / np.float32(lay.fade_distance), 0.0, 1.0).astype(np.float32)

@@ -21,13 +21,14 @@ from __future__ import annotations
 COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from lfw.render.context import placement, element_color, element_rotation, shape_curve
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number
-from lfw.render.elements._grid import COMPLETION, arc_mask, box_region, offsets_units, rotate
-from lfw.render.elements._spectrum import SPECTRUM, add_tinted
+from lfw.render.elements._grid import COMPLETION, arc_mask, box_region, offsets_px, rotate
+from lfw.render.elements._spectrum import SPECTRUM, add_tinted, spectrum_tint
 
 OUTLINE_WIDTH = 0.25  # outline band width (fraction of the radius) at thickness 1
 
@@ -74,15 +75,44 @@ def iris_field(x: np.ndarray, y: np.ndarray, sides: int, roundness: float, blade
     return (f_poly * np.float32(1 - w) + rho * np.float32(w)).astype(np.float32)
 
 
-def render(el: dict, ctx, canvas) -> None:
+SAMPLES = 3  # canvas samples across the finest feature (edge, outline or ring)
+
+
+@dataclass(frozen=True)
+class IrisLayout:
+    """One iris in pixel numbers: all :func:`draw` reads."""
+
+    center: tuple[float, float]       # px (column, row)
+    half_extent: tuple[float, float]  # px: half width and height of the drawn box
+    feature_px: float                 # finest detail, px (picks the canvas level)
+    unit: float                       # px per unit
+    radii: tuple[float, float]        # circumradii, units (the field's maths is in units)
+    radius_px: float                  # the smaller radius, px
+    rotation: float                   # radians, counter-clockwise
+    sides: int                        # polygon sides
+    roundness: float                  # 0.5 sharp polygon .. 5 circle
+    blades: float                     # edge curvature
+    feather: float                    # soft edge, fraction of the radius
+    outline: float                    # outline band, fraction of the radius (0 = none)
+    outline_opacity: float
+    rings: int                        # inner rings (0 = none)
+    rings_opacity: float
+    interpolation: int                # curve of the soft edge
+    completion: float                 # fraction of the circle cut away
+    completion_feather: float         # softness of the cut
+    rgb: np.ndarray                   # linear gain x colour, float32 (3,)
+    spectrum: tuple[float, float, int]  # rainbow tint (see _spectrum.spectrum_tint)
+
+
+def layout(el: dict, ctx) -> IrisLayout | None:
     placed = placement(el, ctx)
     if placed is None:
-        return
+        return None
     gain, sx, sy, unit, center = placed
     feather = el["iris_feather"]
     r_px = min(sx, sy) * unit
     if r_px < 0.25:
-        return
+        return None
     outline = el["iris_outline_thikness"] * OUTLINE_WIDTH if el["iris_outline_opacity"] > 0 else 0.0
     rings = int(el["iris_rings_count"]) if el["iris_rings_opacity"] > 0 else 0
     feature = feather * r_px
@@ -90,30 +120,49 @@ def render(el: dict, ctx, canvas) -> None:
         feature = min(feature, outline * r_px)
     if rings > 0:
         feature = min(feature, r_px / (rings + 1) / 2)
-    factor = canvas.level_for(max(feature, 1.0), 3)
     reach = 1.0 + max(0.0, el["iris_blades"]) + 0.05
-    region = box_region(canvas, factor, center, sx * unit * reach, sy * unit * reach)
-    if region.empty:
-        return
-    rotation = element_rotation(el, ctx)
-    dx, dy = offsets_units(region, center, unit)
-    u, v = rotate(dx, dy, rotation)
-    x, y = u / np.float32(sx), v / np.float32(sy)
-    f = iris_field(x, y, int(el["iris_count"]), el["iris_roundness"], el["iris_blades"])
-    px = factor / r_px  # one sample, in radii
-    edge = max(feather, px)
+    half_extent = (sx * unit * reach, sy * unit * reach)
+    return IrisLayout(center=center, half_extent=half_extent, feature_px=max(feature, 1.0), unit=unit,
+                      radii=(sx, sy), radius_px=r_px, rotation=element_rotation(el, ctx),
+                      sides=int(el["iris_count"]), roundness=el["iris_roundness"], blades=el["iris_blades"],
+                      feather=feather, outline=outline, outline_opacity=el["iris_outline_opacity"], rings=rings,
+                      rings_opacity=el["iris_rings_opacity"], interpolation=el["interpolation"],
+                      completion=el["circular_completion"], completion_feather=el["completion_feather"],
+                      rgb=element_color(el, ctx) * gain, spectrum=spectrum_tint(el))
+
+
+def profile(lay: IrisLayout, dx: np.ndarray, dy: np.ndarray, spacing_px: float = 1.0):
+    """(brightness, place centre .. edge 0..1) at pixel offsets ``dx``, ``dy`` from the
+    centre (x right, y up), sampled every ``spacing_px`` pixels (the edge is never
+    sharper than one sample)."""
+    rotation = lay.rotation
+    u, v = rotate(dx / lay.unit, dy / lay.unit, rotation)
+    x, y = u / np.float32(lay.radii[0]), v / np.float32(lay.radii[1])
+    f = iris_field(x, y, lay.sides, lay.roundness, lay.blades)
+    px = spacing_px / lay.radius_px  # one sample, in radii
+    edge = max(lay.feather, px)
     cover = np.clip((1.0 - f) / np.float32(edge) + np.float32(0.5 * px / edge), 0.0, 1.0)
-    cover = shape_curve(cover, el["interpolation"])
+    cover = shape_curve(cover, lay.interpolation)
     fc = np.minimum(f, 1.0)
     value = cover * (np.float32(0.55) + np.float32(0.45) * fc ** 4)
+    outline, rings = lay.outline, lay.rings
     if outline > 0:
         half = max(outline / 2, px / 2)
         band = np.clip(1.0 - np.abs(f - np.float32(1.0 - outline / 2)) / np.float32(half), 0.0, 1.0)
-        value = value + np.float32(el["iris_outline_opacity"]) * band * np.float32(min(1.0, outline / 2 / half))
+        value = value + np.float32(lay.outline_opacity) * band * np.float32(min(1.0, outline / 2 / half))
     if rings > 0:
         wave = np.float32(0.5) - np.float32(0.5) * np.cos(np.float32(2 * math.pi * (rings + 1)) * fc)
-        value = value + np.float32(el["iris_rings_opacity"]) * wave ** 6 * cover
-    if el["circular_completion"] > 0:
+        value = value + np.float32(lay.rings_opacity) * wave ** 6 * cover
+    if lay.completion > 0:
         theta = np.arctan2(v, u) + np.float32(rotation)
-        value = value * arc_mask(theta, el["circular_completion"], el["completion_feather"], rotation - math.pi / 2)
-    add_tinted(region, value, element_color(el, ctx) * gain, el, lambda: fc)
+        value = value * arc_mask(theta, lay.completion, lay.completion_feather, rotation - math.pi / 2)
+    return value, fc
+
+
+def draw(lay: IrisLayout, canvas) -> None:
+    factor = canvas.level_for(lay.feature_px, SAMPLES)
+    region = box_region(canvas, factor, lay.center, *lay.half_extent)
+    if region.empty:
+        return
+    value, fc = profile(lay, *offsets_px(region, lay.center), factor)
+    add_tinted(region, value, lay.rgb, lay.spectrum, lambda: fc)

@@ -12,6 +12,7 @@ from __future__ import annotations
 COMPONENT = "scattering"  # light scattered around the source
 
 import math
+from dataclasses import dataclass
 from functools import lru_cache
 
 import cv2
@@ -69,29 +70,52 @@ def mask_profile(r: np.ndarray, size: float, feather: float, interpolation: int)
     return (m * m).astype(np.float32)
 
 
-def render(el: dict, ctx, canvas) -> None:
+@dataclass(frozen=True)
+class LensDirtLayout:
+    """The dirt in pixel numbers: all :func:`draw` reads."""
+
+    texture: str                  # built-in texture name or image path (covers the frame)
+    center: tuple[float, float]   # px (column, row): the mask's centre
+    reach_px: float               # px: half the drawn box (the mask's outer edge)
+    unit: float                   # px per unit
+    stretch: tuple[float, float]  # the mask's stretch in x and y (scale_x, scale_y x global scale)
+    rotation: float               # radians, counter-clockwise
+    size: float                   # units: fully lit radius
+    feather: float                # units: soft fade beyond it
+    interpolation: int            # curve of the fade (0 = smooth)
+    rgb: np.ndarray               # linear gain x colour, float32 (3,)
+
+
+def layout(el: dict, ctx) -> LensDirtLayout | None:
     gain = element_gain(el, ctx)
     sx, sy = element_scale(el, ctx)
     rgb = (element_color(el, ctx) * gain).astype(np.float32)
     size, feather = el["mask_size"], el["mask_feather"]
     if gain <= 0 or not np.any(rgb) or sx <= 0 or sy <= 0 or size + feather <= 0:
-        return
-    frame = ctx.frame
-    unit = frame.unit
-    name = el["image"]
-    factor = dirt_level(canvas, load_texture(name).shape[1])
+        return None
+    unit = ctx.frame.unit
     reach = (size + feather) * max(sx, sy) * unit
-    center = frame.to_px(*element_center(el, ctx))
-    region = canvas.region(factor, center[0] - reach, center[1] - reach, center[0] + reach, center[1] + reach)
+    center = ctx.frame.to_px(*element_center(el, ctx))
+    return LensDirtLayout(texture=el["image"], center=center, reach_px=reach, unit=unit, stretch=(sx, sy),
+                          rotation=element_rotation(el, ctx), size=size, feather=feather,
+                          interpolation=el["interpolation"], rgb=rgb)
+
+
+def draw(lay: LensDirtLayout, canvas) -> None:
+    factor = dirt_level(canvas, load_texture(lay.texture).shape[1])
+    cx, cy = lay.center
+    reach = lay.reach_px
+    region = canvas.region(factor, cx - reach, cy - reach, cx + reach, cy + reach)
     if region.empty:
         return
-    full = canvas.whole(factor)
-    tex = frame_texture(name, full.pixels.shape[1], full.pixels.shape[0])
+    frame = canvas.frame
+    tex = frame_texture(lay.texture, math.ceil(frame.width / factor), math.ceil(frame.height / factor))
     j0 = int(round(region.xs[0] / factor - 0.5))
     i0 = int(round(region.ys[0] / factor - 0.5))
     h, w = region.pixels.shape[:2]
     patch = tex[i0:i0 + h, j0:j0 + w]
-    mask = _mask(el, ctx, region, center, sx, sy, size, feather)
+    mask = mask_on(lay, region)
+    rgb = lay.rgb
     if patch.ndim == 2:
         value = patch * mask
         for ch in range(3):
@@ -101,18 +125,20 @@ def render(el: dict, ctx, canvas) -> None:
         region.pixels += patch * (mask[..., None] * rgb)
 
 
-def _mask(el, ctx, region, center, sx, sy, size, feather) -> np.ndarray:
-    """The soft mask on the region's grid; evaluated 4x coarser when it is smooth, then upsampled."""
-    unit = ctx.frame.unit
+def mask_on(lay: LensDirtLayout, region) -> np.ndarray:
+    """The soft mask on a region's grid; evaluated 4x coarser when it is smooth, then upsampled."""
+    unit = lay.unit
+    sx, sy = lay.stretch
+    center = lay.center
     h, w = region.pixels.shape[:2]
-    sub = 4 if feather * min(sx, sy) * unit / region.factor >= 16 and h >= 8 and w >= 8 else 1
+    sub = 4 if lay.feather * min(sx, sy) * unit / region.factor >= 16 and h >= 8 and w >= 8 else 1
     xs = region.xs if sub == 1 else (region.xs[0] - region.factor / 2) + (np.arange(-(-w // sub)) + 0.5) * region.factor * sub
     ys = region.ys if sub == 1 else (region.ys[0] - region.factor / 2) + (np.arange(-(-h // sub)) + 0.5) * region.factor * sub
     dx = ((xs.astype(np.float32) - center[0]) / unit)[None, :]
     dy = ((center[1] - ys.astype(np.float32)) / unit)[:, None]
-    u, v = rotate(dx, dy, element_rotation(el, ctx))
+    u, v = rotate(dx, dy, lay.rotation)
     r = np.sqrt((u / np.float32(sx)) ** 2 + (v / np.float32(sy)) ** 2)
-    m = mask_profile(r, size, feather, el["interpolation"])
+    m = mask_profile(r, lay.size, lay.feather, lay.interpolation)
     if sub > 1:
         m = cv2.resize(m, (m.shape[1] * sub, m.shape[0] * sub), interpolation=cv2.INTER_LINEAR)[:h, :w]
     return np.ascontiguousarray(m, dtype=np.float32)

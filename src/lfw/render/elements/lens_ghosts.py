@@ -29,12 +29,13 @@ from __future__ import annotations
 COMPONENT = "reflective"  # light reflected between lens surfaces (a ghost)
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from lfw.render.context import element_color, element_gain
 from lfw.render.elements._declare import COLOURED, GAIN, choice, integer, lens, number, seed
-from lfw.render.sprite import draw_sprite
+from lfw.render.sprite import SpriteLayout, draw_sprite, sprite_layout
 
 PROPERTIES = {
     "aperture_blades": integer(6, 0, 32, "diaphragm blades: the ghosts' shape (3..10; others round)"),
@@ -115,10 +116,18 @@ def _sub_image(centres, radii, ch: int, t: float):
     return (float(c[0]), float(c[1])), float(r)
 
 
-def render(el: dict, ctx, canvas) -> None:
+@dataclass(frozen=True)
+class LensGhostsLayout:
+    """The lens's ghosts in pixel numbers: one sprite per ghost (per spectral sub-image
+    where its colours split), in drawing order; all :func:`draw` reads."""
+
+    sprites: tuple[SpriteLayout, ...]
+
+
+def layout(el: dict, ctx) -> LensGhostsLayout | None:
     gain = element_gain(el, ctx)
     if gain <= 0:
-        return
+        return None
     frame = ctx.frame
     layout, centres, radii = lens_layout(el, frame, ctx.light_px)
     unit = frame.unit
@@ -126,6 +135,11 @@ def render(el: dict, ctx, canvas) -> None:
     tint = element_color(el, ctx)
     size_k = el["scale_x"] * ctx.scale
     n_wl = min(3, layout.radii.shape[1])
+    sprites = []
+
+    def add(center, r_units: float, rotation: float, rgb: np.ndarray, soft: float) -> None:
+        sprites.append(sprite_layout(texture, center, (r_units * unit, r_units * unit), rotation, rgb, soft))
+
     for g in range(len(layout.pairs)):
         r_units = np.maximum(radii[g, :n_wl] / unit * size_k, 0.5 / unit)
         density = GHOST_GAIN * layout.energies[g, :n_wl] / (math.pi * r_units * r_units)
@@ -140,7 +154,7 @@ def render(el: dict, ctx, canvas) -> None:
             rgb = np.zeros(3, np.float32)
             rgb[:n_wl] = values
             cx, cy = centres[g, 1 % n_wl]
-            draw_sprite(canvas, texture, (float(cx), float(cy)), (float(r_units.mean()),) * 2, rotation, rgb, soft)
+            add((float(cx), float(cy)), float(r_units.mean()), rotation, rgb, soft)
             continue
         if el["edge_softness"] > 0:  # an edge at least as wide as the colour split, so the colours blend
             soft = max(soft, min(0.9, float(spread) / max(float(radii[g, :n_wl].mean()), 1e-6)))
@@ -148,12 +162,18 @@ def render(el: dict, ctx, canvas) -> None:
             for ch in np.flatnonzero(keep):
                 rgb = np.zeros(3, np.float32)
                 rgb[ch] = values[ch]
-                draw_sprite(canvas, texture, tuple(map(float, centres[g, ch])), (float(r_units[ch]),) * 2,
-                            rotation, rgb, soft)
+                add(tuple(map(float, centres[g, ch])), float(r_units[ch]), rotation, rgb, soft)
             continue
         for ch in np.flatnonzero(keep & (values > 0)):
             for weight, t in CHANNEL_SAMPLES[ch]:
                 c, r = _sub_image(centres[g], r_units, ch, t)
                 rgb = np.zeros(3, np.float32)
                 rgb[ch] = values[ch] * weight
-                draw_sprite(canvas, texture, c, (r, r), rotation, rgb, soft)
+                add(c, r, rotation, rgb, soft)
+    sprites = tuple(s for s in sprites if s is not None)
+    return LensGhostsLayout(sprites) if sprites else None
+
+
+def draw(lay: LensGhostsLayout, canvas) -> None:
+    for sprite in lay.sprites:
+        draw_sprite(sprite, canvas)

@@ -21,11 +21,12 @@ from __future__ import annotations
 COMPONENT = "source"  # the light itself
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from lfw.render.context import element_color, element_rotation, placement
-from lfw.render.elements._grid import add_rgb, box_region, offsets_units, rotate
+from lfw.render.elements._grid import add_rgb, box_region, offsets_px, rotate
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 
@@ -73,38 +74,68 @@ def _inner_weight(r: np.ndarray) -> np.ndarray:
     return t * t * (3 - 2 * t)
 
 
-def _draw(region, center, unit, sx, sy, rotation, falloff, white, colour, part) -> None:
+def _draw(region, lay, part) -> None:
     if region.empty:
         return
-    dx, dy = offsets_units(region, center, unit)
-    u, v = rotate(dx, dy, rotation)
-    r = np.sqrt((u / np.float32(sx)) ** 2 + (v / np.float32(sy)) ** 2)
-    core, halo = profiles(r, falloff)
+    core, halo = profile(lay, *offsets_px(region, lay.center), part)
+    add_rgb(region, core, lay.white)
+    add_rgb(region, halo, lay.colour)
+
+
+def profile(lay, dx: np.ndarray, dy: np.ndarray, part: str = "all") -> tuple[np.ndarray, np.ndarray]:
+    """(core, halo) at pixel offsets ``dx``, ``dy`` from the centre (x right, y up):
+    ``part`` "inner" (the full-resolution disc), "outer" (the coarse tail) or "all"."""
+    u, v = rotate(dx / lay.unit, dy / lay.unit, lay.rotation)
+    r = np.sqrt((u / np.float32(lay.radii[0])) ** 2 + (v / np.float32(lay.radii[1])) ** 2)
+    core, halo = profiles(r, lay.falloff)
+    if part == "all":
+        return core, halo
     w = _inner_weight(r)
     if part == "outer":
         w = 1.0 - w
-    add_rgb(region, core * w, white)
-    if colour is not None:
-        add_rgb(region, halo * w, colour)
+    return core * w, halo * w
 
 
-def render(el: dict, ctx, canvas) -> None:
+SAMPLES = 8.0  # coarse-level samples across INNER[0] disc radii
+
+
+@dataclass(frozen=True)
+class LightSourceLayout:
+    """One light source in pixel numbers: all :func:`draw` reads."""
+
+    center: tuple[float, float]       # px (column, row)
+    half_extent: tuple[float, float]  # px: half width and height of the disc's box (1 disc radius)
+    reach: float                      # the drawn box, in disc radii
+    feature_px: float                 # INNER[0] disc radii, px (picks the tail's canvas level)
+    unit: float                       # px per unit
+    radii: tuple[float, float]        # disc radii, units (the profile's maths is in units)
+    rotation: float                   # radians, counter-clockwise
+    falloff: float                    # power n of the bloom tail
+    white: np.ndarray                 # the core's linear gain, float32 (3,)
+    colour: np.ndarray                # the bloom's linear gain x colour x lamp, float32 (3,); zeros: no bloom
+
+
+def layout(el: dict, ctx) -> LightSourceLayout | None:
     placed = placement(el, ctx, MIN_RADIUS_PX)
     if placed is None:
-        return
+        return None
     gain, sx, sy, unit, center = placed
     extent = reach(el["light_falloff"])
     rotation = element_rotation(el, ctx)
     c, s = math.cos(rotation), math.sin(rotation)
     half_w = math.hypot(sx * c, sy * s) * unit
     half_h = math.hypot(sx * s, sy * c) * unit
-    white = np.full(3, gain, np.float32)
-    colour = element_color(el, ctx) * lamp_rgb(el) * np.float32(gain * el["bloom"]) if el["bloom"] > 0 else None
-    args = (center, unit, sx, sy, rotation, el["light_falloff"], white, colour)
+    colour = (element_color(el, ctx) * lamp_rgb(el) * np.float32(gain * el["bloom"]) if el["bloom"] > 0
+              else np.zeros(3, np.float32))
+    return LightSourceLayout(center=center, half_extent=(half_w, half_h), reach=extent,
+                             feature_px=min(sx, sy) * unit * INNER[0], unit=unit, radii=(sx, sy), rotation=rotation,
+                             falloff=el["light_falloff"], white=np.full(3, gain, np.float32), colour=colour)
+
+
+def draw(lay: LightSourceLayout, canvas) -> None:
+    half_w, half_h = lay.half_extent
     # the disc and the start of its bloom at full resolution ...
-    inner = box_region(canvas, 1, center, half_w * INNER[1], half_h * INNER[1])
-    _draw(inner, *args, part="inner")
+    _draw(box_region(canvas, 1, lay.center, half_w * INNER[1], half_h * INNER[1]), lay, "inner")
     # ... the smooth tail (features >= INNER[0] disc radii) on a coarse level
-    factor = canvas.level_for(min(sx, sy) * unit * INNER[0], 8.0)
-    outer = box_region(canvas, factor, center, half_w * extent, half_h * extent)
-    _draw(outer, *args, part="outer")
+    factor = canvas.level_for(lay.feature_px, SAMPLES)
+    _draw(box_region(canvas, factor, lay.center, half_w * lay.reach, half_h * lay.reach), lay, "outer")

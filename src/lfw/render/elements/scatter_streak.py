@@ -26,6 +26,7 @@ from __future__ import annotations
 COMPONENT = "scattering"  # light scattered around the source
 
 import math
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -144,29 +145,57 @@ def _frame_reach(frame, cx: float, cy: float) -> float:
     return math.hypot(abs(cx - frame.width / 2) + frame.width / 2, abs(cy - frame.height / 2) + frame.height / 2) + 4.0
 
 
-def render(el: dict, ctx, canvas) -> None:
+SAMPLES = 2.5  # canvas samples across a streak's width
+
+
+@dataclass(frozen=True)
+class ScatterStreakLayout:
+    """The streaks in pixel numbers: all :func:`draw` reads."""
+
+    center: tuple[float, float]  # px (column, row)
+    length_px: float             # half length of a streak, px
+    width_px: float              # half width far from the light, px (>= MIN_WIDTH_PX; picks the canvas level)
+    max_half_px: float           # px: what can reach the frame (cuts the strip)
+    angles: np.ndarray           # radians counter-clockwise, one per streak, float64 (n,)
+    widening: float              # extra width near the light
+    falloff: float               # power of the fade along the streak
+    spread: float                # red / blue images shifted across, in streak widths
+    haze: float                  # brightness of the wide haze profile
+    knee: float                  # the fade starts at this fraction of the half length
+    balance: float               # one half x (1 + b), the other x (1 - b)
+    rgb: np.ndarray              # linear gain x colour x lamp, float32 (3,)
+
+
+def layout(el: dict, ctx) -> ScatterStreakLayout | None:
     placed = placement(el, ctx)
     if placed is None:
-        return
+        return None
     gain, sx, sy, unit, center = placed
     length_px = sx * unit
     if length_px < 1.0:
-        return  # shorter than a pixel: no streak
-    width_px = max(sy * unit, MIN_WIDTH_PX)
-    factor = canvas.level_for(width_px, 2.5)
+        return None  # shorter than a pixel: no streak
     cx, cy = center
-    if canvas.region(factor, cx - length_px, cy - length_px, cx + length_px, cy + length_px).empty:
+    return ScatterStreakLayout(
+        center=center, length_px=length_px, width_px=max(sy * unit, MIN_WIDTH_PX),
+        max_half_px=_frame_reach(ctx.frame, cx, cy), angles=streak_angles(el, element_rotation(el, ctx)),
+        widening=float(el["streak_widening"]), falloff=float(el["light_falloff"]),
+        spread=float(el["spectral_spread"]), haze=float(el["streak_haze"]), knee=float(el["streak_knee"]),
+        balance=float(el["streak_balance"]), rgb=(element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)))
+
+
+def draw(lay: ScatterStreakLayout, canvas) -> None:
+    factor = canvas.level_for(lay.width_px, SAMPLES)
+    cx, cy = lay.center
+    if canvas.region(factor, cx - lay.length_px, cy - lay.length_px, cx + lay.length_px, cy + lay.length_px).empty:
         return
-    rgb = (element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)).astype(np.float32)
+    rgb = lay.rgb.astype(np.float32)
     f = float(factor)
-    step_v = min(f, width_px / 3)
-    image, half_u, half_v = strip(length_px, width_px, float(el["streak_widening"]), float(el["light_falloff"]),
-                                  float(el["spectral_spread"]), step_u=f, step_v=step_v,
-                                  haze=float(el["streak_haze"]), knee=float(el["streak_knee"]),
-                                  balance=float(el["streak_balance"]),
-                                  max_half=_frame_reach(ctx.frame, cx, cy))
+    step_v = min(f, lay.width_px / 3)
+    image, half_u, half_v = strip(lay.length_px, lay.width_px, lay.widening, lay.falloff, lay.spread,
+                                  step_u=f, step_v=step_v, haze=lay.haze, knee=lay.knee, balance=lay.balance,
+                                  max_half=lay.max_half_px)
     nv, nu = image.shape[:2]
-    for angle in streak_angles(el, element_rotation(el, ctx)):
+    for angle in lay.angles:
         c, s = math.cos(angle), math.sin(angle)
         for box in bands(cx, cy, angle, half_u, half_v, factor):
             region = canvas.region(factor, *box)

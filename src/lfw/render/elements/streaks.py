@@ -15,6 +15,7 @@ from __future__ import annotations
 COMPONENT = "scattering"  # light scattered around the source
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -23,7 +24,7 @@ from lfw.render.context import (
     gain_and_scale, element_center, element_color, element_rotation, shape_curve,
 )
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
-from lfw.render.elements._grid import add_rgb, box_region, offsets_units
+from lfw.render.elements._grid import add_rgb, box_region, offsets_px
 
 PROPERTIES = {
     "streaks_count": integer(1, 1, 30, "bars through the light (2 rays each)"),
@@ -53,53 +54,77 @@ def streak_angles(el: dict, rotation: float) -> tuple[np.ndarray, np.ndarray]:
     return np.fmod(np.asarray(angles, float), 2 * math.pi), np.maximum(np.asarray(lengths, float), 0.0)
 
 
-def render(el: dict, ctx, canvas) -> None:
+ANGLE_BINS = 8192      # angular table resolution (a power of two)
+DISTANCE_BINS = 16384  # log-spaced radial table: neighbouring bins differ by < 0.1 % in distance
+SAMPLES = 2.5  # canvas samples across a ray's angular width (at one unit from the light)
+
+
+@dataclass(frozen=True)
+class StreaksLayout:
+    """The streaks in pixel numbers: all :func:`draw` reads."""
+
+    center: tuple[float, float]  # px (column, row)
+    reach_px: float              # px: half the drawn box (1.05 ray lengths)
+    feature_px: float            # a ray's width one unit from the light, px (picks the canvas level)
+    unit: float                  # px per unit
+    length: float                # ray length, units (the profile's maths is in units)
+    width: float                 # angular half width (tan) of a ray
+    angles: np.ndarray           # radians, one per streak, float64 (n,)
+    lengths: np.ndarray          # length factor of each streak, > 0, float64 (n,); none: nothing to draw
+    falloff: float               # power of the fade along a ray (light_falloff)
+    interpolation: int           # curve of the ray's end fade (0 = smooth)
+    rgb: np.ndarray              # linear gain x colour, float32 (3,)
+
+
+def layout(el: dict, ctx) -> StreaksLayout | None:
     visible = gain_and_scale(el, ctx)
     if visible is None:
-        return
+        return None
     gain, sx, sy = visible
-    rgb = element_color(el, ctx) * gain
-    frame = ctx.frame
-    unit = frame.unit
+    unit = ctx.frame.unit
     w = max(1e-4, ANGULAR * sy / sx)
-    factor = canvas.level_for(w * unit, 2.5)
-    center = frame.to_px(*element_center(el, ctx))
+    center = ctx.frame.to_px(*element_center(el, ctx))
     reach_px = sx * unit * 1.05
-    region = box_region(canvas, factor, center, reach_px, reach_px)
-    if region.empty:
-        return
-    dx, dy = offsets_units(region, center, unit)
-    d2 = dx * dx + dy * dy
-    eps = 0.5 * factor / unit
-    d = np.sqrt(np.maximum(d2, eps * eps)).astype(np.float32)
-    p = el["light_falloff"]
     angles, lengths = streak_angles(el, element_rotation(el, ctx))
     keep = lengths > 1e-6
-    if not keep.any():
-        return
-    angles, lengths = angles[keep], lengths[keep]
+    return StreaksLayout(center=center, reach_px=reach_px, feature_px=w * unit, unit=unit, length=sx, width=w,
+                         angles=angles[keep], lengths=lengths[keep], falloff=el["light_falloff"],
+                         interpolation=el["interpolation"], rgb=element_color(el, ctx) * gain)
+
+
+def profile(lay: StreaksLayout, dx: np.ndarray, dy: np.ndarray, spacing_px: float = 1.0) -> np.ndarray:
+    """Brightness at pixel offsets ``dx``, ``dy`` from the centre (x right, y up), sampled
+    every ``spacing_px`` pixels (the core is capped within half a sample)."""
+    unit = lay.unit
+    dx, dy = dx / unit, dy / unit
+    d2 = dx * dx + dy * dy
+    eps = 0.5 * spacing_px / unit
+    d = np.sqrt(np.maximum(d2, eps * eps)).astype(np.float32)
+    p, sx, w = lay.falloff, lay.length, lay.width
+    angles, lengths = lay.angles, lay.lengths
     theta = np.arctan2(dy, dx)
     if np.allclose(lengths, lengths[0]):
         # Separable: one angular profile (a table over the angle) times one radial profile.
         table = angular_table(angles, w)
-        total = table[_angle_index(theta, len(table))] * _radial(d, sx * lengths[0], p, el["interpolation"])
-    else:
-        # A sum of separable terms, each one angular and one radial table lookup per pixel
-        # (the radial table is log-spaced in d): the cost stays bounded with 30 streaks.
-        a_index = _angle_index(theta, ANGLE_BINS)
-        d_index, d_grid = _log_distance_index(d, eps, float(d.max()))
-        total = np.zeros(d.shape, np.float32)
-        for angle, length in zip(angles, lengths):
-            a_table = angular_table(np.array([angle]), w, ANGLE_BINS)
-            r_table = _radial(d_grid, sx * length, p, el["interpolation"]).astype(np.float32)
-            total += a_table[a_index] * r_table[d_index]
-    add_rgb(region, total, rgb)
+        return table[_angle_index(theta, len(table))] * _radial(d, sx * lengths[0], p, lay.interpolation)
+    # A sum of separable terms, each one angular and one radial table lookup per pixel
+    # (the radial table is log-spaced in d): the cost stays bounded with 30 streaks.
+    a_index = _angle_index(theta, ANGLE_BINS)
+    d_index, d_grid = _log_distance_index(d, eps, float(d.max()))
+    total = np.zeros(d.shape, np.float32)
+    for angle, length in zip(angles, lengths):
+        a_table = angular_table(np.array([angle]), w, ANGLE_BINS)
+        r_table = _radial(d_grid, sx * length, p, lay.interpolation).astype(np.float32)
+        total += a_table[a_index] * r_table[d_index]
+    return total
 
 
-ANGLE_BINS = 8192      # angular table resolution (a power of two)
-DISTANCE_BINS = 16384  # log-spaced radial table: neighbouring bins differ by < 0.1 % in distance
-
-
+def draw(lay: StreaksLayout, canvas) -> None:
+    factor = canvas.level_for(lay.feature_px, SAMPLES)
+    region = box_region(canvas, factor, lay.center, lay.reach_px, lay.reach_px)
+    if region.empty or not len(lay.lengths):
+        return
+    add_rgb(region, profile(lay, *offsets_px(region, lay.center), factor), lay.rgb)
 def _angle_index(theta: np.ndarray, bins: int) -> np.ndarray:
     """Table bin of each angle (radians, -pi..pi); -pi and +pi share a bin."""
     index = ((theta + np.float32(math.pi)) * np.float32(bins / (2 * math.pi)) + np.float32(0.5)).astype(np.int32)

@@ -13,10 +13,12 @@ from __future__ import annotations
 
 COMPONENT = "scattering"  # light scattered around the source
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from lfw.render.context import element_color, element_rotation, placement
-from lfw.render.elements._grid import offsets_units, rotate
+from lfw.render.elements._grid import offsets_px, rotate
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 
@@ -40,21 +42,54 @@ def glare_profile(r: np.ndarray, falloff: float) -> np.ndarray:
         return 1.0 / (1.0 + r ** np.float32(falloff))
 
 
-def render(el: dict, ctx, canvas) -> None:
+SAMPLES = 2.0  # canvas samples across the (smallest) knee
+
+
+@dataclass(frozen=True)
+class VeilingGlareLayout:
+    """One veiling glare in pixel numbers: all :func:`draw` reads (it covers the whole frame)."""
+
+    center: tuple[float, float]  # px (column, row)
+    feature_px: float            # the smallest knee radius, px (picks the canvas level)
+    unit: float                  # px per unit
+    knee: tuple[float, float]    # knee radii r0, units (the profile's maths is in units)
+    rotation: float              # radians, counter-clockwise
+    falloff: float               # power n of the tail
+    spread: float                # chromatic spread: R, G, B knees x (1 + s, 1, 1 - s)
+    rgb: np.ndarray              # linear gain x colour x lamp, float32 (3,)
+
+
+def layout(el: dict, ctx) -> VeilingGlareLayout | None:
     placed = placement(el, ctx, MIN_KNEE_PX)
     if placed is None:
-        return
+        return None
     gain, sx, sy, unit, center = placed
     spread = el["chromatic_spread"]  # a float (sampling makes every float property one)
-    knee_px = min(sx, sy) * unit * (1 - spread)
-    region = canvas.whole(canvas.level_for(knee_px, 2.0))
+    return VeilingGlareLayout(center=center, feature_px=min(sx, sy) * unit * (1 - spread), unit=unit, knee=(sx, sy),
+                              rotation=element_rotation(el, ctx), falloff=el["light_falloff"], spread=spread,
+                              rgb=element_color(el, ctx) * lamp_rgb(el) * np.float32(gain))
+
+
+def profile(lay: VeilingGlareLayout, dx: np.ndarray, dy: np.ndarray, channel: int) -> np.ndarray:
+    """Brightness of colour ``channel`` (0 red .. 2 blue) at pixel offsets ``dx``, ``dy``
+    from the centre (x right, y up), before the gain."""
+    return glare_profile(_knee_radii(lay, dx, dy) / np.float32(_stretch(lay)[channel]), lay.falloff)
+
+
+def _knee_radii(lay: VeilingGlareLayout, dx, dy) -> np.ndarray:
+    u, v = rotate(dx / lay.unit, dy / lay.unit, lay.rotation)
+    return np.sqrt((u / np.float32(lay.knee[0])) ** 2 + (v / np.float32(lay.knee[1])) ** 2)
+
+
+def _stretch(lay: VeilingGlareLayout) -> tuple[float, float, float]:
+    return 1 + lay.spread, 1.0, 1 - lay.spread
+
+
+def draw(lay: VeilingGlareLayout, canvas) -> None:
+    region = canvas.whole(canvas.level_for(lay.feature_px, SAMPLES))
     if region.empty:
         return
-    dx, dy = offsets_units(region, center, unit)
-    u, v = rotate(dx, dy, element_rotation(el, ctx))
-    r = np.sqrt((u / np.float32(sx)) ** 2 + (v / np.float32(sy)) ** 2)
-    rgb = element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)
-    n = el["light_falloff"]
-    for ch, stretch in enumerate((1 + spread, 1.0, 1 - spread)):
-        if rgb[ch] != 0:
-            region.pixels[..., ch] += glare_profile(r / np.float32(stretch), n) * np.float32(rgb[ch])
+    r = _knee_radii(lay, *offsets_px(region, lay.center))
+    for ch, stretch in enumerate(_stretch(lay)):
+        if lay.rgb[ch] != 0:
+            region.pixels[..., ch] += glare_profile(r / np.float32(stretch), lay.falloff) * np.float32(lay.rgb[ch])

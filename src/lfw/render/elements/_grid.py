@@ -14,21 +14,11 @@ COMPLETION = {  # read by arc_mask's callers
 }
 
 
-def offsets_units(region: Region, center_px: tuple[float, float], unit: float):
-    """Offsets of a region's sample centres from ``center_px``, in units (y up).
-
-    Returns ``dx`` with shape (1, w) and ``dy`` with shape (h, 1).
-    """
-    dx = ((region.xs - center_px[0]) / unit)[None, :]
-    dy = ((center_px[1] - region.ys) / unit)[:, None]
-    return dx, dy
-
-
 def offsets_px(region: Region, center_px: tuple[float, float]):
     """Offsets of a region's sample centres from ``center_px``, in pixels (x right, y up).
 
-    Returns ``dx`` with shape (1, w) and ``dy`` with shape (h, 1); ``dx / unit``
-    is :func:`offsets_units` (the same float32 values).
+    Returns ``dx`` with shape (1, w) and ``dy`` with shape (h, 1) (float32); a kernel
+    divides by its layout's ``unit`` (px per unit) for offsets in units.
     """
     return (region.xs - center_px[0])[None, :], (center_px[1] - region.ys)[:, None]
 

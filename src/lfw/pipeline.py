@@ -14,7 +14,7 @@ the editor, :class:`lfw.torch.FlareDataset` and :class:`lfw.albumentations.LensF
 
 Random streams: every draw comes from a named stream of the sample seed.
 ``light_count`` (how many lights) and ``origin`` (a light's position, of the
-light's own seed) are :data:`STREAMS`; light ``j > 0`` has its own seed
+light's own seed) are streams of :mod:`lfw.streams`; light ``j > 0`` has its own seed
 ``sample_seed(seed, j)`` (light 0: the sample seed); each light's spec draws
 each property from its own stream (:func:`lfw.spec.sample_spec`: keyed by
 element index and property name). Adding a light, an element or a range never
@@ -28,18 +28,11 @@ import numpy as np
 
 from lfw.origins import centre_origin, random_origin
 from lfw.spec import FlareSpec, FlareTemplate, sample_seed, sample_spec
+from lfw.streams import stream
 
 ORIGIN_MODES = ("random", "fixed", "auto", "centre")
 COLOR_MODES = ("spec", "auto")
 
-#: named random streams of a seed -> salt (the values of earlier releases, so
-#: outputs for a seed are unchanged)
-STREAMS = {"light_count": 0x11A7, "origin": 0x0121}
-
-
-def stream(seed: int, name: str) -> np.random.Generator:
-    """The generator of stream ``name`` (one of :data:`STREAMS`) of ``seed``."""
-    return np.random.default_rng([int(seed) & 0xFFFFFFFFFFFFFFFF, STREAMS[name]])
 
 
 @dataclass(frozen=True)
@@ -137,7 +130,7 @@ def light_count(seed: int, lights: tuple[int, int]) -> int:
     lo, hi = int(lights[0]), int(lights[1])
     if lo >= hi:
         return lo
-    return int(stream(seed, "light_count").integers(lo, hi + 1))
+    return int(stream("light_count", seed).integers(lo, hi + 1))
 
 
 def light_seed(seed: int, j: int) -> int:
@@ -166,9 +159,9 @@ def plan_light_sources(seed: int, options: SampleOptions, width: int, height: in
         if j < len(placed):
             origin, lamp = placed[j]
         elif j == 0 and mode == "centre":
-            origin, lamp = centre_origin(stream(ls, "origin"), width, height), None
+            origin, lamp = centre_origin(stream("origin", ls), width, height), None
         else:
-            origin, lamp = random_origin(stream(ls, "origin"), width, height, options.outside_image), None
+            origin, lamp = random_origin(stream("origin", ls), width, height, options.outside_image), None
         out.append((ls, origin, lamp))
     return out
 

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lfw.streams import stream
+
 
 @dataclass(frozen=True)
 class ApertureSpec:
@@ -158,18 +160,6 @@ def defocus_phase(size: int, waves: float, fill: float = 1.0) -> np.ndarray:
     return np.exp(2j * np.pi * waves * rho2).astype(np.complex64)
 
 
-#: the aperture's named random streams: dust specks and scratches draw apart, so
-#: changing ``dust_count`` moves no scratch (``dust`` keeps the seed's own stream)
-APERTURE_STREAMS = {"dust": None, "scratches": 0x5C7A7C}
-
-
-def aperture_stream(seed: int, name: str) -> np.random.Generator:
-    """The generator of stream ``name`` (see :data:`APERTURE_STREAMS`) of an aperture seed."""
-    salt = APERTURE_STREAMS[name]
-    seed = int(seed) & 0xFFFFFFFFFFFFFFFF
-    return np.random.default_rng(seed if salt is None else [seed, salt])
-
-
 def make_pupil(spec: ApertureSpec, defocus_waves: float | None = None) -> np.ndarray:
     """Complex pupil (size, size) complex64 built from `spec`.
 
@@ -177,10 +167,10 @@ def make_pupil(spec: ApertureSpec, defocus_waves: float | None = None) -> np.nda
     """
     mask = aperture_mask(spec.size, spec.blades, spec.roundness, spec.rotation, spec.fill)
     if spec.dust_count:
-        mask = add_dust(mask, aperture_stream(spec.seed, "dust"), spec.dust_count, spec.dust_radius,
+        mask = add_dust(mask, stream("aperture.dust", spec.seed), spec.dust_count, spec.dust_radius,
                         spec.dust_opacity, spec.fill)
     if spec.scratch_count:
-        mask = add_scratches(mask, aperture_stream(spec.seed, "scratches"), spec.scratch_count,
+        mask = add_scratches(mask, stream("aperture.scratches", spec.seed), spec.scratch_count,
                              spec.scratch_width, spec.scratch_opacity, spec.fill)
     waves = spec.defocus_waves if defocus_waves is None else defocus_waves
     if waves == 0.0:

@@ -34,6 +34,7 @@ import numpy as np
 
 from .coating import MULTI_LAYER, stack_reflectance
 from .lens import D_LINE_NM, Lens, back_focal_distance, effective_focal_length, refractive_index
+from lfw.streams import stream
 
 RGB_WAVELENGTHS = (610.0, 550.0, 465.0)
 MGF2_INDEX = 1.38
@@ -185,7 +186,7 @@ def surface_designs(count: int, design_nm: float, spread_nm: float, seed: int) -
     """Design wavelength (nm) of each surface's coating: design_nm +- spread_nm, seeded."""
     if spread_nm <= 0:
         return np.full(count, float(design_nm))
-    u = np.random.default_rng([int(seed), 0x6C47]).uniform(-1.0, 1.0, count)
+    u = stream("coating.designs", seed).uniform(-1.0, 1.0, count)
     return float(design_nm) + float(spread_nm) * u
 
 

@@ -14,17 +14,14 @@ from lfw.spec.model import FlareSpec, FlareTemplate
 from lfw.spec.parse import resolve_texture_path
 from lfw.spec.properties import GLOBAL, element_props
 from lfw.spec.values import HSV, RGB, Choice, is_random, sample_value
+from lfw.streams import property_stream
 
 _GLOBAL_SLOT = 1 << 20
 
 
-def _stream(seed: int, slot: int, name: str) -> np.random.Generator:
-    return np.random.default_rng([seed & 0xFFFFFFFFFFFFFFFF, slot, zlib.crc32(name.encode())])
-
-
 def _concrete(value, seed, slot, name):
     if is_random(value):
-        return sample_value(value, _stream(seed, slot, name))
+        return sample_value(value, property_stream(seed, slot, name))
     if isinstance(value, RGB):
         return tuple(float(c) for c in value.components[:3])
     if isinstance(value, HSV):  # a fixed HSV colour: converted, no draws

@@ -14,6 +14,8 @@ import re
 import cv2
 import numpy as np
 
+from lfw.streams import DIRT_KEY_BASE, stream
+
 _DIRT = re.compile(r"^lens_dirt_(\d+)\.(png|jpg)$", re.IGNORECASE)
 DIRT_VARIANTS = 4
 
@@ -38,7 +40,7 @@ def dirt_texture(name: str, width: int = 1024, height: int = 576) -> np.ndarray:
     4: smudges and scratches.
     """
     n = int(_DIRT.match(name).group(1))
-    rng = np.random.default_rng(1000 + n)
+    rng = stream("dirt.texture", DIRT_KEY_BASE + n)
     orbs, max_r, specks, smudges, fibres, scratches = _RECIPES[n]
     k = width / 1024.0
     img = np.zeros((height, width), np.float32)

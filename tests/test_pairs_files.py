@@ -253,3 +253,19 @@ def test_gt_light_writes_png_even_for_a_jpeg_source(tmp_path):
     assert main(["gen", "-s", str(src), "-o", str(out), "--pairs", "--gt-light", "--seed", "1", "--workers", "1"]) == 0
     rec = json.loads((out / "metadata.jsonl").read_text())
     assert rec["gt_file_name"] == "gt/s0.png" and (out / "gt" / "s0.png").is_file()
+
+
+@pytest.mark.parametrize("level", [0, 1])
+def test_pairs_write_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_path, monkeypatch, photo_folder, level):
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    from lfw.dataset import generate
+    monkeypatch.setattr(kernels, "COMPILE_MIN_SAMPLES", 1)  # compiled even for this small run
+    generate(photo_folder, tmp_path / "compiled", "default", seed=3, workers=1, pairs=True, hdr=True, png_level=level)
+    monkeypatch.setenv("LFW_NO_NUMBA", "1")
+    generate(photo_folder, tmp_path / "numpy", "default", seed=3, workers=1, pairs=True, hdr=True, png_level=level)
+    files = sorted(p.relative_to(tmp_path / "compiled") for p in (tmp_path / "compiled").rglob("*.*")
+                   if p.name != "metadata.jsonl")
+    assert len(files) == 3 * 5
+    for rel in files:
+        assert (tmp_path / "compiled" / rel).read_bytes() == (tmp_path / "numpy" / rel).read_bytes(), rel

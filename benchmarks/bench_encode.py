@@ -70,8 +70,8 @@ def main() -> None:
 
     def flare_level0():
         png = layout(h, w, 3, np.uint16)
-        flare16_mask(flare, png)
-        return finish(png)
+        adler, _ = flare16_mask(flare, png)
+        return finish(png, adler)
 
     rows = [("input JPEG q95", enc(flared, ".jpg", [cv2.IMWRITE_JPEG_QUALITY, 95])),
             ("input PNG, lfw level 0 (stored)", lambda: encode_rgb(flared_rgb, ".png", png_level=0)),

@@ -12,7 +12,7 @@ from PIL import Image
 from lfw.cli.main import main
 from lfw.colorspace import encode_srgb16, srgb16_code_tables, srgb16_codes, srgb16_formula
 from lfw.lights import light_mask
-from lfw.pngstore import encode_stored_png, finish, layout
+from lfw.pngstore import adler32, encode_stored_png, finish, layout
 from lfw.render import kernels
 
 
@@ -84,10 +84,11 @@ def test_flare_pass_gives_the_encode_and_the_light_mask_exactly(path):
     assert np.array_equal(codes, srgb16_formula(flare)[..., ::-1])
     assert np.array_equal(mask, light_mask(flare)) and mask[1, 1] == 255 and 0 < mask.mean() < 255
     png = layout(37, 53, 3, np.uint16)
-    none, mask2 = kernels.flare16_mask(flare, png)
-    assert none is None and np.array_equal(mask2, mask)
-    decoded = cv2.imdecode(np.frombuffer(finish(png), np.uint8), cv2.IMREAD_UNCHANGED)
-    assert np.array_equal(decoded, codes)
+    adler, mask2 = kernels.flare16_mask(flare, png)
+    assert np.array_equal(mask2, mask) and adler == adler32(png)  # the kernel's checksum is zlib's
+    data = finish(png, adler)
+    assert np.array_equal(cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED), codes)
+    assert np.array_equal(np.asarray(Image.open(io.BytesIO(bytes(data)))), (codes[..., ::-1] >> 8).astype(np.uint8))
 
 
 def read_both(data):

@@ -120,12 +120,20 @@ def fill_rows(png: StoredPng, pixels: np.ndarray) -> None:
         start += rows
 
 
-def finish(png: StoredPng) -> memoryview:
-    """Write the Adler-32 of the rows and the IDAT chunk's CRC; -> the file (read-only)."""
-    buf = png.buffer
+def adler32(png: StoredPng) -> int:
+    """The zlib Adler-32 of the rows (filter bytes and pixels) as filled in."""
     adler = 1
     for b0, b1 in png.blocks.tolist():
-        adler = zlib.adler32(buf[b0:b1], adler)
+        adler = zlib.adler32(png.buffer[b0:b1], adler)
+    return adler
+
+
+def finish(png: StoredPng, adler: int | None = None) -> memoryview:
+    """Write the Adler-32 of the rows (``adler``, when the code that filled
+    them computed it; else :func:`adler32`) and the IDAT chunk's CRC;
+    -> the file (read-only)."""
+    buf = png.buffer
+    adler = adler32(png) if adler is None else int(adler)
     end = png.idat_end
     buf[end - 4:end] = np.frombuffer(struct.pack(">I", adler), np.uint8)
     buf[end:end + 4] = np.frombuffer(struct.pack(">I", zlib.crc32(buf[png.idat_type:end])), np.uint8)

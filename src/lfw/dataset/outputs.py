@@ -152,8 +152,9 @@ def _flare_and_mask_files(flare: np.ndarray, level: int) -> tuple:
     from lfw.render.kernels import flare16_mask
 
     png = layout(flare.shape[0], flare.shape[1], 3, np.uint16) if level == 0 else None
-    codes, mask = flare16_mask(flare, png)
-    flare_file = finish(png) if png is not None else encode_bgr(codes, ".png", png_level=level)
+    codes_or_adler, mask = flare16_mask(flare, png)
+    flare_file = finish(png, codes_or_adler) if png is not None else encode_bgr(codes_or_adler, ".png",
+                                                                                png_level=level)
     return flare_file, encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
 
 

@@ -176,13 +176,18 @@ def flare16_mask(values, width, out, row_offsets, png, mask, table, thresholds, 
     (uint16) from ``row_offsets[y]`` for row y: with ``png`` in RGB order and
     byte-swapped (big-endian on this little-endian machine), else in BGR
     order; ``mask`` 255 where the float32 luminance ``(r * wr + g * wg) + b * wb``
-    is >= ``limit``, else 0."""
+    is >= ``limit``, else 0. Returns, for ``png``, the zlib Adler-32 of the
+    rows as the file holds them (a filter byte 0, then the big-endian
+    samples), else 1."""
     bits = values.view(np.int32)
     top = np.int32(table.size - 1)
     wr, wg, wb = weights[0], weights[1], weights[2]
+    a = np.int64(1)
+    b = np.int64(0)
     for y in range(row_offsets.size):
         row = row_offsets[y]
         p0 = y * width
+        b += a  # the row's filter byte, 0
         for x in range(width):
             i = 3 * (p0 + x)
             lum = values[i] * wr + values[i + 1] * wg
@@ -190,16 +195,23 @@ def flare16_mask(values, width, out, row_offsets, png, mask, table, thresholds, 
             mask[p0 + x] = 255 if lum >= limit else 0
             o = row + 3 * x
             for ch in range(3):
-                b = min(max((bits[i + ch] >> shift) - base, np.int32(0)), top)
-                c = np.int32(table[b])
+                k = min(max((bits[i + ch] >> shift) - base, np.int32(0)), top)
+                c = np.int32(table[k])
                 v = values[i + ch]
                 c += np.int32(v >= thresholds[c + np.int32(1)])
                 if v != v:
                     c = 0
                 if png:
                     out[o + ch] = ((c & 0xFF) << 8) | (c >> 8)
+                    a += c >> 8
+                    b += a
+                    a += c & 0xFF
+                    b += a
                 else:
                     out[o + 2 - ch] = c
+        a %= 65521  # a row is at most 65,535 bytes: no overflow in between
+        b %= 65521
+    return (b << 16) | a if png else np.int64(1)
 
 
 flare16_mask = _jit(flare16_mask)

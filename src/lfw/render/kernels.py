@@ -159,13 +159,14 @@ def encode_srgb16(linear: np.ndarray, out: np.ndarray) -> None:
         flat_out[s:s + BAND_VALUES] = srgb16_codes(values[s:s + BAND_VALUES])
 
 
-def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.ndarray | None, np.ndarray]:
+def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.ndarray | int, np.ndarray]:
     """The flare file's pixels and the light-core mask of the float32 RGB layer
     ``flare``, in one pass (what ``--pairs`` writes to ``flare/`` and ``mask/``).
 
     -> (16-bit sRGB codes in BGR order, uint16 (H, W, 3), as OpenCV writes
-    them; or None when ``png``, a :class:`lfw.pngstore.StoredPng` of the
-    layer's size, was given: the codes are then written into its rows;
+    them; or, when ``png`` (a 16-bit :class:`lfw.pngstore.StoredPng` of the
+    layer's size) is given, the codes are written into its rows and this is
+    the Adler-32 of those rows, for :func:`lfw.pngstore.finish`;
     mask, uint8 (H, W): 255 where the luminance is >= ``limit``). The codes
     equal ``encode_srgb16(flare)`` and the mask :func:`lfw.lights.light_mask`
     exactly.
@@ -181,18 +182,18 @@ def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.nd
             out, offsets = uint16_view(png)
         else:
             out, offsets = codes.reshape(-1), np.arange(h, dtype=np.int64) * (w * 3)
-        k.flare16_mask(flare.reshape(-1), w, out, offsets, png is not None, mask.reshape(-1), *_tables16(tables),
-                       np.array(REC709_LUMINANCE, np.float32), np.float32(limit))
-        return codes, mask
+        adler = k.flare16_mask(flare.reshape(-1), w, out, offsets, png is not None, mask.reshape(-1),
+                               *_tables16(tables), np.array(REC709_LUMINANCE, np.float32), np.float32(limit))
+        return (int(adler) if png is not None else codes), mask
     from lfw.lights import light_mask
-    from lfw.pngstore import fill_rows
+    from lfw.pngstore import adler32, fill_rows
     rgb = np.empty((h, w, 3), np.uint16)
     encode_srgb16(flare, rgb)
+    mask[...] = light_mask(flare, limit)
     if png is not None:
         fill_rows(png, rgb)
-    else:
-        codes[...] = rgb[..., ::-1]
-    mask[...] = light_mask(flare, limit)
+        return adler32(png), mask
+    codes[...] = rgb[..., ::-1]
     return codes, mask
 
 

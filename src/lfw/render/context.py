@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -107,9 +108,23 @@ def gain_and_scale(el: dict, ctx: FlareContext) -> tuple[float, float, float] | 
     return gain, sx, sy
 
 
-def placement(el: dict, ctx: FlareContext, min_size_px: float = 0.0):
-    """(gain, scale_x, scale_y in units, pixels per unit, centre in pixels), or None when
-    the element adds no light: what most elements need first. Sizes below
+class Placement(NamedTuple):
+    """Where and how bright an element is: what most layouts need first."""
+
+    gain: float                  # linear brightness factor
+    sx: float                    # scale_x, units
+    sy: float                    # scale_y, units
+    unit: float                  # px per unit
+    center: tuple[float, float]  # px (column, row)
+
+    @property
+    def radius_px(self) -> float:
+        """The smaller radius, px."""
+        return min(self.sx, self.sy) * self.unit
+
+
+def placement(el: dict, ctx: FlareContext, min_size_px: float = 0.0) -> Placement | None:
+    """The element's :class:`Placement`, or None when it adds no light. Sizes below
     ``min_size_px`` pixels are raised to it."""
     visible = gain_and_scale(el, ctx)
     if visible is None:
@@ -118,7 +133,7 @@ def placement(el: dict, ctx: FlareContext, min_size_px: float = 0.0):
     unit = ctx.frame.unit
     if min_size_px > 0:
         sx, sy = max(sx, min_size_px / unit), max(sy, min_size_px / unit)
-    return gain, sx, sy, unit, ctx.frame.to_px(*element_center(el, ctx))
+    return Placement(gain, sx, sy, unit, ctx.frame.to_px(*element_center(el, ctx)))
 
 
 def shape_curve(v: np.ndarray, mode: int) -> np.ndarray:

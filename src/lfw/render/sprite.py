@@ -47,14 +47,21 @@ SAMPLES = 3  # canvas samples across the sprite's softest edge
 
 
 @dataclass(frozen=True)
-class SpriteLayout:
-    """One textured sprite in pixel numbers: all :func:`draw_sprite` reads."""
+class Textured:
+    """Where a texture is drawn, in pixels: the fields every sprite-like layout
+    starts with (GHOSTS' and LENS_GHOSTS' sprites, IMAGE)."""
 
     texture: str                   # built-in texture name or image path
     center: tuple[float, float]    # px (column, row)
     radii_px: tuple[float, float]  # px: the texture's square covers [-r, r] in both axes
     rotation: float                # radians, counter-clockwise
     rgb: np.ndarray                # linear gain x colour (3,)
+
+
+@dataclass(frozen=True)
+class SpriteLayout(Textured):
+    """One textured sprite in pixel numbers: all :func:`draw_sprite` reads."""
+
     softness: float                # optical edge width, fraction of the radius (quantised to 0.025)
     rim: float                     # brighter band inside the edge (quantised to 0.05)
 

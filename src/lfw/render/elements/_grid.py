@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -12,6 +13,27 @@ COMPLETION = {  # read by arc_mask's callers
     "circular_completion": number(0.0, 0.0, 1.0, "fraction of the circle cut away"),
     "completion_feather": number(0.0, 0.0, 1.0, "softness of the cut", needs={"circular_completion": 0.5}),
 }
+
+
+@dataclass(frozen=True)
+class Placed:
+    """Where a box-shaped element sits, in pixels: the fields every such layout
+    starts with (GLOW, RING, HOOP, IRIS, CAUSTIC, LIGHT_SOURCE add their own)."""
+
+    center: tuple[float, float]       # px (column, row)
+    half_extent: tuple[float, float]  # px: half width and height of the drawn box
+    feature_px: float                 # finest detail, px (picks the canvas level)
+    unit: float                       # px per unit
+    radii: tuple[float, float]        # the shape's radii, units (the profile's maths is in units)
+    rotation: float                   # radians, counter-clockwise
+
+
+def box_fields(center, unit: float, radii, reach: float, feature_px: float, rotation: float) -> dict:
+    """:class:`Placed`'s fields for a shape of ``radii`` (units) at ``center`` (px),
+    drawn out to ``reach`` radii (the box), finest detail ``feature_px``."""
+    sx, sy = radii
+    return dict(center=center, half_extent=(sx * unit * reach, sy * unit * reach), feature_px=feature_px,
+                unit=unit, radii=(sx, sy), rotation=rotation)
 
 
 def offsets_px(region: Region, center_px: tuple[float, float]):
@@ -26,6 +48,12 @@ def offsets_px(region: Region, center_px: tuple[float, float]):
 def box_region(canvas: Canvas, factor: int, center_px, half_w_px: float, half_h_px: float) -> Region:
     cx, cy = center_px
     return canvas.region(factor, cx - half_w_px, cy - half_h_px, cx + half_w_px, cy + half_h_px)
+
+
+def placed_region(canvas: Canvas, lay: Placed, samples: int) -> Region:
+    """The canvas window of ``lay``'s box, at the level that gives ``samples``
+    samples across its finest detail (``region.factor`` is that level)."""
+    return box_region(canvas, canvas.level_for(lay.feature_px, samples), lay.center, *lay.half_extent)
 
 
 def rotate(dx, dy, angle: float):

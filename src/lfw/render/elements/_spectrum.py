@@ -1,6 +1,8 @@
 """The rainbow tint of RING, HOOP, IRIS and CAUSTIC (``use_spectrum`` and friends)."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from lfw.render.context import shape_curve, spectrum
@@ -15,6 +17,14 @@ SPECTRUM = {
                               ui=(0.0, 10.0), needs=_ON),
     "spectrum_interpolation": choice(0, CURVES, "hue curve across the rainbow", needs=_ON),
 }
+
+
+@dataclass(frozen=True)
+class Tinted:
+    """The colour fields of a layout with a rainbow tint (RING, HOOP, IRIS, CAUSTIC)."""
+
+    rgb: np.ndarray                     # linear gain x colour, float32 (3,)
+    spectrum: tuple[float, float, int]  # rainbow tint (see spectrum_tint)
 
 
 def spectrum_tint(el: dict) -> tuple[float, float, int]:

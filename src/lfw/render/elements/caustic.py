@@ -20,8 +20,8 @@ import numpy as np
 
 from lfw.render.context import placement, element_color, element_rotation, shape_curve
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, number
-from lfw.render.elements._grid import box_region, offsets_px, rotate
-from lfw.render.elements._spectrum import SPECTRUM, add_tinted, spectrum_tint
+from lfw.render.elements._grid import Placed, box_fields, offsets_px, placed_region, rotate
+from lfw.render.elements._spectrum import SPECTRUM, Tinted, add_tinted, spectrum_tint
 
 CUSP_GAIN = 1.5
 
@@ -52,38 +52,26 @@ SAMPLES = 3  # canvas samples across the line
 
 
 @dataclass(frozen=True)
-class CausticLayout:
+class CausticLayout(Placed, Tinted):
     """One caustic in pixel numbers: all :func:`draw` reads."""
 
-    center: tuple[float, float]       # px (column, row)
-    half_extent: tuple[float, float]  # px: half width and height of the drawn box
-    feature_px: float                 # line width, px (picks the canvas level)
-    unit: float                       # px per unit
-    radii: tuple[float, float]        # curve radii, units (the profile's maths is in units)
     radius_px: float                  # the smaller radius, px
-    rotation: float                   # radians, counter-clockwise
     shape: float                      # 0 circle .. 1 astroid
     thickness: float                  # line width, fraction of the radius
     falloff: float                    # power of the fade across the line
     interpolation: int                # curve of the fade
-    rgb: np.ndarray                   # linear gain x colour, float32 (3,)
-    spectrum: tuple[float, float, int]  # rainbow tint (see _spectrum.spectrum_tint)
 
 
 def layout(el: dict, ctx) -> CausticLayout | None:
     placed = placement(el, ctx)
-    if placed is None:
+    thick = el["caustic_thikness"]
+    if placed is None or placed.radius_px < 0.5 or thick <= 0:
         return None
     gain, sx, sy, unit, center = placed
-    r_px = min(sx, sy) * unit
-    thick = el["caustic_thikness"]
-    if r_px < 0.5 or thick <= 0:
-        return None
+    r_px = placed.radius_px
     reach = 1.0 + thick + 2.0 / r_px
-    half_extent = (sx * unit * reach, sy * unit * reach)
-    return CausticLayout(center=center, half_extent=half_extent, feature_px=max(thick * r_px, 1.0), unit=unit,
-                         radii=(sx, sy), radius_px=r_px, rotation=element_rotation(el, ctx),
-                         shape=float(np.clip(el["caustic_shape"], 0.0, 1.0)), thickness=thick,
+    return CausticLayout(**box_fields(center, unit, (sx, sy), reach, max(thick * r_px, 1.0), element_rotation(el, ctx)),
+                         radius_px=r_px, shape=float(np.clip(el["caustic_shape"], 0.0, 1.0)), thickness=thick,
                          falloff=el["light_falloff"], interpolation=el["interpolation"],
                          rgb=element_color(el, ctx) * gain, spectrum=spectrum_tint(el))
 
@@ -108,9 +96,8 @@ def profile(lay: CausticLayout, dx: np.ndarray, dy: np.ndarray, spacing_px: floa
 
 
 def draw(lay: CausticLayout, canvas) -> None:
-    factor = canvas.level_for(lay.feature_px, SAMPLES)
-    region = box_region(canvas, factor, lay.center, *lay.half_extent)
+    region = placed_region(canvas, lay, SAMPLES)
     if region.empty:
         return
-    value, across = profile(lay, *offsets_px(region, lay.center), factor)
+    value, across = profile(lay, *offsets_px(region, lay.center), region.factor)
     add_tinted(region, value, lay.rgb, lay.spectrum, across)

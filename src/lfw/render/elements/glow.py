@@ -16,7 +16,7 @@ from lfw.render.context import (
     placement, element_color, element_rotation, shape_curve,
 )
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED
-from lfw.render.elements._grid import add_rgb, box_region, offsets_px, rotate
+from lfw.render.elements._grid import Placed, add_rgb, offsets_px, placed_region, rotate
 
 PROPERTIES = {}
 HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
@@ -28,15 +28,9 @@ SAMPLES = 4  # canvas samples across the finest feature (half the smaller radius
 
 
 @dataclass(frozen=True)
-class GlowLayout:
+class GlowLayout(Placed):
     """One glow in pixel numbers: all :func:`draw` reads."""
 
-    center: tuple[float, float]       # px (column, row)
-    half_extent: tuple[float, float]  # px: half width and height of the rotated ellipse's box
-    feature_px: float                 # finest detail, px (picks the canvas level)
-    unit: float                       # px per unit
-    radii: tuple[float, float]        # ellipse radii, units (the profile's maths is in units)
-    rotation: float                   # radians, counter-clockwise
     rgb: np.ndarray                   # linear gain x colour, float32 (3,)
     falloff: float                    # power of the fade (light_falloff)
     interpolation: int                # curve of the fade (shape_curve mode)
@@ -65,7 +59,7 @@ def profile(lay: GlowLayout, dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
 
 
 def draw(lay: GlowLayout, canvas) -> None:
-    region = box_region(canvas, canvas.level_for(lay.feature_px, SAMPLES), lay.center, *lay.half_extent)
+    region = placed_region(canvas, lay, SAMPLES)
     if region.empty:
         return
     add_rgb(region, profile(lay, *offsets_px(region, lay.center)), lay.rgb)

@@ -23,7 +23,7 @@ import numpy as np
 from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
 from lfw.render.elements._grid import offsets_px
-from lfw.render.sprite import warp_texture
+from lfw.render.sprite import Textured, warp_texture
 from lfw.textures import load_texture, texture_mip
 
 MAX_BLUR_SIGMA = 8.0  # px: blurs wider than this run on a texture shrunk to match (same look, bounded cost)
@@ -67,20 +67,15 @@ SAMPLES = 3  # canvas samples across the sprite's softest feature
 
 
 @dataclass(frozen=True)
-class ImageLayout:
+class ImageLayout(Textured):
     """One sprite in pixel numbers: all :func:`draw` reads."""
 
-    texture: str                      # built-in texture name or image path
-    center: tuple[float, float]       # px (column, row)
-    radii_px: tuple[float, float]     # px: the texture's square covers [-r, r] in both axes
-    rotation: float                   # radians, counter-clockwise
     half_extent: tuple[float, float]  # px: half width and height of the (blurred, rotated) box
     feature_px: float                 # finest detail, px (picks the canvas level)
     feather: float                    # blur, percent of the texture width (rounded to 0.001)
     unit: float                       # px per unit
     fade_distance: float              # units; 0 = no fade along the axis
     fade_direction: tuple[float, float]  # unit vector from the light towards the frame centre (y up)
-    rgb: np.ndarray                   # linear gain x colour, float32 (3,)
 
 
 def layout(el: dict, ctx) -> ImageLayout | None:

@@ -27,8 +27,8 @@ import numpy as np
 
 from lfw.render.context import placement, element_color, element_rotation, shape_curve
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number
-from lfw.render.elements._grid import COMPLETION, arc_mask, box_region, offsets_px, rotate
-from lfw.render.elements._spectrum import SPECTRUM, add_tinted, spectrum_tint
+from lfw.render.elements._grid import COMPLETION, Placed, arc_mask, box_fields, offsets_px, placed_region, rotate
+from lfw.render.elements._spectrum import SPECTRUM, Tinted, add_tinted, spectrum_tint
 
 OUTLINE_WIDTH = 0.25  # outline band width (fraction of the radius) at thickness 1
 
@@ -79,16 +79,10 @@ SAMPLES = 3  # canvas samples across the finest feature (edge, outline or ring)
 
 
 @dataclass(frozen=True)
-class IrisLayout:
+class IrisLayout(Placed, Tinted):
     """One iris in pixel numbers: all :func:`draw` reads."""
 
-    center: tuple[float, float]       # px (column, row)
-    half_extent: tuple[float, float]  # px: half width and height of the drawn box
-    feature_px: float                 # finest detail, px (picks the canvas level)
-    unit: float                       # px per unit
-    radii: tuple[float, float]        # circumradii, units (the field's maths is in units)
     radius_px: float                  # the smaller radius, px
-    rotation: float                   # radians, counter-clockwise
     sides: int                        # polygon sides
     roundness: float                  # 0.5 sharp polygon .. 5 circle
     blades: float                     # edge curvature
@@ -100,19 +94,14 @@ class IrisLayout:
     interpolation: int                # curve of the soft edge
     completion: float                 # fraction of the circle cut away
     completion_feather: float         # softness of the cut
-    rgb: np.ndarray                   # linear gain x colour, float32 (3,)
-    spectrum: tuple[float, float, int]  # rainbow tint (see _spectrum.spectrum_tint)
 
 
 def layout(el: dict, ctx) -> IrisLayout | None:
     placed = placement(el, ctx)
-    if placed is None:
+    if placed is None or placed.radius_px < 0.25:
         return None
     gain, sx, sy, unit, center = placed
-    feather = el["iris_feather"]
-    r_px = min(sx, sy) * unit
-    if r_px < 0.25:
-        return None
+    r_px, feather = placed.radius_px, el["iris_feather"]
     outline = el["iris_outline_thikness"] * OUTLINE_WIDTH if el["iris_outline_opacity"] > 0 else 0.0
     rings = int(el["iris_rings_count"]) if el["iris_rings_opacity"] > 0 else 0
     feature = feather * r_px
@@ -121,10 +110,8 @@ def layout(el: dict, ctx) -> IrisLayout | None:
     if rings > 0:
         feature = min(feature, r_px / (rings + 1) / 2)
     reach = 1.0 + max(0.0, el["iris_blades"]) + 0.05
-    half_extent = (sx * unit * reach, sy * unit * reach)
-    return IrisLayout(center=center, half_extent=half_extent, feature_px=max(feature, 1.0), unit=unit,
-                      radii=(sx, sy), radius_px=r_px, rotation=element_rotation(el, ctx),
-                      sides=int(el["iris_count"]), roundness=el["iris_roundness"], blades=el["iris_blades"],
+    return IrisLayout(**box_fields(center, unit, (sx, sy), reach, max(feature, 1.0), element_rotation(el, ctx)),
+                      radius_px=r_px, sides=int(el["iris_count"]), roundness=el["iris_roundness"], blades=el["iris_blades"],
                       feather=feather, outline=outline, outline_opacity=el["iris_outline_opacity"], rings=rings,
                       rings_opacity=el["iris_rings_opacity"], interpolation=el["interpolation"],
                       completion=el["circular_completion"], completion_feather=el["completion_feather"],
@@ -160,9 +147,8 @@ def profile(lay: IrisLayout, dx: np.ndarray, dy: np.ndarray, spacing_px: float =
 
 
 def draw(lay: IrisLayout, canvas) -> None:
-    factor = canvas.level_for(lay.feature_px, SAMPLES)
-    region = box_region(canvas, factor, lay.center, *lay.half_extent)
+    region = placed_region(canvas, lay, SAMPLES)
     if region.empty:
         return
-    value, fc = profile(lay, *offsets_px(region, lay.center), factor)
+    value, fc = profile(lay, *offsets_px(region, lay.center), region.factor)
     add_tinted(region, value, lay.rgb, lay.spectrum, lambda: fc)

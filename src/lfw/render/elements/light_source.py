@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lfw.render.context import element_color, element_rotation, placement
-from lfw.render.elements._grid import add_rgb, box_region, offsets_px, rotate
+from lfw.render.elements._grid import Placed, add_rgb, box_region, offsets_px, rotate
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 
@@ -100,16 +100,11 @@ SAMPLES = 8.0  # coarse-level samples across INNER[0] disc radii
 
 
 @dataclass(frozen=True)
-class LightSourceLayout:
-    """One light source in pixel numbers: all :func:`draw` reads."""
+class LightSourceLayout(Placed):
+    """One light source in pixel numbers: all :func:`draw` reads (:class:`Placed`'s
+    ``half_extent`` is one disc radius, ``feature_px`` INNER[0] disc radii, the tail's level)."""
 
-    center: tuple[float, float]       # px (column, row)
-    half_extent: tuple[float, float]  # px: half width and height of the disc's box (1 disc radius)
     reach: float                      # the drawn box, in disc radii
-    feature_px: float                 # INNER[0] disc radii, px (picks the tail's canvas level)
-    unit: float                       # px per unit
-    radii: tuple[float, float]        # disc radii, units (the profile's maths is in units)
-    rotation: float                   # radians, counter-clockwise
     falloff: float                    # power n of the bloom tail
     white: np.ndarray                 # the core's linear gain, float32 (3,)
     colour: np.ndarray                # the bloom's linear gain x colour x lamp, float32 (3,); zeros: no bloom

@@ -21,8 +21,8 @@ from lfw.render.context import (
     element_center, element_color, element_gain, element_rotation, element_scale, shape_curve,
 )
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
-from lfw.render.elements._grid import COMPLETION, arc_mask, box_region, offsets_px, rotate
-from lfw.render.elements._spectrum import SPECTRUM, add_tinted, spectrum_tint
+from lfw.render.elements._grid import COMPLETION, Placed, arc_mask, box_fields, offsets_px, placed_region, rotate
+from lfw.render.elements._spectrum import SPECTRUM, Tinted, add_tinted, spectrum_tint
 
 PROPERTIES = {
     "ring_ray_count": integer(120, 0, 1000, "dashes around the ring; 0 = continuous", ui=(0.0, 300.0)),
@@ -48,15 +48,9 @@ SAMPLES = 3  # canvas samples across the finest feature (a dash's width or the b
 
 
 @dataclass(frozen=True)
-class RingLayout:
+class RingLayout(Placed, Tinted):
     """One ring (or HOOP) in pixel numbers: all :func:`draw` reads."""
 
-    center: tuple[float, float]       # px (column, row)
-    half_extent: tuple[float, float]  # px: half width and height of the drawn box
-    feature_px: float                 # finest detail, px (picks the canvas level)
-    unit: float                       # px per unit
-    radii: tuple[float, float]        # ring radii, units (the profile's maths is in units)
-    rotation: float                   # radians, counter-clockwise
     gap_angle: float                  # radians: middle of the arc cut
     length: float                     # radial band, fraction of the radius (ring_ray_length)
     dash_widths: np.ndarray           # per dash, fraction of the spacing, float32 (n,); empty = continuous
@@ -67,8 +61,6 @@ class RingLayout:
     interpolation: int                # curve of the radial profile
     completion: float                 # fraction of the circle cut away
     completion_feather: float         # softness of the cut
-    rgb: np.ndarray                   # linear gain x colour, float32 (3,)
-    spectrum: tuple[float, float, int]  # rainbow tint (see _spectrum.spectrum_tint)
 
 
 def layout(el: dict, ctx) -> RingLayout | None:
@@ -89,13 +81,12 @@ def ring_layout(el: dict, ctx, center_units, rotation, gap_angle=None) -> RingLa
     dash_px = el["ring_ray_width"] * 2 * math.pi * min(sx, sy) * unit / n if n > 0 else band_px
     center = ctx.frame.to_px(*center_units)
     reach = 1.0 + length / 2 + 0.1 * el["distortion"]
-    half_extent = (sx * unit * reach, sy * unit * reach)
     j = np.arange(n)
     widths = el["ring_ray_width"] * (1 + (np.abs(cell_noise(el["ring_width_seed"] + j)) - 1) * el["ring_random_width"])
     lens = 1 + (np.abs(cell_noise(el["ring_length_seed"] + 7 * j + 3)) - 1) * el["ring_random_length"]
     return RingLayout(
-        center=center, half_extent=half_extent, feature_px=min(band_px, dash_px), unit=unit, radii=(sx, sy),
-        rotation=rotation, gap_angle=rotation - math.pi / 2 if gap_angle is None else gap_angle, length=length,
+        **box_fields(center, unit, (sx, sy), reach, min(band_px, dash_px), rotation),
+        gap_angle=rotation - math.pi / 2 if gap_angle is None else gap_angle, length=length,
         dash_widths=np.asarray(widths, np.float32).reshape(n), dash_lengths=np.asarray(lens, np.float32).reshape(n),
         distortion=el["distortion"], noise_scale=el["noise_scale"], falloff=el["light_falloff"],
         interpolation=el["interpolation"], completion=el["circular_completion"],
@@ -132,7 +123,7 @@ def profile(lay: RingLayout, dx: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray
 
 
 def draw(lay: RingLayout, canvas) -> None:
-    region = box_region(canvas, canvas.level_for(lay.feature_px, SAMPLES), lay.center, *lay.half_extent)
+    region = placed_region(canvas, lay, SAMPLES)
     if region.empty:
         return
     value, rho = profile(lay, *offsets_px(region, lay.center))

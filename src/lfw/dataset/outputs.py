@@ -7,15 +7,22 @@ Paired layout (``--pairs``), one file per folder with the same stem:
 
 * ``input/<stem>.<fmt>`` the flared image (8-bit sRGB; flare-only on black);
   PNG unless ``--format jpg``;
-* ``gt/<stem>.png``      the clean source exactly as decoded (lossless PNG at
-  the same size; black on black); with ``--gt-light`` the source plus the
-  light-source layer, composited as ``input``;
+* ``gt/<stem>.jpg|.png`` the clean source exactly as decoded, at its own
+  size: the source file itself (a byte copy) where every decoder reads it
+  as those pixels (an 8-bit RGB JPEG or PNG without EXIF rotation:
+  :func:`lfw.imageio.exact_copy_suffix`), else a lossless PNG of the decoded
+  pixels; black on black (one compressed PNG, made once per size); with
+  ``--gt-light`` the source plus the light-source layer, composited as
+  ``input`` (PNG);
 * ``flare/<stem>.png``   the flare layer alone, **16-bit sRGB-encoded** PNG:
-  ``linear_to_srgb(clip(flare, 0, 1)) * 65535``. For ``--composite linear``,
+  :func:`lfw.colorspace.encode_srgb16` of the layer (``rint(65535 *
+  linear_to_srgb(clip(flare, 0, 1)))`` in float32, exactly). For
+  ``--composite linear``,
   ``input == encode_srgb8(decode_srgb8(gt) + srgb_to_linear(flare / 65535))``
   up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
 * ``mask/<stem>.png``    8-bit single-channel light-core mask, 255 where the
-  flare alone saturates (linear luminance >= 1), else 0;
+  flare alone saturates (linear luminance >= 1), else 0; always compressed
+  (:data:`MASK_PNG_LEVEL`);
 * ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
   float32 RGB OpenEXR;
 * ``light/``, ``scatter/``, ``reflect/`` ``<stem>.png`` (``--components``)
@@ -28,18 +35,26 @@ Flare7K++ layout (``--layout flare7k``), 8-bit sRGB PNGs on black:
 ``Reflective_Flare/<name>`` (reflective); compound + reflective, in linear
 light, is the whole flare.
 
-A sample's files are one set: (path, encoder) pairs from
+PNG files (but ``mask/``) are written at ``--png-level`` (``options.png_level``):
+0, the pairs default, stores them uncompressed (:mod:`lfw.pngstore`: at
+1920x1080 about 4 ms and 6.2 MB an 8-bit file, 12.4 MB the 16-bit flare,
+whose codes the compiled flare pass writes straight into the file); 1-9
+compress them with zlib (:func:`lfw.imageio.png_params`: ~55 ms and ~125 ms,
+about half and a third of the size).
+
+A sample's files are one set: (path, payload) pairs from
 :func:`sample_payloads`, written by :func:`write_sample`.
 """
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
 from lfw.atomicio import write_file_set
 from lfw.colorspace import encode_srgb8, encode_srgb16
-from lfw.imageio import encode_image
+from lfw.imageio import encode_bgr, encode_rgb
 
 PAIR_FOLDERS = ("input", "gt", "flare", "mask")
 HDR_FOLDER = "flare_hdr"
@@ -52,14 +67,18 @@ FLARE7K_FOLDERS = {"input": "Scattering_Flare/Compound_Flare", "light": "Scatter
 ALL_FOLDERS = PAIR_FOLDERS + (HDR_FOLDER,) + tuple(COMPONENT_FOLDERS) + tuple(FLARE7K_FOLDERS.values())
 
 
-def sample_files(sample, options) -> dict[str, str]:
-    """Role -> path relative to the output folder (always has ``input``, the flared image)."""
+def sample_files(sample, options, gt_suffix: str = ".png") -> dict[str, str]:
+    """Role -> path relative to the output folder (always has ``input``, the flared image).
+
+    ``gt_suffix``: ``.jpg`` where gt/ is a copy of a JPEG source
+    (:attr:`lfw.generate.Rendered.gt_file`), else ``.png``.
+    """
     if options.layout == "flare7k":
         return {role: f"{folder}/{sample.out_name}" for role, folder in FLARE7K_FOLDERS.items()}
     if options.layout != "pairs":
         return {"input": sample.out_name}
     stem = Path(sample.out_name).stem
-    files = {"input": f"input/{sample.out_name}", "gt": f"gt/{stem}.png",
+    files = {"input": f"input/{sample.out_name}", "gt": f"gt/{stem}{gt_suffix}",
              "flare": f"flare/{stem}.png", "mask": f"mask/{stem}.png"}
     if options.hdr:
         files["flare_hdr"] = f"{HDR_FOLDER}/{stem}.exr"
@@ -76,24 +95,30 @@ def make_folders(output: Path, files: dict[str, str]) -> None:
 
 
 def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, object]]:
-    """(path, encoder) for every file of a sample (every role of ``files``), ``input`` last.
+    """(path, payload) for every file of a sample (every role of ``files``), ``input`` last.
 
-    An encoder is a function returning the file's bytes; each layer is encoded
-    once, when its file is written. A new layer joins the set by adding its
-    role to :func:`sample_files` and its encoder to :func:`_encoders`.
+    A payload is the file's bytes (gt/ copied from the source) or a function
+    returning them: each layer is encoded once, when its file is written. A
+    new layer joins the set by adding its role to :func:`sample_files` and
+    its encoder to :func:`_encoders`.
     """
     encoders = _encoders(rendered, options)
     roles = [r for r in files if r != "input"] + ["input"]
     return [(output / files[role], encoders[role](Path(files[role]).suffix)) for role in roles]
 
 
-def _encoders(rendered, options) -> dict:
-    """Role -> (suffix -> function returning the file's bytes)."""
-    from lfw.exr import encode_exr
-    from lfw.lights import light_mask
+#: Mask files are compressed whatever ``--png-level``: mostly zeros, 4 ms and ~10 kB at 1080p.
+MASK_PNG_LEVEL = 1
 
-    def image(get_rgb, quality=95):
-        return lambda suffix: (lambda: encode_image(get_rgb(), suffix, quality))
+
+def _encoders(rendered, options) -> dict:
+    """Role -> (suffix -> payload: the file's bytes, or a function returning them)."""
+    from lfw.exr import encode_exr
+
+    level = options.png_level
+
+    def image(get_rgb, quality=95, png_level=level):
+        return lambda suffix: (lambda: encode_rgb(get_rgb(), suffix, quality, png_level))
 
     layers = rendered.layers
     if options.layout == "flare7k":  # 8-bit sRGB on black; compound + reflective = the flare
@@ -101,17 +126,54 @@ def _encoders(rendered, options) -> dict:
                 "light": image(lambda: encode_srgb8(layers["source"])),
                 "reflect": image(lambda: encode_srgb8(layers["reflective"]))}
 
-    def gt():
-        return rendered.gt if rendered.gt is not None else np.zeros_like(rendered.image)
+    flare_files = []  # flare/ and mask/ files, made in one pass when the first is written
+
+    def flare_file(index):
+        def encode():
+            if not flare_files:
+                flare_files.extend(_flare_and_mask_files(rendered.flare, level))
+            return flare_files[index]
+        return lambda suffix: encode
 
     encoders = {"input": image(lambda: rendered.image, options.quality),
-                "gt": image(gt),
-                "flare": image(lambda: encode_srgb16(rendered.flare)),
-                "mask": image(lambda: light_mask(rendered.flare)),
+                "gt": _gt_encoder(rendered, level),
+                "flare": flare_file(0),
+                "mask": flare_file(1),
                 HDR_FOLDER: lambda suffix: (lambda: encode_exr(rendered.flare))}
     for folder, component in COMPONENT_FOLDERS.items():
         encoders[folder] = image(lambda c=component: encode_srgb16(layers[c]))
     return encoders
+
+
+def _flare_and_mask_files(flare: np.ndarray, level: int) -> tuple:
+    """(flare/ file, mask/ file) of a float32 layer: 16-bit sRGB PNG at
+    ``level`` (0: the codes go straight into the stored file) and the 8-bit mask PNG."""
+    from lfw.pngstore import finish, layout
+    from lfw.render.kernels import flare16_mask
+
+    png = layout(flare.shape[0], flare.shape[1], 3, np.uint16) if level == 0 else None
+    codes_or_adler, mask = flare16_mask(flare, png)
+    flare_file = finish(png, codes_or_adler) if png is not None else encode_bgr(codes_or_adler, ".png",
+                                                                                png_level=level)
+    return flare_file, encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
+
+
+def _gt_encoder(rendered, level: int):
+    """gt/: the source file's own bytes where they stand for its pixels; the
+    target encoded as PNG at ``level`` otherwise; black (no source) compressed
+    once per size and reused: the same few kB for every sample."""
+    if rendered.gt_file is not None:
+        data = rendered.gt_file[1]
+        return lambda suffix: data
+    if rendered.gt is not None:
+        return lambda suffix: (lambda: encode_rgb(rendered.gt, suffix, png_level=level))
+    h, w = rendered.image.shape[:2]
+    return lambda suffix: (lambda: _black_png(w, h))
+
+
+@lru_cache(maxsize=4)
+def _black_png(width: int, height: int) -> bytes:
+    return encode_bgr(np.zeros((height, width, 3), np.uint8), ".png", png_level=MASK_PNG_LEVEL).tobytes()
 
 
 def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:

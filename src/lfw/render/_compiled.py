@@ -385,6 +385,69 @@ def canvas_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_index, m
 canvas_rows = _jit(canvas_rows)
 
 
+def encode16_flat(values, out, table, thresholds, base, shift):
+    """16-bit sRGB codes of float32 linear values (1-D; NaN -> 0): the tables
+    of ``lfw.colorspace.srgb16_code_tables``."""
+    bits = values.view(np.int32)
+    top = np.int32(table.size - 1)
+    for i in range(values.size):
+        b = min(max((bits[i] >> shift) - base, np.int32(0)), top)
+        c = np.int32(table[b])
+        x = values[i]
+        c += np.int32(x >= thresholds[c + np.int32(1)])
+        out[i] = c if x == x else 0
+
+
+encode16_flat = _jit(encode16_flat)
+
+
+def flare16_mask(values, width, out, row_offsets, png, mask, table, thresholds, base, shift, weights, limit):
+    """One pass over a flare layer (float32 RGB pixels, flat, ``width`` per
+    row): its 16-bit sRGB codes (as ``encode16_flat``) stored in ``out``
+    (uint16) from ``row_offsets[y]`` for row y: with ``png`` in RGB order and
+    byte-swapped (big-endian on this little-endian machine), else in BGR
+    order; ``mask`` 255 where the float32 luminance ``(r * wr + g * wg) + b * wb``
+    is >= ``limit``, else 0. Returns, for ``png``, the zlib Adler-32 of the
+    rows as the file holds them (a filter byte 0, then the big-endian
+    samples), else 1."""
+    bits = values.view(np.int32)
+    top = np.int32(table.size - 1)
+    wr, wg, wb = weights[0], weights[1], weights[2]
+    a = np.int64(1)
+    b = np.int64(0)
+    for y in range(row_offsets.size):
+        row = row_offsets[y]
+        p0 = y * width
+        b += a  # the row's filter byte, 0
+        for x in range(width):
+            i = 3 * (p0 + x)
+            lum = values[i] * wr + values[i + 1] * wg
+            lum = lum + values[i + 2] * wb
+            mask[p0 + x] = 255 if lum >= limit else 0
+            o = row + 3 * x
+            for ch in range(3):
+                k = min(max((bits[i + ch] >> shift) - base, np.int32(0)), top)
+                c = np.int32(table[k])
+                v = values[i + ch]
+                c += np.int32(v >= thresholds[c + np.int32(1)])
+                if v != v:
+                    c = 0
+                if png:
+                    out[o + ch] = ((c & 0xFF) << 8) | (c >> 8)
+                    a += c >> 8
+                    b += a
+                    a += c & 0xFF
+                    b += a
+                else:
+                    out[o + 2 - ch] = c
+        a %= 65521  # a row is at most 65,535 bytes: no overflow in between
+        b %= 65521
+    return (b << 16) | a if png else np.int64(1)
+
+
+flare16_mask = _jit(flare16_mask)
+
+
 def _check_baked_tables() -> bool:
     """True when the kernels' compiled-in tables are the live ones; otherwise
     (a disk cache from before a change of ``lfw.colorspace``) every kernel is

@@ -5,7 +5,11 @@
   full-resolution patches, then either the float32 layer, or the flare
   composited onto an image, or encoded on black;
 * :func:`encode_srgb8` / :func:`composite_linear` - the same encode and
-  composite for a flare already at full resolution.
+  composite for a flare already at full resolution;
+* :func:`encode_srgb16` / :func:`flare16_mask` - the exact 16-bit encode
+  (:func:`lfw.colorspace.srgb16_code_tables`), and the ``--pairs`` flare
+  file's pixels (straight into an uncompressed PNG, :mod:`lfw.pngstore`, or
+  BGR for OpenCV) with the light-core mask, in one pass.
 
 The encode is exact: it equals :func:`lfw.colorspace.srgb8_reference_codes`
 (float64, round half up) of ``decode(target) + flare`` bit for bit, via
@@ -22,13 +26,16 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 import threading
 from contextlib import contextmanager
 
 import cv2
 import numpy as np
 
-from lfw.colorspace import srgb8_codes, srgb8_reference_decode
+from lfw.colorspace import (
+    CODE16_SHIFT, REC709_LUMINANCE, srgb8_codes, srgb8_reference_decode, srgb16_code_tables, srgb16_codes,
+)
 
 BAND_VALUES = 1 << 16  # values per band of the NumPy twins (stays in cache)
 
@@ -110,6 +117,8 @@ def warm() -> bool:
     encode_srgb8(f, np.empty(f.shape, np.uint8))
     encode_srgb8(f.astype(np.float64), np.empty(f.shape, np.uint8))
     composite_linear(np.zeros(f.shape, np.uint8), f)
+    encode_srgb16(f, np.empty(f.shape, np.uint16))
+    flare16_mask(f)
     plane = np.zeros((2, 2), np.float32)
     for pixels in (f, np.zeros((2, 4, 3), np.float32)[:, 1:3]):  # a patch, a window of a level
         k.elliptic_radius(plane[0].copy(), plane[0].copy(), *np.ones(7, np.float32), plane)
@@ -143,6 +152,62 @@ def encode_srgb8(linear: np.ndarray, out: np.ndarray) -> None:
     values = np.asarray(linear).reshape(-1)
     for s in range(0, values.size, BAND_VALUES):
         flat_out[s:s + BAND_VALUES] = srgb8_codes(values[s:s + BAND_VALUES])
+
+
+def encode_srgb16(linear: np.ndarray, out: np.ndarray) -> None:
+    """out[...] = exact 16-bit sRGB codes of float32 ``linear``
+    (:func:`lfw.colorspace.srgb16_formula`, by table look-up)."""
+    flat_out = out.reshape(-1)
+    k, tables = compiled(), srgb16_code_tables()
+    if k is not None and tables is not None:
+        k.encode16_flat(np.ascontiguousarray(linear).reshape(-1), flat_out, *_tables16(tables))
+        return
+    values = np.asarray(linear).reshape(-1)
+    for s in range(0, values.size, BAND_VALUES):
+        flat_out[s:s + BAND_VALUES] = srgb16_codes(values[s:s + BAND_VALUES])
+
+
+def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.ndarray | int, np.ndarray]:
+    """The flare file's pixels and the light-core mask of the float32 RGB layer
+    ``flare``, in one pass (what ``--pairs`` writes to ``flare/`` and ``mask/``).
+
+    -> (16-bit sRGB codes in BGR order, uint16 (H, W, 3), as OpenCV writes
+    them; or, when ``png`` (a 16-bit :class:`lfw.pngstore.StoredPng` of the
+    layer's size) is given, the codes are written into its rows and this is
+    the Adler-32 of those rows, for :func:`lfw.pngstore.finish`;
+    mask, uint8 (H, W): 255 where the luminance is >= ``limit``). The codes
+    equal ``encode_srgb16(flare)`` and the mask :func:`lfw.lights.light_mask`
+    exactly.
+    """
+    flare = np.ascontiguousarray(flare, np.float32)
+    h, w = flare.shape[:2]
+    mask = np.empty((h, w), np.uint8)
+    codes = None if png is not None else np.empty((h, w, 3), np.uint16)
+    k, tables = compiled(), srgb16_code_tables()
+    if k is not None and tables is not None and sys.byteorder == "little":
+        if png is not None:
+            from lfw.pngstore import uint16_view
+            out, offsets = uint16_view(png)
+        else:
+            out, offsets = codes.reshape(-1), np.arange(h, dtype=np.int64) * (w * 3)
+        adler = k.flare16_mask(flare.reshape(-1), w, out, offsets, png is not None, mask.reshape(-1),
+                               *_tables16(tables), np.array(REC709_LUMINANCE, np.float32), np.float32(limit))
+        return (int(adler) if png is not None else codes), mask
+    from lfw.lights import light_mask
+    from lfw.pngstore import adler32, fill_rows
+    rgb = np.empty((h, w, 3), np.uint16)
+    encode_srgb16(flare, rgb)
+    mask[...] = light_mask(flare, limit)
+    if png is not None:
+        fill_rows(png, rgb)
+        return adler32(png), mask
+    codes[...] = rgb[..., ::-1]
+    return codes, mask
+
+
+def _tables16(tables):
+    thresholds, table, base = tables
+    return table, thresholds, np.int32(base), np.int32(CODE16_SHIFT)
 
 
 def composite_linear(target_u8: np.ndarray, flare: np.ndarray) -> np.ndarray:

@@ -156,15 +156,17 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
     """Render one sample from an already-loaded source (or None for black), through
     :mod:`lfw.pipeline`, with the products the run's layout needs.
 
-    Without ``keep_flare``, for the paper layout with a linear composite (or
-    on black), the image comes straight from the canvas in one pass and
-    ``flare`` is None: the same bytes, without the float layer.
+    Without ``keep_flare``, with a linear composite (or on black), the image
+    comes straight from the canvas in one pass and ``flare`` is None: the
+    same bytes, without the float layer; with pairs that pass also makes the
+    flare/ codes and mask/ (``flare16``).
     ``source_file``: the bytes ``clean`` was decoded from (pairs copy them to
     gt/ where they can stand for it).
     """
     sample = draw_sample(template, seed, width, height, options.sampling(), clean, layered=options.layered)
     out = render_drawn(sample, clean, options.mode, image=options.layout != "flare7k",
-                       gt_light=options.gt_light, keep_flare=keep_flare)
+                       gt_light=options.gt_light, keep_flare=keep_flare,
+                       flare16=("stored" if options.png_level == 0 else "array") if options.pairs else None)
     record = sample.record()
     tail = {k: record.pop(k) for k in ("lamps", "layered") if k in record}
     record["composite"] = options.mode if clean is not None else None
@@ -174,7 +176,7 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
         suffix = exact_copy_suffix(source_file)
         gt_file = (suffix, source_file) if suffix else None
     return Rendered(sample=sample, image=out.image, flare=out.flare, layers=out.layers, gt=out.gt,
-                    clean=clean, record=record, gt_file=gt_file)
+                    clean=clean, record=record, gt_file=gt_file, flare16=out.flare16)
 
 
 def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> Rendered:
@@ -187,7 +189,7 @@ def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, 
         h, w = clean.shape[:2]
     else:
         w, h = size or (options.res_x, options.res_y)
-    return render_arrays(template, clean, w, h, seed, options, keep_flare=options.layout != "paper",
+    return render_arrays(template, clean, w, h, seed, options, keep_flare=options.layout == "flare7k" or options.hdr,
                          source_file=data)
 
 

@@ -197,13 +197,17 @@ class RenderedSample:
     ``reflective``; None unless asked for), ``image`` the composite (uint8, or
     float32 for a float background; None when not asked for) and ``gt`` the
     training target: the background (None on black), or with ``gt_light`` the
-    background plus the light-source layer, composited as the image."""
+    background plus the light-source layer, composited as the image.
+    ``flare16`` (when asked for): (the flare's 16-bit sRGB codes, uint16 BGR
+    (H, W, 3), or for ``flare16="stored"`` the whole uncompressed PNG file of
+    them; the light-core mask, uint8 (H, W)), as ``--pairs`` writes them."""
 
     sample: FlareSample
     flare: np.ndarray | None
     layers: dict | None = None
     image: np.ndarray | None = None
     gt: np.ndarray | None = None
+    flare16: tuple | None = None
 
 
 def render_flare_of(sample: FlareSample, layered: bool = False):
@@ -219,7 +223,7 @@ def render_flare_of(sample: FlareSample, layered: bool = False):
 
 def render_sample(sample: FlareSample, background: np.ndarray | None = None, mode: str = "linear", *,
                   layers: bool | None = None, image: bool = True, gt_light: bool = False,
-                  keep_flare: bool = True) -> RenderedSample:
+                  keep_flare: bool = True, flare16: str | None = None) -> RenderedSample:
     """Render ``sample``: its flare, the layers asked for and the composite.
 
     ``background``: uint8 or float32 (0..1 sRGB) RGB of the sample's size, or
@@ -229,6 +233,8 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
     ``keep_flare``, where only the image is wanted (no layers, and a linear
     composite onto 8 bits or black), the image comes from the canvas in one
     fused pass and ``flare`` is None: the same bytes, faster.
+    ``flare16``: ``"array"`` or ``"stored"`` adds :attr:`RenderedSample.flare16`
+    (made in that same pass when the image is; :func:`lfw.render.kernels.flare16_mask`).
     """
     from lfw.colorspace import encode_srgb8
     from lfw.composite import composite_image
@@ -238,15 +244,44 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
     layered = layered or gt_light
     fused = (image and not keep_flare and not layered
              and (background is None or (background.dtype == np.uint8 and mode == "linear")))
+    if flare16 not in (None, "array", "stored"):
+        raise ValueError(f"flare16 must be None, 'array' or 'stored', got {flare16!r}")
     if fused:
         canvas = render_canvas(sample.flares, sample.width, sample.height)
+        if flare16:
+            png = _flare16_layout(flare16, sample.width, sample.height)
+            composed, codes, mask = canvas.pair_files_onto(background, png)
+            return RenderedSample(sample=sample, flare=None, image=composed, gt=background,
+                                  flare16=_flare16_result(png, codes, mask))
         composed = canvas.encode_srgb8() if background is None else canvas.composite_onto(background)
         return RenderedSample(sample=sample, flare=None, image=composed, gt=background)
     flare, parts = render_flare_of(sample, layered)
     out = RenderedSample(sample=sample, flare=flare, layers=parts, gt=background)
+    if flare16:
+        out.flare16 = flare16_of(flare, flare16)
     if image:
         out.image = encode_srgb8(flare) if background is None else composite_image(background, flare, mode)
     if gt_light:
         base = background if background is not None else np.zeros((sample.height, sample.width, 3), np.uint8)
         out.gt = composite_image(base, parts["source"], mode)
     return out
+
+
+def flare16_of(flare: np.ndarray, kind: str = "array") -> tuple:
+    """:attr:`RenderedSample.flare16` of a float32 linear layer (``kind``
+    ``"array"`` or ``"stored"``, as :func:`render_sample`'s ``flare16``)."""
+    from lfw.render.kernels import flare16_mask
+    png = _flare16_layout(kind, flare.shape[1], flare.shape[0])
+    return _flare16_result(png, *flare16_mask(flare, png))
+
+
+def _flare16_layout(kind: str, width: int, height: int):
+    """The uncompressed 16-bit PNG to write the codes into (``"stored"``; None
+    where rows are too long for it, or for ``"array"``)."""
+    from lfw.pngstore import layout
+    return layout(height, width, 3, np.uint16) if kind == "stored" else None
+
+
+def _flare16_result(png, codes_or_adler, mask) -> tuple:
+    from lfw.pngstore import finish
+    return (finish(png, codes_or_adler) if png is not None else codes_or_adler), mask

@@ -131,7 +131,7 @@ def _encoders(rendered, options) -> dict:
     def flare_file(index):
         def encode():
             if not flare_files:
-                flare_files.extend(_flare_and_mask_files(rendered.flare, level))
+                flare_files.extend(_flare_and_mask_files(rendered, level))
             return flare_files[index]
         return lambda suffix: encode
 
@@ -145,16 +145,17 @@ def _encoders(rendered, options) -> dict:
     return encoders
 
 
-def _flare_and_mask_files(flare: np.ndarray, level: int) -> tuple:
-    """(flare/ file, mask/ file) of a float32 layer: 16-bit sRGB PNG at
-    ``level`` (0: the codes go straight into the stored file) and the 8-bit mask PNG."""
-    from lfw.pngstore import finish, layout
-    from lfw.render.kernels import flare16_mask
-
-    png = layout(flare.shape[0], flare.shape[1], 3, np.uint16) if level == 0 else None
-    codes_or_adler, mask = flare16_mask(flare, png)
-    flare_file = finish(png, codes_or_adler) if png is not None else encode_bgr(codes_or_adler, ".png",
-                                                                                png_level=level)
+def _flare_and_mask_files(rendered, level: int) -> tuple:
+    """(flare/ file, mask/ file): the 16-bit sRGB PNG at ``level`` (0: the
+    stored file the render wrote the codes into) and the 8-bit mask PNG, from
+    ``rendered.flare16`` (made with the composite), else from the float layer."""
+    if rendered.flare16 is not None:
+        codes_or_file, mask = rendered.flare16
+    else:
+        from lfw.pipeline import flare16_of
+        codes_or_file, mask = flare16_of(rendered.flare, "stored" if level == 0 else "array")
+    flare_file = (encode_bgr(codes_or_file, ".png", png_level=level) if isinstance(codes_or_file, np.ndarray)
+                  else codes_or_file)
     return flare_file, encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
 
 

@@ -448,6 +448,170 @@ def flare16_mask(values, width, out, row_offsets, png, mask, table, thresholds, 
 flare16_mask = _jit(flare16_mask)
 
 
+def _adler_bytes(buf, start, n, a, b):
+    """(a, b) of zlib's Adler-32 carried over ``buf[start:start + n]`` (uint8;
+    a, b < 65521): sums over chunks of at most 5,552 bytes (zlib's NMAX: no
+    overflow), in a loop the compiler vectorises."""
+    i = np.uint64(start)
+    end = np.uint64(start + n)
+    while i < end:
+        m = min(np.uint64(5552), end - i)
+        s1 = np.uint64(0)
+        s2 = np.uint64(0)
+        for j in range(m):
+            x = np.uint64(buf[i + j])
+            s1 += x
+            s2 += (m - np.uint64(j)) * x
+        b = (b + m * a + s2) % np.uint64(65521)
+        a = (a + s1) % np.uint64(65521)
+        i += m
+    return a, b
+
+
+_adler_bytes = _jit(_adler_bytes)
+
+
+def _adler_zeros(n, a, b):
+    """(a, b) of Adler-32 carried over ``n`` zero bytes."""
+    return a, (b + np.uint64(n) % np.uint64(65521) * a) % np.uint64(65521)
+
+
+_adler_zeros = _jit(_adler_zeros, inline="always")
+
+
+def adler32_blocks(buf, blocks):
+    """zlib's Adler-32 of ``buf[b0:b1]`` for each (b0, b1) of ``blocks`` in turn
+    (a stored PNG's deflate blocks: the rows), as ``zlib.adler32`` gives it."""
+    a = np.uint64(1)
+    b = np.uint64(0)
+    for k in range(blocks.shape[0]):
+        a, b = _adler_bytes(buf, blocks[k, 0], blocks[k, 1] - blocks[k, 0], a, b)
+    return np.int64((b << np.uint64(16)) | a)
+
+
+adler32_blocks = _jit(adler32_blocks)
+
+
+def _pair_pixels(f, trow, onto, line, out16, o, png, mask, m, p0, p1,
+                 table, thresholds, base, shift, wr, wg, wb, limit):
+    """Pixels [p0, p1) of one row of the fused ``--pairs`` pass (``f``: the
+    flare row, float32 values): ``line`` the composite onto ``trow`` (``onto``)
+    or the flare on black, ``out16`` from ``o`` the 16-bit codes (as
+    ``flare16_mask``), ``mask`` from ``m`` the light core."""
+    top = np.int32(table.size - 1)
+    bits = f.view(np.int32)
+    o = np.uint64(o)
+    m = np.uint64(m)
+    for x in range(np.uint64(p0), np.uint64(p1)):
+        i = np.uint64(3) * x
+        lum = f[i] * wr + f[i + np.uint64(1)] * wg
+        lum = lum + f[i + np.uint64(2)] * wb
+        mask[m + x] = 255 if lum >= limit else 0
+        for ch in range(3):
+            k = i + np.uint64(ch)
+            v = f[k]
+            if onto:
+                line[k] = _code64(DECODE[trow[k]] + np.float64(v))
+            else:
+                line[k] = _code32(v)
+            t = min(max((bits[k] >> shift) - base, np.int32(0)), top)
+            c = np.int32(table[np.uint64(t)])
+            c += np.int32(v >= thresholds[np.uint64(c + np.int32(1))])
+            if v != v:
+                c = 0
+            if png:
+                out16[o + i + np.uint64(ch)] = ((c & 0xFF) << 8) | (c >> 8)
+            else:
+                out16[o + i + np.uint64(2 - ch)] = c
+
+
+_pair_pixels = _jit(_pair_pixels)
+
+
+def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_index, target, onto, out_u8,
+                     out16, row_offsets, png, png_bytes, mask, table, thresholds, base, shift, weights, limit):
+    """``canvas_rows``'s flare, then in the same pass per row what ``--pairs``
+    writes of it: the composite onto ``target`` (``onto``; else the flare
+    encoded on black) in ``out_u8``, the 16-bit codes and the light-core mask
+    exactly as ``flare16_mask`` gives them for the float layer (``out16`` from
+    ``row_offsets[y]``, PNG order when ``png``), and, for ``png``, the zlib
+    Adler-32 of the rows as the file holds them (``png_bytes``: the file's
+    bytes; else 1 is returned).
+
+    Columns where both coarse rows stay below ``level`` (from either end;
+    rows without a patch) are left out: pass a level below half the smallest
+    value with a 16-bit code above 0 (and below ``kernels.trim_level()``), so
+    that there the codes and mask are 0 and the composite the target, as for
+    the exact layer.
+    """
+    H = out_u8.shape[0]
+    W3 = out_u8.shape[1]
+    W = W3 // 3
+    f = np.zeros(W3, np.float32)
+    y0, y1, x0, x1 = box[0], box[1], box[2], box[3]
+    n = wide.shape[0]
+    first = np.empty(n, np.int64)
+    last = np.empty(n, np.int64)
+    if y1 > y0 and x1 > x0:
+        _row_spans(wide, x0 * 3, x1 * 3, level, first, last)
+    npatch = patch_index.shape[0]
+    wr, wg, wb = weights[0], weights[1], weights[2]
+    a = np.uint64(1)
+    b = np.uint64(0)
+    for y in range(H):
+        lo, hi = W3, 0
+        b0, b1 = rw0[y], rw1[y]
+        w0, w1 = wide[ri0[y]], wide[ri1[y]]
+        patched = False
+        for p in range(npatch):
+            if patch_index[p, 0] <= y < patch_index[p, 0] + patch_index[p, 2]:
+                patched = True
+        if y0 <= y < y1 and x0 < x1:
+            if patched:
+                lo, hi = x0 * 3, x1 * 3
+            else:
+                lo = min(first[ri0[y]], first[ri1[y]])
+                hi = max(last[ri0[y]], last[ri1[y]])
+        if lo < hi:  # whole pixels
+            lo, hi = lo // 3 * 3, (hi + 2) // 3 * 3
+            _blend(w0, w1, b0, b1, f, lo, hi)
+        for p in range(npatch):
+            pr, pc, ph, pw, off = (patch_index[p, 0], patch_index[p, 1], patch_index[p, 2],
+                                   patch_index[p, 3], patch_index[p, 4])
+            if pr <= y < pr + ph:
+                start = off + (y - pr) * pw * 3
+                for k in range(pw * 3):
+                    f[pc * 3 + k] += patch_data[start + k]
+                lo, hi = min(lo, pc * 3), max(hi, (pc + pw) * 3)
+        p0, p1 = (lo // 3, hi // 3) if lo < hi else (0, 0)
+        line = out_u8[y]
+        trow = target[y] if onto else target[0]
+        o = row_offsets[y]
+        if onto:
+            line[:p0 * 3] = trow[:p0 * 3]
+            line[p1 * 3:] = trow[p1 * 3:]
+        else:
+            line[:p0 * 3] = 0
+            line[p1 * 3:] = 0
+        out16[o:o + p0 * 3] = 0
+        out16[o + p1 * 3:o + W3] = 0
+        mask[y * W:y * W + p0] = 0
+        mask[y * W + p1:(y + 1) * W] = 0
+        if p0 < p1:
+            _pair_pixels(f, trow, onto, line, out16, o, png, mask, y * W, p0, p1,
+                         table, thresholds, base, shift, wr, wg, wb, limit)
+            f[p0 * 3:p1 * 3] = 0.0
+        if png:  # the row in the file: its filter byte (0), zeros, the codes, zeros
+            a, b = _adler_zeros(1 + 6 * p0, a, b)
+            if p0 < p1:
+                a, b = _adler_bytes(png_bytes, 2 * (o + p0 * 3), 6 * (p1 - p0), a, b)
+            a, b = _adler_zeros(6 * (W - p1), a, b)
+    return np.int64((b << np.uint64(16)) | a) if png else np.int64(1)
+
+
+canvas_pair_rows = _jit(canvas_pair_rows)
+
+
 def _check_baked_tables() -> bool:
     """True when the kernels' compiled-in tables are the live ones; otherwise
     (a disk cache from before a change of ``lfw.colorspace``) every kernel is

@@ -126,6 +126,22 @@ class Canvas:
         """The flare on black as 8-bit sRGB: ``encode_srgb8(self.result())``."""
         return self._final_pass("encode")
 
+    def pair_files_onto(self, target_u8: np.ndarray | None, png=None, limit: float = 1.0) -> tuple:
+        """What ``--pairs`` writes, in one pass without the float layer:
+        (the composite onto ``target_u8``, or the flare encoded on black when
+        it is None; the 16-bit flare codes, or their Adler-32 once written
+        into ``png``; the light-core mask), bit for bit
+        :func:`lfw.render.kernels.flare16_mask` of ``self.result()`` and the
+        composite of it (:func:`lfw.render.kernels.canvas_pair_pass`)."""
+        from lfw.render.kernels import canvas_pair_pass
+
+        if target_u8 is not None and target_u8.shape != (self.frame.height, self.frame.width, 3):
+            raise ValueError(f"target {target_u8.shape[1]}x{target_u8.shape[0]} does not match "
+                             f"the {self.frame.width}x{self.frame.height} canvas")
+        coarse, factor = self._coarse_sum()
+        return canvas_pair_pass(coarse, factor, self._coarse_box(), self._patches, self.frame.width,
+                                self.frame.height, target_u8, png, limit)
+
     def _final_pass(self, mode: str, target: np.ndarray | None = None) -> np.ndarray:
         from lfw.render.kernels import canvas_pass
 

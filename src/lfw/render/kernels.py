@@ -352,6 +352,27 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     if mode not in MODES:
         raise ValueError(f"unknown canvas pass {mode!r}")
     H, W = int(height), int(width)
+    wide, rows, box = _pass_rows(coarse, r, box, W, H)
+    k = compiled()
+    if k is None:
+        return _canvas_pass_numpy(wide, rows, box, patches, W, H, mode, target)
+    data, index = _patch_arrays(patches)
+    out_f = np.empty((H, W * 3) if mode == "layer" else (1, 3), np.float32)  # every value written
+    if mode == "composite":
+        target2 = np.ascontiguousarray(target).reshape(H, W * 3)
+        out_u8 = np.empty((H, W * 3), np.uint8)
+    else:
+        target2 = np.zeros((1, 3), np.uint8)
+        out_u8 = np.zeros((H, W * 3) if mode == "encode" else (1, 3), np.uint8)
+    level = np.float32(0.0 if mode == "layer" else trim_level())
+    k.canvas_rows(wide, *rows, np.array(box, np.int64), level, data, index,
+                  MODES.index(mode), target2, out_f, out_u8)
+    return (out_f if mode == "layer" else out_u8).reshape(H, W, 3)
+
+
+def _pass_rows(coarse, r, box, W, H):
+    """(the coarse level upsampled across, 2-D; the two rows and weights of each
+    output row; the box clipped to the frame, all 0 when empty) for a pass."""
     y0, y1, x0, x1 = (int(v) for v in box) if coarse is not None else (0, 0, 0, 0)
     y0, y1, x0, x1 = max(0, y0), min(H, y1), max(0, x0), min(W, x1)
     if y1 <= y0 or x1 <= x0:
@@ -365,9 +386,11 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     else:
         wide = np.zeros((1, 3), np.float32)
         rows = upsample_weights(H, 1, 1)
-    k = compiled()
-    if k is None:
-        return _canvas_pass_numpy(wide, rows, (y0, y1, x0, x1), patches, W, H, mode, target)
+    return wide, rows, (y0, y1, x0, x1)
+
+
+def _patch_arrays(patches):
+    """(all patch values in one float32 array, (row0, col0, h, w, offset) int64 per patch)."""
     index = np.zeros((len(patches), 5), np.int64)
     offset = 0
     for n, (pr, pc, pixels) in enumerate(patches):
@@ -375,17 +398,58 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
         offset += pixels.size
     data = (np.concatenate([np.ascontiguousarray(p, np.float32).reshape(-1) for _, _, p in patches])
             if patches else np.zeros(1, np.float32))
-    out_f = np.empty((H, W * 3) if mode == "layer" else (1, 3), np.float32)  # every value written
-    if mode == "composite":
-        target2 = np.ascontiguousarray(target).reshape(H, W * 3)
-        out_u8 = np.empty((H, W * 3), np.uint8)
+    return data, index
+
+
+def canvas_pair_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, height: int,
+                     target: np.ndarray | None = None, png=None, limit: float = 1.0):
+    """What ``--pairs`` needs of a canvas, in one pass and without the float
+    layer: -> (image, codes_or_adler, mask), equal byte for byte to
+    ``composite_linear(target, layer)`` (``encode_srgb8`` of it on black, when
+    ``target`` is None) and ``flare16_mask(layer, png, limit)`` of the layer
+    ``canvas_pass(..., "layer")`` gives. Arguments as :func:`canvas_pass`;
+    ``png``: as :func:`flare16_mask`.
+    """
+    H, W = int(height), int(width)
+    wide, rows, box = _pass_rows(coarse, r, box, W, H)
+    k, tables = compiled(), srgb16_code_tables()
+    if k is None or tables is None or sys.byteorder != "little":
+        layer = _canvas_pass_numpy(wide, rows, box, patches, W, H, "layer", None)
+        image = composite_linear(target, layer) if target is not None else _encoded(layer)
+        return (image,) + flare16_mask(layer, png, limit)
+    data, index = _patch_arrays(patches)
+    onto = target is not None
+    target2 = np.ascontiguousarray(target).reshape(H, W * 3) if onto else np.zeros((1, 3), np.uint8)
+    image = np.empty((H, W * 3), np.uint8)
+    mask = np.empty((H, W), np.uint8)
+    if png is not None:
+        from lfw.pngstore import uint16_view
+        out, offsets = uint16_view(png)
+        png_bytes = png.buffer
+        codes = None
     else:
-        target2 = np.zeros((1, 3), np.uint8)
-        out_u8 = np.zeros((H, W * 3) if mode == "encode" else (1, 3), np.uint8)
-    level = np.float32(0.0 if mode == "layer" else trim_level())
-    k.canvas_rows(wide, *rows, np.array((y0, y1, x0, x1), np.int64), level, data, index,
-                  MODES.index(mode), target2, out_f, out_u8)
-    return (out_f if mode == "layer" else out_u8).reshape(H, W, 3)
+        codes = np.empty((H, W, 3), np.uint16)
+        out, offsets = codes.reshape(-1), np.arange(H, dtype=np.int64) * (W * 3)
+        png_bytes = np.zeros(1, np.uint8)
+    level = np.float32(min(pair_trim_level(), trim_level()))
+    adler = k.canvas_pair_rows(wide, *rows, np.array(box, np.int64), level, data, index, target2, onto, image,
+                               out, offsets, png is not None, png_bytes, mask.reshape(-1), *_tables16(tables),
+                               np.array(REC709_LUMINANCE, np.float32), np.float32(limit))
+    return image.reshape(H, W, 3), (int(adler) if png is not None else codes), mask
+
+
+def pair_trim_level() -> float:
+    """Half the smallest float32 with a 16-bit code above 0: where both coarse
+    rows stay below it, the flare's codes are 0, its mask 0 and its composite
+    the target (:func:`canvas_pair_pass` leaves those columns out)."""
+    tables = srgb16_code_tables()
+    return float(tables[0][1]) / 2 if tables is not None else 0.0
+
+
+def _encoded(layer: np.ndarray) -> np.ndarray:
+    codes = np.empty(layer.shape, np.uint8)
+    encode_srgb8(layer, codes)
+    return codes
 
 
 def trim_level() -> float:

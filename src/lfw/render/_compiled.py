@@ -456,14 +456,15 @@ def _adler_bytes(buf, start, n, a, b):
     end = np.uint64(start + n)
     while i < end:
         m = min(np.uint64(5552), end - i)
-        s1 = np.uint64(0)
-        s2 = np.uint64(0)
-        for j in range(m):
-            x = np.uint64(buf[i + j])
+        s1 = np.uint32(0)  # <= 5552 * 255
+        s2 = np.uint32(0)  # <= 255 * 5552 * 5553 / 2 < 2^32
+        m32 = np.uint32(m)
+        for j in range(np.uint32(m)):
+            x = np.uint32(buf[i + np.uint64(j)])
             s1 += x
-            s2 += (m - np.uint64(j)) * x
-        b = (b + m * a + s2) % np.uint64(65521)
-        a = (a + s1) % np.uint64(65521)
+            s2 += (m32 - j) * x
+        b = (b + m * a + np.uint64(s2)) % np.uint64(65521)
+        a = (a + np.uint64(s1)) % np.uint64(65521)
         i += m
     return a, b
 
@@ -492,43 +493,53 @@ def adler32_blocks(buf, blocks):
 adler32_blocks = _jit(adler32_blocks)
 
 
-def _pair_pixels(f, trow, onto, line, out16, o, png, mask, m, p0, p1,
+def _pair_pixels(f, trow, onto, line, c0, c1, out16, o, png, mask, m, p0, p1,
                  table, thresholds, base, shift, wr, wg, wb, limit):
-    """Pixels [p0, p1) of one row of the fused ``--pairs`` pass (``f``: the
-    flare row, float32 values): ``line`` the composite onto ``trow`` (``onto``)
-    or the flare on black, ``out16`` from ``o`` the 16-bit codes (as
-    ``flare16_mask``), ``mask`` from ``m`` the light core."""
+    """One row of the fused ``--pairs`` pass (``f``: the flare row, float32
+    values): ``line[c0:c1]`` the composite onto ``trow`` (``onto``) or the
+    flare on black; pixels [p0, p1): ``out16`` from ``o`` the 16-bit codes
+    (as ``flare16_mask``) and ``mask`` from ``m`` the light core. One simple
+    loop for each (faster than one loop doing all three, or than branches
+    around the look-ups, which the compiler turns into selects)."""
+    if onto:
+        for k in range(np.uint64(c0), np.uint64(c1)):
+            line[k] = _code64(DECODE[trow[k]] + np.float64(f[k]))
+    else:
+        for k in range(np.uint64(c0), np.uint64(c1)):
+            line[k] = _code32(f[k])
     top = np.int32(table.size - 1)
     bits = f.view(np.int32)
     o = np.uint64(o)
+    a, b = np.uint64(3 * p0), np.uint64(3 * p1)
+    if png:
+        for k in range(a, b):
+            t = min(max((bits[k] >> shift) - base, np.int32(0)), top)
+            c = np.int32(table[np.uint64(t)])
+            v = f[k]
+            c += np.int32(v >= thresholds[np.uint64(c + np.int32(1))])
+            c = c if v == v else np.int32(0)
+            out16[o + k] = np.uint16(((c & 0xFF) << 8) | (c >> 8))
+    else:
+        for k in range(a, b):
+            t = min(max((bits[k] >> shift) - base, np.int32(0)), top)
+            c = np.int32(table[np.uint64(t)])
+            v = f[k]
+            c += np.int32(v >= thresholds[np.uint64(c + np.int32(1))])
+            c = c if v == v else np.int32(0)
+            j = k // np.uint64(3) * np.uint64(3)
+            out16[o + j + (j + np.uint64(2) - k)] = np.uint16(c)
     m = np.uint64(m)
     for x in range(np.uint64(p0), np.uint64(p1)):
         i = np.uint64(3) * x
         lum = f[i] * wr + f[i + np.uint64(1)] * wg
         lum = lum + f[i + np.uint64(2)] * wb
         mask[m + x] = 255 if lum >= limit else 0
-        for ch in range(3):
-            k = i + np.uint64(ch)
-            v = f[k]
-            if onto:
-                line[k] = _code64(DECODE[trow[k]] + np.float64(v))
-            else:
-                line[k] = _code32(v)
-            t = min(max((bits[k] >> shift) - base, np.int32(0)), top)
-            c = np.int32(table[np.uint64(t)])
-            c += np.int32(v >= thresholds[np.uint64(c + np.int32(1))])
-            if v != v:
-                c = 0
-            if png:
-                out16[o + i + np.uint64(ch)] = ((c & 0xFF) << 8) | (c >> 8)
-            else:
-                out16[o + i + np.uint64(2 - ch)] = c
 
 
 _pair_pixels = _jit(_pair_pixels)
 
 
-def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_index, target, onto, out_u8,
+def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, quiet, patch_data, patch_index, target, onto, out_u8,
                      out16, row_offsets, png, png_bytes, mask, table, thresholds, base, shift, weights, limit):
     """``canvas_rows``'s flare, then in the same pass per row what ``--pairs``
     writes of it: the composite onto ``target`` (``onto``; else the flare
@@ -539,10 +550,11 @@ def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_ind
     bytes; else 1 is returned).
 
     Columns where both coarse rows stay below ``level`` (from either end;
-    rows without a patch) are left out: pass a level below half the smallest
-    value with a 16-bit code above 0 (and below ``kernels.trim_level()``), so
-    that there the codes and mask are 0 and the composite the target, as for
-    the exact layer.
+    rows without a patch) are left out: pass half the smallest value with a
+    16-bit code above 0, so that there the codes and mask are 0, as for the
+    exact layer; the composite (or encode) also leaves out those below
+    ``quiet`` (``kernels.trim_level()``, as ``canvas_rows``): the target's
+    codes there (0 on black).
     """
     H = out_u8.shape[0]
     W3 = out_u8.shape[1]
@@ -552,14 +564,18 @@ def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_ind
     n = wide.shape[0]
     first = np.empty(n, np.int64)
     last = np.empty(n, np.int64)
+    first8 = np.empty(n, np.int64)
+    last8 = np.empty(n, np.int64)
     if y1 > y0 and x1 > x0:
         _row_spans(wide, x0 * 3, x1 * 3, level, first, last)
+        _row_spans(wide, x0 * 3, x1 * 3, quiet, first8, last8)
     npatch = patch_index.shape[0]
     wr, wg, wb = weights[0], weights[1], weights[2]
     a = np.uint64(1)
     b = np.uint64(0)
     for y in range(H):
         lo, hi = W3, 0
+        lo8, hi8 = W3, 0
         b0, b1 = rw0[y], rw1[y]
         w0, w1 = wide[ri0[y]], wide[ri1[y]]
         patched = False
@@ -569,9 +585,12 @@ def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_ind
         if y0 <= y < y1 and x0 < x1:
             if patched:
                 lo, hi = x0 * 3, x1 * 3
+                lo8, hi8 = lo, hi
             else:
                 lo = min(first[ri0[y]], first[ri1[y]])
                 hi = max(last[ri0[y]], last[ri1[y]])
+                lo8 = min(first8[ri0[y]], first8[ri1[y]])
+                hi8 = max(last8[ri0[y]], last8[ri1[y]])
         if lo < hi:  # whole pixels
             lo, hi = lo // 3 * 3, (hi + 2) // 3 * 3
             _blend(w0, w1, b0, b1, f, lo, hi)
@@ -583,22 +602,24 @@ def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_ind
                 for k in range(pw * 3):
                     f[pc * 3 + k] += patch_data[start + k]
                 lo, hi = min(lo, pc * 3), max(hi, (pc + pw) * 3)
+                lo8, hi8 = min(lo8, pc * 3), max(hi8, (pc + pw) * 3)
         p0, p1 = (lo // 3, hi // 3) if lo < hi else (0, 0)
+        c0, c1 = (lo8, hi8) if lo8 < hi8 else (0, 0)
         line = out_u8[y]
         trow = target[y] if onto else target[0]
         o = row_offsets[y]
         if onto:
-            line[:p0 * 3] = trow[:p0 * 3]
-            line[p1 * 3:] = trow[p1 * 3:]
+            line[:c0] = trow[:c0]
+            line[c1:] = trow[c1:]
         else:
-            line[:p0 * 3] = 0
-            line[p1 * 3:] = 0
+            line[:c0] = 0
+            line[c1:] = 0
         out16[o:o + p0 * 3] = 0
         out16[o + p1 * 3:o + W3] = 0
         mask[y * W:y * W + p0] = 0
         mask[y * W + p1:(y + 1) * W] = 0
         if p0 < p1:
-            _pair_pixels(f, trow, onto, line, out16, o, png, mask, y * W, p0, p1,
+            _pair_pixels(f, trow, onto, line, c0, c1, out16, o, png, mask, y * W, p0, p1,
                          table, thresholds, base, shift, wr, wg, wb, limit)
             f[p0 * 3:p1 * 3] = 0.0
         if png:  # the row in the file: its filter byte (0), zeros, the codes, zeros

@@ -119,6 +119,11 @@ def warm() -> bool:
     composite_linear(np.zeros(f.shape, np.uint8), f)
     encode_srgb16(f, np.empty(f.shape, np.uint16))
     flare16_mask(f)
+    adler32_blocks(np.zeros(4, np.uint8), np.array([[0, 4]], np.int64))
+    from lfw.pngstore import layout
+    for target in (np.zeros(f.shape, np.uint8), None):
+        for png in (None, layout(2, 2, 3, np.uint16)):
+            canvas_pair_pass(f.copy(), 2, (0, 2, 0, 2), [(0, 0, f)], 2, 2, target, png)
     plane = np.zeros((2, 2), np.float32)
     for pixels in (f, np.zeros((2, 4, 3), np.float32)[:, 1:3]):  # a patch, a window of a level
         k.elliptic_radius(plane[0].copy(), plane[0].copy(), *np.ones(7, np.float32), plane)
@@ -203,6 +208,19 @@ def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.nd
         return adler32(png), mask
     codes[...] = rgb[..., ::-1]
     return codes, mask
+
+
+def adler32_blocks(buf: np.ndarray, blocks: np.ndarray) -> int:
+    """zlib's Adler-32 of ``buf[b0:b1]`` (uint8) for each (b0, b1) row of
+    ``blocks`` in turn: the compiled sum (vectorised: ~5 GB/s), or ``zlib.adler32``."""
+    k = compiled()
+    if k is not None:
+        return int(k.adler32_blocks(buf, np.ascontiguousarray(blocks, np.int64)))
+    import zlib
+    adler = 1
+    for b0, b1 in np.asarray(blocks).tolist():
+        adler = zlib.adler32(buf[b0:b1], adler)
+    return adler
 
 
 def _tables16(tables):
@@ -432,7 +450,8 @@ def canvas_pair_pass(coarse: np.ndarray | None, r: int, box, patches, width: int
         out, offsets = codes.reshape(-1), np.arange(H, dtype=np.int64) * (W * 3)
         png_bytes = np.zeros(1, np.uint8)
     level = np.float32(min(pair_trim_level(), trim_level()))
-    adler = k.canvas_pair_rows(wide, *rows, np.array(box, np.int64), level, data, index, target2, onto, image,
+    adler = k.canvas_pair_rows(wide, *rows, np.array(box, np.int64), level, np.float32(trim_level()), data, index,
+                               target2, onto, image,
                                out, offsets, png is not None, png_bytes, mask.reshape(-1), *_tables16(tables),
                                np.array(REC709_LUMINANCE, np.float32), np.float32(limit))
     return image.reshape(H, W, 3), (int(adler) if png is not None else codes), mask

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lfw import bufferpool
+
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
 MAX_BLOCK = 65535  # bytes of data in one stored deflate block
 _IEND = struct.pack(">I", 0) + b"IEND" + struct.pack(">I", zlib.crc32(b"IEND"))
@@ -71,7 +73,7 @@ def layout(height: int, width: int, channels: int, dtype) -> StoredPng | None:
     if pad:
         head += struct.pack("<BHH", 0, 0, 0xFFFF)
     total = len(head) + n_blocks * 5 + row * height + 4 + 4 + len(_IEND)
-    buf = np.empty(total, np.uint8)
+    buf = bufferpool.empty(total, np.uint8)  # reused once the last file of this size is gone
     buf[:len(head)] = np.frombuffer(head, np.uint8)
     rows = np.minimum(per_block, height - np.arange(n_blocks, dtype=np.int64) * per_block)
     sizes = rows * row

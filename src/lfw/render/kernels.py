@@ -33,6 +33,8 @@ from contextlib import contextmanager
 import cv2
 import numpy as np
 
+from lfw import bufferpool
+
 from lfw.colorspace import (
     CODE16_SHIFT, REC709_LUMINANCE, srgb8_codes, srgb8_reference_decode, srgb16_code_tables, srgb16_codes,
 )
@@ -438,15 +440,15 @@ def canvas_pair_pass(coarse: np.ndarray | None, r: int, box, patches, width: int
     data, index = _patch_arrays(patches)
     onto = target is not None
     target2 = np.ascontiguousarray(target).reshape(H, W * 3) if onto else np.zeros((1, 3), np.uint8)
-    image = np.empty((H, W * 3), np.uint8)
-    mask = np.empty((H, W), np.uint8)
+    image = bufferpool.empty((H, W * 3), np.uint8)  # every value written
+    mask = bufferpool.empty((H, W), np.uint8)
     if png is not None:
         from lfw.pngstore import uint16_view
         out, offsets = uint16_view(png)
         png_bytes = png.buffer
         codes = None
     else:
-        codes = np.empty((H, W, 3), np.uint16)
+        codes = bufferpool.empty((H, W, 3), np.uint16)
         out, offsets = codes.reshape(-1), np.arange(H, dtype=np.int64) * (W * 3)
         png_bytes = np.zeros(1, np.uint8)
     level = np.float32(min(pair_trim_level(), trim_level()))

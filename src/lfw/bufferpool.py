@@ -1,0 +1,49 @@
+"""Large work arrays reused once nothing refers to them any more.
+
+A fresh 1080p array costs a page fault every 4 kB the first time it is
+written (~3,000 faults, several ms of system time, for a 12 MB ``--pairs``
+flare file). :func:`empty` hands out an array from this thread's pool when
+one of the same size is free, i.e. when no array, view or buffer made from
+it is alive (CPython's reference count says so), else a new one, which it
+keeps for later. So a caller that holds on to a result (a library user
+keeping two samples) never sees it overwritten.
+"""
+from __future__ import annotations
+
+import sys
+import threading
+
+import numpy as np
+
+#: Arrays smaller than this come from np.empty (the allocator reuses them well).
+MIN_BYTES = 1 << 20
+#: Arrays kept per thread (a --pairs sample needs four of 2-13 MB at once).
+KEEP = 8
+
+_LOCAL = threading.local()
+_FREE_REFS = 3  # the pool's list, the loop variable, getrefcount's argument
+
+
+def empty(shape, dtype) -> np.ndarray:
+    """Like ``np.empty(shape, dtype)`` (contents undefined), reusing a free pooled array."""
+    dtype = np.dtype(dtype)
+    shape = (int(shape),) if np.ndim(shape) == 0 else tuple(int(s) for s in shape)
+    nbytes = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+    if nbytes < MIN_BYTES:
+        return np.empty(shape, dtype)
+    pool = getattr(_LOCAL, "pool", None)
+    if pool is None:
+        pool = _LOCAL.pool = []
+    for block in pool:
+        if block.nbytes == nbytes and sys.getrefcount(block) == _FREE_REFS:
+            return block.view(dtype).reshape(shape)
+    block = np.empty(nbytes, np.uint8)
+    pool.append(block)
+    if len(pool) > KEEP:
+        for old in pool:
+            if old is not block and sys.getrefcount(old) == _FREE_REFS:
+                pool.remove(old)
+                break
+        else:
+            pool.remove(block)  # all in use: this one is not kept
+    return block.view(dtype).reshape(shape)

@@ -256,17 +256,82 @@ def test_gt_light_writes_png_even_for_a_jpeg_source(tmp_path):
     assert rec["gt_file_name"] == "gt/s0.png" and (out / "gt" / "s0.png").is_file()
 
 
-@pytest.mark.parametrize("level", [0, 1])
-def test_pairs_write_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_path, monkeypatch, photo_folder, level):
+@pytest.mark.parametrize("level, hdr, black", [(0, False, False), (1, False, False), (0, True, False),
+                                               (1, True, False), (0, False, True)])
+def test_pairs_write_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_path, monkeypatch, photo_folder,
+                                                                          level, hdr, black):
+    """Without --hdr the compiled run makes input/, flare/ and mask/ in one pass over the canvas (no
+    float layer), the NumPy run from the float layer; with --hdr both keep the layer."""
     if kernels.compiled() is None:
         pytest.skip("numba not importable")
     from lfw.dataset import generate
+    source, size = (3, (72, 40)) if black else (photo_folder, None)
     monkeypatch.setattr(kernels, "COMPILE_MIN_SAMPLES", 1)  # compiled even for this small run
-    generate(photo_folder, tmp_path / "compiled", "default", seed=3, workers=1, pairs=True, hdr=True, png_level=level)
+    generate(source, tmp_path / "compiled", "default", seed=3, workers=1, pairs=True, hdr=hdr, png_level=level,
+             size=size)
     monkeypatch.setenv("LFW_NO_NUMBA", "1")
-    generate(photo_folder, tmp_path / "numpy", "default", seed=3, workers=1, pairs=True, hdr=True, png_level=level)
+    generate(source, tmp_path / "numpy", "default", seed=3, workers=1, pairs=True, hdr=hdr, png_level=level,
+             size=size)
     files = sorted(p.relative_to(tmp_path / "compiled") for p in (tmp_path / "compiled").rglob("*.*")
                    if p.name != "metadata.jsonl")
-    assert len(files) == 3 * 5
+    assert len(files) == 3 * (5 if hdr else 4)
     for rel in files:
         assert (tmp_path / "compiled" / rel).read_bytes() == (tmp_path / "numpy" / rel).read_bytes(), rel
+
+
+def pair_canvas(rng, width, height):
+    """Random windows on random levels, full-resolution patches (one bright: a light core),
+    a glow whose tails fall below both trim levels, and a NaN."""
+    from lfw.render.canvas import Canvas
+    from lfw.render.frame import Frame
+    canvas = Canvas(Frame(width, height))
+    for _ in range(int(rng.integers(1, 5))):
+        factor = int(rng.choice([1, 2, 4, 8]))
+        x0, y0 = rng.uniform(-20, width), rng.uniform(-20, height)
+        region = canvas.region(factor, x0, y0, x0 + rng.uniform(1, width), y0 + rng.uniform(1, height))
+        region.pixels += rng.random(region.pixels.shape, dtype=np.float32) * np.float32(rng.uniform(0, 0.8))
+    glow = canvas.whole(4)
+    x, y = (glow.xs / width)[None, :, None], (glow.ys / height)[:, None, None]
+    glow.pixels += (0.6 * np.exp(-40.0 * ((x - 0.4) ** 2 + (y - 0.5) ** 2))).astype(np.float32)
+    core = canvas.region(1, width * 0.3, height * 0.4, width * 0.3 + 5, height * 0.4 + 4).pixels
+    core += 2.0
+    if core.size:
+        core[0, 0, 1] = np.nan
+    return canvas
+
+
+def test_the_pairs_pass_gives_the_layer_routes_bytes(path):
+    """Composite (or encode on black), 16-bit codes (array, or into a stored PNG with its Adler-32)
+    and mask in one pass: byte for byte what the float layer gives through the separate kernels."""
+    rng = np.random.default_rng(11)
+    for _ in range(12):
+        width, height = (int(v) for v in rng.integers(16, 140, 2))
+        canvas = pair_canvas(rng, width, height)
+        layer = canvas.result()
+        target = rng.integers(0, 256, (height, width, 3), dtype=np.uint8)
+        for onto in (target, None):
+            image = kernels.composite_linear(onto, layer) if onto is not None else encode_srgb8_codes(layer)
+            codes, mask = kernels.flare16_mask(layer)
+            got = canvas.pair_files_onto(onto)
+            assert np.array_equal(got[0], image) and np.array_equal(got[1], codes) and np.array_equal(got[2], mask)
+            png = layout(height, width, 3, np.uint16)
+            got_image, adler, got_mask = canvas.pair_files_onto(onto, png)
+            assert adler == adler32(png) and np.array_equal(got_image, image) and np.array_equal(got_mask, mask)
+            assert np.array_equal(read_both(finish(png, adler))[0], codes[..., ::-1])
+        assert mask.any() and (codes == 0).any() and (codes > 0).any()
+
+
+def encode_srgb8_codes(layer):
+    """The flare on black as the pipeline encodes the float layer."""
+    from lfw.colorspace import encode_srgb8
+    return encode_srgb8(layer)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.binary(min_size=0, max_size=20000), st.lists(st.integers(0, 20000), max_size=6))
+def test_adler32_of_blocks_is_zlibs(data, cuts):
+    import zlib
+    buf = np.frombuffer(data, np.uint8)
+    edges = sorted({0, len(data), *[min(c, len(data)) for c in cuts]})
+    blocks = np.array(list(zip(edges[:-1], edges[1:])) or [(0, 0)], np.int64)
+    assert kernels.adler32_blocks(buf, blocks) == zlib.adler32(data)

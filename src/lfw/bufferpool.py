@@ -40,10 +40,10 @@ def empty(shape, dtype) -> np.ndarray:
     block = np.empty(nbytes, np.uint8)
     pool.append(block)
     if len(pool) > KEEP:
-        for old in pool:
-            if old is not block and sys.getrefcount(old) == _FREE_REFS:
-                pool.remove(old)
+        drop = len(pool) - 1  # all in use: this one is not kept
+        for i in range(len(pool) - 1):
+            if sys.getrefcount(pool[i]) == _FREE_REFS - 1:  # the list, getrefcount's argument
+                drop = i
                 break
-        else:
-            pool.remove(block)  # all in use: this one is not kept
+        del pool[drop]
     return block.view(dtype).reshape(shape)

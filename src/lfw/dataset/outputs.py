@@ -22,7 +22,8 @@ Paired layout (``--pairs``), one file per folder with the same stem:
   up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
 * ``mask/<stem>.png``    8-bit single-channel light-core mask, 255 where the
   flare alone saturates (linear luminance >= 1), else 0; always compressed
-  (:data:`MASK_PNG_LEVEL`);
+  (its runs deflated, :mod:`lfw.pngruns`; zlib at :data:`MASK_PNG_LEVEL`
+  where it has too many);
 * ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
   float32 RGB OpenEXR;
 * ``light/``, ``scatter/``, ``reflect/`` ``<stem>.png`` (``--components``)
@@ -107,7 +108,7 @@ def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> l
     return [(output / files[role], encoders[role](Path(files[role]).suffix)) for role in roles]
 
 
-#: Mask files are compressed whatever ``--png-level``: mostly zeros, 4 ms and ~10 kB at 1080p.
+#: Mask files are compressed whatever ``--png-level`` (mostly zeros): this zlib level where they are not run-shaped.
 MASK_PNG_LEVEL = 1
 
 
@@ -156,7 +157,15 @@ def _flare_and_mask_files(rendered, level: int) -> tuple:
         codes_or_file, mask = flare16_of(rendered.flare, "stored" if level == 0 else "array")
     flare_file = (encode_bgr(codes_or_file, ".png", png_level=level) if isinstance(codes_or_file, np.ndarray)
                   else codes_or_file)
-    return flare_file, encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
+    return flare_file, _mask_file(mask)
+
+
+def _mask_file(mask: np.ndarray):
+    """mask/: its runs deflated (:mod:`lfw.pngruns`: ~1.5 ms and ~15 kB at
+    1080p, against ~5 ms and ~5 kB for zlib), zlib where it is not run-shaped."""
+    from lfw.pngruns import encode_runs_png
+    data = encode_runs_png(mask)
+    return data if data is not None else encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
 
 
 def _gt_encoder(rendered, level: int):

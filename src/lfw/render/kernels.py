@@ -122,6 +122,7 @@ def warm() -> bool:
     encode_srgb16(f, np.empty(f.shape, np.uint16))
     flare16_mask(f)
     adler32_blocks(np.zeros(4, np.uint8), np.array([[0, 4]], np.int64))
+    deflate_image_runs(np.zeros((2, 2), np.uint8))
     from lfw.pngstore import layout
     for target in (np.zeros(f.shape, np.uint8), None):
         for png in (None, layout(2, 2, 3, np.uint16)):
@@ -223,6 +224,22 @@ def adler32_blocks(buf: np.ndarray, blocks: np.ndarray) -> int:
     for b0, b1 in np.asarray(blocks).tolist():
         adler = zlib.adler32(buf[b0:b1], adler)
     return adler
+
+
+def deflate_image_runs(image: np.ndarray) -> bytes | None:
+    """The zlib stream of a uint8 (H, W) image as runs (:mod:`lfw.pngruns`),
+    compiled or NumPy (the same bytes); None past ``pngruns.MAX_RUNS`` runs."""
+    from lfw import pngruns
+    image = np.ascontiguousarray(image, np.uint8)
+    k = compiled()
+    if k is None:
+        runs = pngruns.runs_numpy(image)
+        return None if runs is None else pngruns.deflate_runs(*runs)
+    h, w = image.shape
+    size = pngruns.MAX_RUNS * 8 + (h * (w + 1)) // 100 + 64  # bytes a stream of that many runs can take
+    out = np.empty(size, np.uint8)
+    n = k.deflate_image_runs(image, out, pngruns.LITERALS, pngruns.MATCHES, *pngruns.END_OF_BLOCK, pngruns.MAX_RUNS)
+    return None if n < 0 else out[:n].tobytes()
 
 
 def _tables16(tables):

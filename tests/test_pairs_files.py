@@ -335,3 +335,21 @@ def test_adler32_of_blocks_is_zlibs(data, cuts):
     edges = sorted({0, len(data), *[min(c, len(data)) for c in cuts]})
     blocks = np.array(list(zip(edges[:-1], edges[1:])) or [(0, 0)], np.int64)
     assert kernels.adler32_blocks(buf, blocks) == zlib.adler32(data)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(1, 40), st.integers(1, 3000), st.sampled_from([1, 3]), st.integers(0, 2**32 - 1))
+def test_stored_8bit_png_is_the_same_file_compiled_and_in_numpy(h, w, channels, seed):
+    """The compiled row copy sums the Adler-32 as it goes: the same file as fill_rows + zlib.adler32."""
+    import zlib
+    shape = (h, w) if channels == 1 else (h, w, channels)
+    pixels = np.random.default_rng(seed).integers(0, 256, shape, dtype=np.uint8)
+    compiled = bytes(encode_stored_png(pixels))
+    with kernels.numpy_only():
+        twin = bytes(encode_stored_png(pixels))
+    assert compiled == twin
+    png = layout(h, w, channels, np.uint8)
+    rows = b"".join(bytes(png.buffer[b0:b1]) for b0, b1 in png.blocks.tolist())  # as laid out
+    stream = twin[png.idat_type + 4:png.idat_end]
+    assert zlib.decompress(stream) == b"".join(b"\0" + pixels.reshape(h, -1)[y].tobytes() for y in range(h))
+    assert len(rows) == h * (w * channels + 1)

@@ -493,6 +493,25 @@ def adler32_blocks(buf, blocks):
 adler32_blocks = _jit(adler32_blocks)
 
 
+def fill_rows_adler(buf, row_offsets, pixels):
+    """Copy each row of ``pixels`` (uint8, 2-D) to ``buf`` from ``row_offsets[y]``
+    (a stored PNG's rows, the filter byte before each) and return the zlib
+    Adler-32 of the rows as the file holds them, summed while each is in cache."""
+    a = np.uint64(1)
+    b = np.uint64(0)
+    n = pixels.shape[1]
+    for y in range(pixels.shape[0]):
+        o = row_offsets[y]
+        src = pixels[y]
+        for x in range(n):
+            buf[o + x] = src[x]
+        a, b = _adler_bytes(buf, o - 1, n + 1, a, b)
+    return np.int64((b << np.uint64(16)) | a)
+
+
+fill_rows_adler = _jit(fill_rows_adler)
+
+
 def _pair_pixels(f, trow, onto, line, c0, c1, out16, o, png, mask, m, p0, p1,
                  table, thresholds, base, shift, wr, wg, wb, limit):
     """One row of the fused ``--pairs`` pass (``f``: the flare row, float32

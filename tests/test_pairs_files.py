@@ -340,7 +340,7 @@ def test_adler32_of_blocks_is_zlibs(data, cuts):
 @settings(max_examples=25, deadline=None)
 @given(st.integers(1, 40), st.integers(1, 3000), st.sampled_from([1, 3]), st.integers(0, 2**32 - 1))
 def test_stored_8bit_png_is_the_same_file_compiled_and_in_numpy(h, w, channels, seed):
-    """The compiled row copy sums the Adler-32 as it goes: the same file as fill_rows + zlib.adler32."""
+    """The compiled Adler-32 makes the same file as zlib's, and zlib inflates it (checking the sum)."""
     import zlib
     shape = (h, w) if channels == 1 else (h, w, channels)
     pixels = np.random.default_rng(seed).integers(0, 256, shape, dtype=np.uint8)

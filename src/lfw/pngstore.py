@@ -149,11 +149,8 @@ def encode_stored_png(pixels: np.ndarray) -> memoryview | None:
     png = layout(h, w, 1 if pixels.ndim == 2 else pixels.shape[2], pixels.dtype)
     if png is None:
         return None
-    from lfw.render.kernels import fill_rows_adler
-    adler = fill_rows_adler(png, pixels) if png.dtype == np.uint8 else None
-    if adler is None:
-        fill_rows(png, pixels)
-    return finish(png, adler)
+    fill_rows(png, pixels)
+    return finish(png)
 
 
 def _chunk(kind: bytes, data: bytes) -> bytes:

@@ -124,7 +124,6 @@ def warm() -> bool:
     adler32_blocks(np.zeros(4, np.uint8), np.array([[0, 4]], np.int64))
     deflate_image_runs(np.zeros((2, 2), np.uint8))
     from lfw.pngstore import layout
-    fill_rows_adler(layout(2, 2, 3, np.uint8), np.zeros((2, 2, 3), np.uint8))
     for target in (np.zeros(f.shape, np.uint8), None):
         for png in (None, layout(2, 2, 3, np.uint16)):
             canvas_pair_pass(f.copy(), 2, (0, 2, 0, 2), [(0, 0, f)], 2, 2, target, png)
@@ -225,18 +224,6 @@ def adler32_blocks(buf: np.ndarray, blocks: np.ndarray) -> int:
     for b0, b1 in np.asarray(blocks).tolist():
         adler = zlib.adler32(buf[b0:b1], adler)
     return adler
-
-
-def fill_rows_adler(png, pixels: np.ndarray) -> int | None:
-    """8-bit ``pixels`` copied into the rows of the stored PNG ``png``
-    (:mod:`lfw.pngstore`) and their Adler-32, in one compiled pass; None
-    (nothing done) without the kernels: use ``pngstore.fill_rows``."""
-    k = compiled()
-    if k is None or png.dtype != np.uint8:
-        return None
-    h = png.shape[0]
-    rows = np.ascontiguousarray(pixels, np.uint8).reshape(h, -1)
-    return int(k.fill_rows_adler(png.buffer, png.row_offsets, rows))
 
 
 def deflate_image_runs(image: np.ndarray) -> bytes | None:

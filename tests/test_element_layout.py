@@ -114,6 +114,31 @@ def test_an_element_far_off_the_frame_draws_no_light(etype):
     assert layout is None or not drawn(etype, layout).any()
 
 
+def draw_all(layouts, w, h) -> np.ndarray:
+    canvas = Canvas(Frame(w, h))
+    for etype, layout in layouts:
+        if layout is not None:
+            ELEMENT_MODULES[etype].draw(layout, canvas)
+    return canvas.result()
+
+
+@pytest.mark.parametrize("etype", TYPES)
+def test_an_element_off_the_frame_changes_no_pixel_of_the_others(etype):
+    """A wide glow (a coarse canvas level) and a thin ring (full resolution) render the
+    same bytes with or without an element far outside the frame, which makes no level."""
+    w, h = 480, 288  # large enough for every canvas level (1 .. 8)
+    ctx = context(light_px=(336.0, 84.0), w=w, h=h)
+    scene = [("GLOW", ELEMENT_MODULES["GLOW"].layout(element("GLOW", scale_x=2.0, scale_y=2.0), ctx)),
+             ("RING", ELEMENT_MODULES["RING"].layout(element("RING", scale_x=0.5, scale_y=0.5,
+                                                             ring_ray_length=0.05), ctx))]
+    far = ELEMENT_MODULES[etype].layout(element(etype, location_x=40.0, location_y=-40.0, position=0.0), ctx)
+    if far is not None and drawn(etype, far, w, h).any():
+        pytest.skip(f"{etype} reaches the frame from anywhere")
+    for where in (0, 1, 2):
+        with_far = scene[:where] + [(etype, far)] + scene[where:]
+        assert np.array_equal(draw_all(with_far, w, h), draw_all(scene, w, h))
+
+
 # compact settings (the element stays well inside the frame, so a move crops nothing)
 COMPACT = {
     "GLOW": {"scale_x": 0.6, "scale_y": 0.3, "rotation": 0.4},

@@ -65,19 +65,19 @@ class Canvas:
             x0 = y0 = x1 = y1 = 0.0
         if factor == 1:
             return self._patch(x0, y0, x1, y1)
-        buf = self._buffer(factor)
-        h, w = buf.shape[:2]
+        h, w = math.ceil(self.frame.height / factor), math.ceil(self.frame.width / factor)
         j0 = max(0, int(math.floor(x0 / factor)))
         j1 = min(w, int(math.ceil(x1 / factor)))
         i0 = max(0, int(math.floor(y0 / factor)))
         i1 = min(h, int(math.ceil(y1 / factor)))
         j1, i1 = max(j0, j1), max(i0, i1)
-        if j1 > j0 and i1 > i0:
-            box = self._boxes.setdefault(factor, [i0, i1, j0, j1])
-            box[:] = min(box[0], i0), max(box[1], i1), min(box[2], j0), max(box[3], j1)
         xs = (np.arange(j0, j1, dtype=np.float32) + 0.5) * factor
         ys = (np.arange(i0, i1, dtype=np.float32) + 0.5) * factor
-        return Region(buf[i0:i1, j0:j1], xs, ys, factor)
+        if j1 == j0 or i1 == i0:  # off the frame: no level is made, so the others' pixels stay as they are
+            return Region(np.zeros((i1 - i0, j1 - j0, 3), np.float32), xs, ys, factor)
+        box = self._boxes.setdefault(factor, [i0, i1, j0, j1])
+        box[:] = min(box[0], i0), max(box[1], i1), min(box[2], j0), max(box[3], j1)
+        return Region(self._buffer(factor)[i0:i1, j0:j1], xs, ys, factor)
 
     def _patch(self, x0, y0, x1, y1) -> Region:
         W, H = self.frame.width, self.frame.height
@@ -93,11 +93,6 @@ class Canvas:
 
     def whole(self, factor: int) -> Region:
         return self.region(factor, 0, 0, self.frame.width, self.frame.height)
-
-    def finite(self) -> bool:
-        """True when every buffer and patch holds finite values only (no NaN, no infinity)."""
-        return all(np.isfinite(b).all() for b in self._buffers.values()) and all(
-            np.isfinite(p).all() for _, _, p in self._patches)
 
     def result(self) -> np.ndarray:
         """Sum of all levels at full resolution, float32 (H, W, 3), linear light.

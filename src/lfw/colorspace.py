@@ -174,20 +174,22 @@ def srgb8_codes(x: np.ndarray) -> np.ndarray:
     x = np.asarray(x)
     if x.dtype == np.float32:
         thresholds, table = srgb8_code_tables32()
-        i = x.view(np.int32) >> 16
-        np.clip(i, 0, table.size - 1, out=i)
-        code = table[i]
-        code += x >= thresholds[code.astype(np.intp) + 1]
-        nan = x != x
-        if nan.any():
-            code[nan] = 0
-        return code
+        return _looked_up_codes(x, x.view(np.int32) >> 16, table, thresholds)
     thresholds, table, base = srgb8_code_tables()
     x = np.fmin(np.fmax(np.asarray(x, np.float64), 0.0), 1.0)  # clipped; NaN -> 0
-    i = (x.view(np.int64) >> CODE_SHIFT) - base
-    np.clip(i, 0, table.size - 1, out=i)
-    code = table[i]
+    return _looked_up_codes(x, (x.view(np.int64) >> CODE_SHIFT) - base, table, thresholds)
+
+
+def _looked_up_codes(x: np.ndarray, index: np.ndarray, table: np.ndarray, thresholds: np.ndarray) -> np.ndarray:
+    """The code tables' answer for values ``x``: the first code of ``x``'s bucket
+    (``index``, clipped in place to the table) plus one where ``x`` reaches the
+    next code's threshold; NaN -> 0."""
+    np.clip(index, 0, table.size - 1, out=index)
+    code = table[index]
     code += x >= thresholds[code.astype(np.intp) + 1]
+    nan = x != x
+    if nan.any():
+        code[nan] = 0
     return code
 
 
@@ -272,14 +274,7 @@ def srgb16_codes(x: np.ndarray) -> np.ndarray:
     if tables is None:
         return srgb16_formula(x)
     thresholds, table, base = tables
-    i = (x.view(np.int32) >> CODE16_SHIFT) - np.int32(base)
-    np.clip(i, 0, table.size - 1, out=i)
-    code = table[i]
-    code += x >= thresholds[code.astype(np.intp) + 1]
-    nan = x != x
-    if nan.any():
-        code[nan] = 0
-    return code
+    return _looked_up_codes(x, (x.view(np.int32) >> CODE16_SHIFT) - np.int32(base), table, thresholds)
 
 
 def encode_srgb16(linear: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:

@@ -299,6 +299,34 @@ def _row_spans(wide, a, b, level, first, last):
 _row_spans = _jit(_row_spans)
 
 
+def _row_patched(patch_index, y):
+    """True when a full-resolution patch covers output row ``y``."""
+    for p in range(patch_index.shape[0]):
+        if patch_index[p, 0] <= y < patch_index[p, 0] + patch_index[p, 2]:
+            return True
+    return False
+
+
+_row_patched = _jit(_row_patched, inline="always")
+
+
+def _add_patch_rows(patch_index, patch_data, y, row, lo, hi):
+    """Add every patch's row ``y`` into ``row`` (flat RGB, in patch order);
+    returns the span (lo, hi) widened to the columns the patches cover."""
+    for p in range(patch_index.shape[0]):
+        pr, pc, ph, pw, off = (patch_index[p, 0], patch_index[p, 1], patch_index[p, 2],
+                               patch_index[p, 3], patch_index[p, 4])
+        if pr <= y < pr + ph:
+            start = off + (y - pr) * pw * 3
+            for k in range(pw * 3):
+                row[pc * 3 + k] += patch_data[start + k]
+            lo, hi = min(lo, pc * 3), max(hi, (pc + pw) * 3)
+    return lo, hi
+
+
+_add_patch_rows = _jit(_add_patch_rows, inline="always")
+
+
 def canvas_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_index, mode, target, out_f, out_u8):
     """One pass per output row: blend two rows of ``wide`` (the coarse level
     already upsampled across), add the patches, then mode 0: write the float32
@@ -324,15 +352,11 @@ def canvas_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_index, m
     last = np.empty(n, np.int64)
     if y1 > y0 and x1 > x0:
         _row_spans(wide, x0 * 3, x1 * 3, level, first, last)
-    npatch = patch_index.shape[0]
     for y in range(H):
         lo, hi = W3, 0
         b0, b1 = rw0[y], rw1[y]
         w0, w1 = wide[ri0[y]], wide[ri1[y]]
-        patched = False
-        for p in range(npatch):
-            if patch_index[p, 0] <= y < patch_index[p, 0] + patch_index[p, 2]:
-                patched = True
+        patched = _row_patched(patch_index, y)
         if y0 <= y < y1 and x0 < x1:
             if patched:  # the level holds next to a code's own value, not next to a patch's
                 lo, hi = x0 * 3, x1 * 3
@@ -362,14 +386,7 @@ def canvas_rows(wide, ri0, ri1, rw0, rw1, box, level, patch_data, patch_index, m
             row = f
             if lo < hi:
                 _blend(w0, w1, b0, b1, row, lo, hi)
-        for p in range(npatch):
-            pr, pc, ph, pw, off = (patch_index[p, 0], patch_index[p, 1], patch_index[p, 2],
-                                   patch_index[p, 3], patch_index[p, 4])
-            if pr <= y < pr + ph:
-                start = off + (y - pr) * pw * 3
-                for k in range(pw * 3):
-                    row[pc * 3 + k] += patch_data[start + k]
-                lo, hi = min(lo, pc * 3), max(hi, (pc + pw) * 3)
+        lo, hi = _add_patch_rows(patch_index, patch_data, y, row, lo, hi)
         if mode == 0:
             continue
         line = out_u8[y]
@@ -493,6 +510,18 @@ def adler32_blocks(buf, blocks):
 adler32_blocks = _jit(adler32_blocks)
 
 
+def _code16(v, v_bits, table, thresholds, base, shift, top):
+    """The exact 16-bit sRGB code (int32) of one float32 linear value ``v``
+    (``v_bits``: its bits as int32), by the tables of ``srgb16_code_tables``; NaN -> 0."""
+    t = min(max((v_bits >> shift) - base, np.int32(0)), top)
+    c = np.int32(table[np.uint64(t)])
+    c += np.int32(v >= thresholds[np.uint64(c + np.int32(1))])
+    return c if v == v else np.int32(0)
+
+
+_code16 = _jit(_code16, inline="always")
+
+
 def _pair_pixels(f, trow, onto, line, c0, c1, out16, o, png, mask, m, p0, p1,
                  table, thresholds, base, shift, wr, wg, wb, limit):
     """One row of the fused ``--pairs`` pass (``f``: the flare row, float32
@@ -513,19 +542,11 @@ def _pair_pixels(f, trow, onto, line, c0, c1, out16, o, png, mask, m, p0, p1,
     a, b = np.uint64(3 * p0), np.uint64(3 * p1)
     if png:
         for k in range(a, b):
-            t = min(max((bits[k] >> shift) - base, np.int32(0)), top)
-            c = np.int32(table[np.uint64(t)])
-            v = f[k]
-            c += np.int32(v >= thresholds[np.uint64(c + np.int32(1))])
-            c = c if v == v else np.int32(0)
+            c = _code16(f[k], bits[k], table, thresholds, base, shift, top)
             out16[o + k] = np.uint16(((c & 0xFF) << 8) | (c >> 8))
     else:
         for k in range(a, b):
-            t = min(max((bits[k] >> shift) - base, np.int32(0)), top)
-            c = np.int32(table[np.uint64(t)])
-            v = f[k]
-            c += np.int32(v >= thresholds[np.uint64(c + np.int32(1))])
-            c = c if v == v else np.int32(0)
+            c = _code16(f[k], bits[k], table, thresholds, base, shift, top)
             j = k // np.uint64(3) * np.uint64(3)
             out16[o + j + (j + np.uint64(2) - k)] = np.uint16(c)
     m = np.uint64(m)
@@ -569,7 +590,6 @@ def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, quiet, patch_data, pa
     if y1 > y0 and x1 > x0:
         _row_spans(wide, x0 * 3, x1 * 3, level, first, last)
         _row_spans(wide, x0 * 3, x1 * 3, quiet, first8, last8)
-    npatch = patch_index.shape[0]
     wr, wg, wb = weights[0], weights[1], weights[2]
     a = np.uint64(1)
     b = np.uint64(0)
@@ -578,10 +598,7 @@ def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, quiet, patch_data, pa
         lo8, hi8 = W3, 0
         b0, b1 = rw0[y], rw1[y]
         w0, w1 = wide[ri0[y]], wide[ri1[y]]
-        patched = False
-        for p in range(npatch):
-            if patch_index[p, 0] <= y < patch_index[p, 0] + patch_index[p, 2]:
-                patched = True
+        patched = _row_patched(patch_index, y)
         if y0 <= y < y1 and x0 < x1:
             if patched:
                 lo, hi = x0 * 3, x1 * 3
@@ -594,15 +611,9 @@ def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, quiet, patch_data, pa
         if lo < hi:  # whole pixels
             lo, hi = lo // 3 * 3, (hi + 2) // 3 * 3
             _blend(w0, w1, b0, b1, f, lo, hi)
-        for p in range(npatch):
-            pr, pc, ph, pw, off = (patch_index[p, 0], patch_index[p, 1], patch_index[p, 2],
-                                   patch_index[p, 3], patch_index[p, 4])
-            if pr <= y < pr + ph:
-                start = off + (y - pr) * pw * 3
-                for k in range(pw * 3):
-                    f[pc * 3 + k] += patch_data[start + k]
-                lo, hi = min(lo, pc * 3), max(hi, (pc + pw) * 3)
-                lo8, hi8 = min(lo8, pc * 3), max(hi8, (pc + pw) * 3)
+        plo, phi = _add_patch_rows(patch_index, patch_data, y, f, W3, 0)
+        lo, hi = min(lo, plo), max(hi, phi)
+        lo8, hi8 = min(lo8, plo), max(hi8, phi)
         p0, p1 = (lo // 3, hi // 3) if lo < hi else (0, 0)
         c0, c1 = (lo8, hi8) if lo8 < hi8 else (0, 0)
         line = out_u8[y]
@@ -633,10 +644,13 @@ def canvas_pair_rows(wide, ri0, ri1, rw0, rw1, box, level, quiet, patch_data, pa
 canvas_pair_rows = _jit(canvas_pair_rows)
 
 
-def _emit_run(v, n, acc, nbits, pos, out, lit, match):
+def _emit_run(v, n, a, b, acc, nbits, pos, out, lit, match):
     """A run of ``n`` bytes ``v`` into the fixed-Huffman bit stream (as
     ``lfw.pngruns.deflate_runs``): a literal, length-258 (or shorter) copies at
-    distance 1, the last 1-2 bytes as literals; whole bytes flushed to ``out``."""
+    distance 1, the last 1-2 bytes as literals; whole bytes flushed to ``out``;
+    the Adler-32 sums (a, b) advanced over the run."""
+    b = (b + n % 65521 * a + v * n * (n + 1) // 2) % 65521
+    a = (a + v * n) % 65521
     code, bits = lit[v, 0], lit[v, 1]
     acc |= np.uint64(code) << np.uint64(nbits)
     nbits += bits
@@ -659,7 +673,7 @@ def _emit_run(v, n, acc, nbits, pos, out, lit, match):
         acc >>= np.uint64(8)
         nbits -= 8
         pos += 1
-    return acc, nbits, pos
+    return a, b, acc, nbits, pos
 
 
 _emit_run = _jit(_emit_run, inline="always")
@@ -699,17 +713,13 @@ def deflate_image_runs(image, out, lit, match, eob_code, eob_bits, max_runs):
                 runs += 1
                 if runs > max_runs:
                     return -1
-                b = (b + n % 65521 * a + v * n * (n + 1) // 2) % 65521
-                a = (a + v * n) % 65521
-                acc, nbits, pos = _emit_run(v, n, acc, nbits, pos, out, lit, match)
+                a, b, acc, nbits, pos = _emit_run(v, n, a, b, acc, nbits, pos, out, lit, match)
             v = c
             n = 0
     runs += 1
     if runs > max_runs:
         return -1
-    b = (b + n % 65521 * a + v * n * (n + 1) // 2) % 65521
-    a = (a + v * n) % 65521
-    acc, nbits, pos = _emit_run(v, n, acc, nbits, pos, out, lit, match)
+    a, b, acc, nbits, pos = _emit_run(v, n, a, b, acc, nbits, pos, out, lit, match)
     acc |= np.uint64(eob_code) << np.uint64(nbits)
     nbits += eob_bits
     while nbits > 0:

@@ -186,8 +186,9 @@ def layout(el: dict, ctx) -> ScatterStreakLayout | None:
 def draw(lay: ScatterStreakLayout, canvas) -> None:
     factor = canvas.level_for(lay.width_px, SAMPLES)
     cx, cy = lay.center
-    if canvas.region(factor, cx - lay.length_px, cy - lay.length_px, cx + lay.length_px, cy + lay.length_px).empty:
-        return
+    reach, frame = lay.length_px, canvas.frame
+    if cx + reach <= 0 or cy + reach <= 0 or cx - reach >= frame.width or cy - reach >= frame.height:
+        return  # the streaks' square misses the frame
     rgb = lay.rgb.astype(np.float32)
     f = float(factor)
     step_v = min(f, lay.width_px / 3)

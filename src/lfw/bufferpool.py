@@ -21,7 +21,22 @@ MIN_BYTES = 1 << 20
 KEEP = 8
 
 _LOCAL = threading.local()
-_FREE_REFS = 3  # the pool's list, the loop variable, getrefcount's argument
+
+
+def _free_counts() -> tuple[int, int]:
+    """What ``sys.getrefcount`` reads for a block nothing else refers to, in the
+    two ways :func:`empty` asks (as its loop variable, and by index): measured
+    here, since what the interpreter counts (loop variables, arguments) differs
+    between Python versions."""
+    pool = [np.empty(1, np.uint8)]
+    for block in pool:
+        looped = sys.getrefcount(block)
+        break
+    del block
+    return looped, sys.getrefcount(pool[0])
+
+
+_FREE_REFS, _FREE_REFS_INDEXED = _free_counts()
 
 
 def empty(shape, dtype) -> np.ndarray:
@@ -42,7 +57,7 @@ def empty(shape, dtype) -> np.ndarray:
     if len(pool) > KEEP:
         drop = len(pool) - 1  # all in use: this one is not kept
         for i in range(len(pool) - 1):
-            if sys.getrefcount(pool[i]) == _FREE_REFS - 1:  # the list, getrefcount's argument
+            if sys.getrefcount(pool[i]) == _FREE_REFS_INDEXED:
                 drop = i
                 break
         del pool[drop]

@@ -30,6 +30,9 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).parent))
+from bench_pipeline import write_sources  # noqa: E402
+
 
 def grainy_photo(width: int, height: int, seed: int) -> np.ndarray:
     """Sky gradient, ground and per-pixel sensor grain (what makes PNGs expensive)."""
@@ -103,11 +106,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="lfw-bench-gen-") as tmp:
         root = Path(tmp)
         src, bare = root / "src", root / "bare"
-        src.mkdir()
+        files = write_sources(src, args.count, lambda i: grainy_photo(1920, 1080, i))
         bare.mkdir()
-        for i in range(args.count):
-            cv2.imwrite(str(src / f"img{i:03d}.jpg"), grainy_photo(1920, 1080, i), [cv2.IMWRITE_JPEG_QUALITY, 95])
-        files = sorted(src.iterdir())
         warm = root / "warm"
         warm.mkdir()
         shutil.copy(files[0], warm / files[0].name)

@@ -106,6 +106,14 @@ def machine_scaling(tasks: int = 8) -> float:
     return rates[1] / rates[0]
 
 
+def write_sources(folder: Path, count: int, make_image) -> list[Path]:
+    """``count`` JPEG q95 sources ``img000.jpg``... made by ``make_image(i)`` (BGR uint8), sorted."""
+    folder.mkdir()
+    for i in range(count):
+        cv2.imwrite(str(folder / f"img{i:03d}.jpg"), make_image(i), [cv2.IMWRITE_JPEG_QUALITY, 95])
+    return sorted(folder.iterdir())
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--count", type=int, default=48)
@@ -114,11 +122,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="lfw-bench-") as tmp:
         root = Path(tmp)
         src, bare = root / "src", root / "bare"
-        src.mkdir()
+        files = write_sources(src, args.count, lambda i: photo_like(args.size, i))
         bare.mkdir()
-        for i in range(args.count):
-            cv2.imwrite(str(src / f"img{i:03d}.jpg"), photo_like(args.size, i), [cv2.IMWRITE_JPEG_QUALITY, 95])
-        files = sorted(src.iterdir())
         cv2.setNumThreads(1)
         profile = stages(files)  # also warms lfw's texture caches for both runs below
         bare_io(files[:2], bare)  # warm the page cache

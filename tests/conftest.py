@@ -103,3 +103,30 @@ try:
     set_hypothesis_home_dir(Path(tempfile.gettempdir()) / "lfw-tests-hypothesis")
 except ImportError:  # pragma: no cover - hypothesis is a test dependency
     pass
+
+
+@pytest.fixture(params=["numba", "numpy"])
+def path(request, monkeypatch):
+    """Run a test on the compiled kernels and on their NumPy twins (``LFW_NO_NUMBA``)."""
+    from lfw.render import kernels
+    if request.param == "numba":
+        if kernels.compiled() is None:
+            pytest.skip("numba not importable")
+    else:
+        monkeypatch.setenv("LFW_NO_NUMBA", "1")
+        assert kernels.compiled() is None
+    return request.param
+
+
+def random_canvas(rng, width: int, height: int, windows: tuple[int, int] = (1, 6), peak: float = 1.5):
+    """A canvas with ``windows`` (low, high) random windows on random levels (1, 2, 4, 8:
+    full-resolution patches among them), each filled with random light up to ``peak``."""
+    from lfw.render.canvas import Canvas
+    from lfw.render.frame import Frame
+    canvas = Canvas(Frame(width, height))
+    for _ in range(int(rng.integers(*windows))):
+        factor = int(rng.choice([1, 2, 4, 8]))
+        x0, y0 = rng.uniform(-20, width), rng.uniform(-20, height)
+        region = canvas.region(factor, x0, y0, x0 + rng.uniform(1, width), y0 + rng.uniform(1, height))
+        region.pixels += rng.random(region.pixels.shape, dtype=np.float32) * np.float32(rng.uniform(0, peak))
+    return canvas

@@ -15,6 +15,7 @@ from lfw.render import kernels, render_canvas
 from lfw.render.canvas import Canvas
 from lfw.render.frame import Frame
 from lfw.spec import load_spec, sample_spec
+from tests.conftest import random_canvas
 
 SRC = Path(__file__).parent.parent / "src"
 DECODE = srgb8_reference_decode()
@@ -23,18 +24,6 @@ DECODE = srgb8_reference_decode()
 def reference_composite(target_u8, flare_f32):
     """Decode sRGB in float64, add the float32 flare, clip, encode in float64, round half up."""
     return srgb8_reference_codes(DECODE[target_u8] + flare_f32.astype(np.float64)).astype(np.uint8)
-
-
-@pytest.fixture(params=["numba", "numpy"])
-def path(request, monkeypatch):
-    """Run a test on the compiled kernels and on the NumPy fallback."""
-    if request.param == "numba":
-        if kernels.compiled() is None:
-            pytest.skip("numba not importable")
-    else:
-        monkeypatch.setenv("LFW_NO_NUMBA", "1")
-        assert kernels.compiled() is None
-    return request.param
 
 
 def test_every_threshold_is_the_exact_decision_point_of_the_reference():
@@ -106,17 +95,6 @@ def test_composite_equals_the_reference_for_any_image_and_flare(target, flare):
     assert np.array_equal(composite(target, flare, "linear"), reference_composite(target, flare))
 
 
-def _random_canvas(rng, width, height):
-    """A canvas with random windows on random coarse levels and full-resolution patches."""
-    canvas = Canvas(Frame(width, height))
-    for _ in range(int(rng.integers(1, 6))):
-        factor = int(rng.choice([1, 2, 4, 8]))
-        x0, y0 = rng.uniform(-20, width), rng.uniform(-20, height)
-        region = canvas.region(factor, x0, y0, x0 + rng.uniform(1, width), y0 + rng.uniform(1, height))
-        region.pixels += rng.random(region.pixels.shape, dtype=np.float32) * np.float32(rng.uniform(0, 1.5))
-    return canvas
-
-
 def _cv2_result(canvas):
     """The float layer as before the fused pass: cascaded cv2 bilinear resizes, then the patches."""
     coarse, factor = canvas._coarse_sum()
@@ -133,7 +111,7 @@ def test_canvas_pass_matches_cv2_upsampling_and_the_numpy_twin_exactly(monkeypat
     rng = np.random.default_rng(4)
     for _ in range(25):
         width, height = (int(v) for v in rng.integers(20, 150, 2))
-        canvas = _random_canvas(rng, width, height)
+        canvas = random_canvas(rng, width, height)
         target = rng.integers(0, 256, (height, width, 3), dtype=np.uint8)
         compiled = canvas.result(), canvas.composite_onto(target), canvas.encode_srgb8()
         monkeypatch.setenv("LFW_NO_NUMBA", "1")
@@ -353,6 +331,23 @@ def test_streaks_of_unequal_lengths_render_the_same_compiled_and_in_numpy(monkey
     assert compiled.max() > 0.1 and np.array_equal(compiled, twin)
 
 
+def assert_compiled_equals_twin(monkeypatch, etype: str, props: dict, least: float) -> None:
+    """One element rendered at 320x180 with the light inside, at the border and outside
+    the frame: the compiled kernels and the NumPy twins give the same bits (and some light)."""
+    if kernels.compiled() is None:
+        pytest.skip("numba not importable")
+    from lfw.render import render_flare
+    from lfw.spec import parse_spec
+    spec = sample_spec(parse_spec({"globals": {"detect_borders": 0},
+                                   "elements": [{"type": etype, **props}]}), 1)
+    for light in ((160.0, 90.0), (10.0, 170.0), (-1.5, 40.0)):
+        compiled = render_flare(spec, 320, 180, light)
+        monkeypatch.setenv("LFW_NO_NUMBA", "1")
+        twin = render_flare(spec, 320, 180, light)
+        monkeypatch.delenv("LFW_NO_NUMBA")
+        assert compiled.max() > least and np.array_equal(compiled, twin), light
+
+
 @pytest.mark.parametrize("props", [{}, {"scale_x": 0.1, "scale_y": 0.05, "rotation": 0.7},
                                    {"light_falloff": 1.3, "bloom": 0.0},
                                    {"light_falloff": 6.0, "intensity": 500.0, "temperature": 2700.0},
@@ -360,18 +355,7 @@ def test_streaks_of_unequal_lengths_render_the_same_compiled_and_in_numpy(monkey
 def test_light_source_renders_the_same_compiled_and_in_numpy(monkeypatch, props):
     """LIGHT_SOURCE's compiled disc and bloom (kernels.lamp_draw) against its NumPy code, bit for bit,
     with the light inside, at the border and outside the frame (the coarse tail alone)."""
-    if kernels.compiled() is None:
-        pytest.skip("numba not importable")
-    from lfw.render import render_flare
-    from lfw.spec import parse_spec
-    spec = sample_spec(parse_spec({"globals": {"detect_borders": 0},
-                                   "elements": [{"type": "LIGHT_SOURCE", **props}]}), 1)
-    for light in ((160.0, 90.0), (10.0, 170.0), (-1.5, 40.0)):
-        compiled = render_flare(spec, 320, 180, light)
-        monkeypatch.setenv("LFW_NO_NUMBA", "1")
-        twin = render_flare(spec, 320, 180, light)
-        monkeypatch.delenv("LFW_NO_NUMBA")
-        assert compiled.max() > 0 and np.array_equal(compiled, twin), light
+    assert_compiled_equals_twin(monkeypatch, "LIGHT_SOURCE", props, 0.0)
 
 
 @pytest.mark.parametrize("props", [{}, {"shimmer_complexity": 90, "shimmer_length": 0.6, "scale_x": 1.2,
@@ -381,15 +365,4 @@ def test_light_source_renders_the_same_compiled_and_in_numpy(monkeypatch, props)
                                    {"shimmer_complexity": 1000, "scale_x": 3.0}])
 def test_shimmer_renders_the_same_compiled_and_in_numpy(monkeypatch, props):
     """SHIMMER's ray layers in one compiled pass (kernels.ray_layers) against its NumPy loop, bit for bit."""
-    if kernels.compiled() is None:
-        pytest.skip("numba not importable")
-    from lfw.render import render_flare
-    from lfw.spec import parse_spec
-    spec = sample_spec(parse_spec({"globals": {"detect_borders": 0},
-                                   "elements": [{"type": "SHIMMER", **props}]}), 1)
-    for light in ((160.0, 90.0), (10.0, 170.0), (-1.5, 40.0)):
-        compiled = render_flare(spec, 320, 180, light)
-        monkeypatch.setenv("LFW_NO_NUMBA", "1")
-        twin = render_flare(spec, 320, 180, light)
-        monkeypatch.delenv("LFW_NO_NUMBA")
-        assert compiled.max() > 0.05 and np.array_equal(compiled, twin), light
+    assert_compiled_equals_twin(monkeypatch, "SHIMMER", props, 0.05)

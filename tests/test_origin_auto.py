@@ -195,12 +195,18 @@ def test_halo_colour_ignores_the_background():
     assert r == 1.0 and r > g > b
 
 
-def test_color_auto_gives_the_flare_the_lamps_colour(tmp_path):
+def sodium_folder(tmp_path):
+    """A folder holding one night scene with a sodium lamp at (90.5, 70.5)."""
     src = tmp_path / "src"
     src.mkdir()
     lin = night()
     add_lamp(lin, 90.5, 70.5, 3, SODIUM)
     write_image(src / "sodium.png", u8(lin))
+    return src
+
+
+def test_color_auto_gives_the_flare_the_lamps_colour(tmp_path):
+    src = sodium_folder(tmp_path)
     recs, flares = {}, {}
     for color in ("spec", "auto", "auto"):
         out = tmp_path / f"out_{color}_{len(recs)}"
@@ -300,11 +306,7 @@ def test_library_transforms_take_color_auto(tmp_path):
 
 
 def test_resuming_with_another_color_mode_renders_again(tmp_path):
-    src = tmp_path / "src"
-    src.mkdir()
-    lin = night()
-    add_lamp(lin, 90.5, 70.5, 3, SODIUM)
-    write_image(src / "sodium.png", u8(lin))
+    src = sodium_folder(tmp_path)
     out = tmp_path / "out"
     args = ["gen", "-lf", "lf_basic", "-s", str(src), "-o", str(out), "--origin", "auto", "--format", "png",
             "--seed", "9", "--workers", "1"]

@@ -14,18 +14,7 @@ from lfw.colorspace import encode_srgb16, srgb16_code_tables, srgb16_codes, srgb
 from lfw.lights import light_mask
 from lfw.pngstore import adler32, encode_stored_png, finish, layout
 from lfw.render import kernels
-
-
-@pytest.fixture(params=["numba", "numpy"])
-def path(request, monkeypatch):
-    """Run a test on the compiled kernels and on the NumPy fallback."""
-    if request.param == "numba":
-        if kernels.compiled() is None:
-            pytest.skip("numba not importable")
-    else:
-        monkeypatch.setenv("LFW_NO_NUMBA", "1")
-        assert kernels.compiled() is None
-    return request.param
+from tests.conftest import random_canvas
 
 
 def edge_floats() -> np.ndarray:
@@ -282,14 +271,7 @@ def test_pairs_write_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_pa
 def pair_canvas(rng, width, height):
     """Random windows on random levels, full-resolution patches (one bright: a light core),
     a glow whose tails fall below both trim levels, and a NaN."""
-    from lfw.render.canvas import Canvas
-    from lfw.render.frame import Frame
-    canvas = Canvas(Frame(width, height))
-    for _ in range(int(rng.integers(1, 5))):
-        factor = int(rng.choice([1, 2, 4, 8]))
-        x0, y0 = rng.uniform(-20, width), rng.uniform(-20, height)
-        region = canvas.region(factor, x0, y0, x0 + rng.uniform(1, width), y0 + rng.uniform(1, height))
-        region.pixels += rng.random(region.pixels.shape, dtype=np.float32) * np.float32(rng.uniform(0, 0.8))
+    canvas = random_canvas(rng, width, height, windows=(1, 5), peak=0.8)
     glow = canvas.whole(4)
     x, y = (glow.xs / width)[None, :, None], (glow.ys / height)[:, None, None]
     glow.pixels += (0.6 * np.exp(-40.0 * ((x - 0.4) ** 2 + (y - 0.5) ** 2))).astype(np.float32)

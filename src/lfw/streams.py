@@ -28,6 +28,11 @@ STREAMS: dict[str, int | None] = {
     "aperture.scratches": 0x5C7A7C, # scratches on the aperture (key: DIFFRACTION seed)
     "coating.designs": 0x6C47,      # each lens surface's coating design (key: LENS_GHOSTS seed)
     "dirt.texture": None,           # a built-in dirt texture's orbs and specks (key: DIRT_KEY_BASE + n)
+    "augment.gamma": 0xA6A1,        # a training sample's transfer exponent (key: sample seed)
+    "augment.gain": 0xA6A2,         # its background's exposure gain (key: sample seed)
+    "augment.crop": 0xA6A3,         # its background's crop window (key: sample seed)
+    "augment.flip": 0xA6A4,         # its background's flips (key: sample seed)
+    "augment.noise": 0xA6A5,        # its background's sensor noise (key: sample seed)
 }
 
 #: key of built-in dirt texture ``dirt_<n>``: ``DIRT_KEY_BASE + n``

@@ -216,3 +216,17 @@ def test_flare7k_from_a_folder_is_refused(tmp_path, capsys):
     src = photo_sources(tmp_path / "src")
     assert main(["gen", "-s", str(src), "-o", str(tmp_path / "o"), "--layout", "flare7k"]) == 2
     assert "give -s N" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("preset, args, warned", [
+    ("smartphone", ["--layout", "flare7k"], "Light_Source/ will be all black"),
+    ("smartphone", ["--pairs", "--gt-light"], "--gt-light adds nothing"),
+    ("smartphone_night", ["--layout", "flare7k"], None),
+    ("smartphone", ["--pairs"], None)])
+def test_a_light_output_without_a_light_source_element_is_warned_of(tmp_path, capsys, preset, args, warned):
+    assert gen("-lf", preset, "-s", 1, "-o", tmp_path / "o", "-rx", 32, "-ry", 24, "--seed", 1, *args) == 0
+    err = capsys.readouterr().err
+    if warned:
+        assert f"spec {preset} has no LIGHT_SOURCE element" in err and warned in err
+    else:
+        assert "LIGHT_SOURCE" not in err

@@ -147,6 +147,21 @@ def resolve_layout(args) -> tuple[str, str]:
     return layout, args.format or ("png" if layout == "pairs" else "jpg")
 
 
+def light_warnings(template, layout: str, gt_light: bool, spec_name) -> list[str]:
+    """Warnings for a run whose light-source output would be black: ``--layout flare7k``
+    or ``--gt-light`` with a spec that has no LIGHT_SOURCE element."""
+    if any(element.type == "LIGHT_SOURCE" for element in template.elements):
+        return []
+    what = {"flare7k": "Scattering_Flare/Light_Source/ will be all black and the Flare7K++ loader's gt "
+                       "gets no lamp",
+            "pairs": "--gt-light adds nothing: gt/ will be the source alone"}
+    if layout == "flare7k" or (gt_light and layout == "pairs"):
+        return [f"spec {spec_name} has no LIGHT_SOURCE element: {what[layout]}; use a spec with one "
+                f"(the presets default, dslr_zoom_sun, smartphone_night, double_gauss_street and "
+                f"dashcam_windshield_night have one)"]
+    return []
+
+
 def parse_origin_option(text: str):
     """``random`` | ``auto`` | ``centre`` | ``X,Y`` -> (mode, (x, y) or None)."""
     from lfw.origins import parse_origin
@@ -183,6 +198,8 @@ def run(args) -> int:
     png_level = parse_png_level(args.png_level)
     layout, fmt = resolve_layout(args)
     template = load_template(args.lf_params, args.strict)
+    for message in light_warnings(template, layout, args.gt_light, args.lf_params):
+        warn(message)
     source, output = Path(args.source), Path(args.output).absolute()
     if layout == "flare7k" and source.is_dir():
         raise UsageError("--layout flare7k makes a flare library on black: give -s N (a number of "

@@ -63,6 +63,7 @@ class GenOptions:
     components: bool = False
     gt_light: bool = False
     png_level: int | None = None
+    visible: bool = False
 
     def __post_init__(self):
         if self.layout not in LAYOUTS:
@@ -79,7 +80,8 @@ class GenOptions:
     def sampling(self) -> SampleOptions:
         """The options :func:`lfw.pipeline.draw_sample` needs."""
         return SampleOptions(origin_mode=self.origin_mode, origin=self.origin, lights=tuple(self.lights),
-                             outside_image=self.outside_image, color_mode=self.color_mode)
+                             outside_image=self.outside_image, color_mode=self.color_mode,
+                             visible=self.visible)
 
     @property
     def layered(self) -> bool:

@@ -44,7 +44,9 @@ class SampleOptions:
     source's own lamps) or ``centre`` (light 0 near the frame centre); lights
     not placed so are random. ``lights``: (min, max) per sample, inclusive.
     ``color_mode``: ``spec`` or ``auto`` (a light on a lamp takes the lamp's
-    halo colour as its global colour).
+    halo colour as its global colour). ``visible``: a random origin whose
+    flare the border fade puts out is drawn again (from the same stream) until
+    the flare shows; not the paper's behaviour (it keeps such black samples).
     """
 
     origin_mode: str = "random"
@@ -52,6 +54,11 @@ class SampleOptions:
     lights: tuple[int, int] = (1, 1)
     outside_image: float = 20.0
     color_mode: str = "spec"
+    visible: bool = False
+
+
+#: ``visible``: redraws of a random origin before one inside the frame is taken
+MAX_REDRAWS = 64
 
 
 @dataclass
@@ -139,11 +146,14 @@ def light_seed(seed: int, j: int) -> int:
 
 
 def plan_light_sources(seed: int, options: SampleOptions, width: int, height: int,
-                       clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float], object]]:
+                       clean: np.ndarray | None = None,
+                       fade=None) -> list[tuple[int, tuple[float, float], object]]:
     """(light seed, origin px, the :class:`~lfw.lamps.Lamp` it sits on or None) per light.
 
     With ``origin_mode="auto"`` light j goes on the j-th best lamp of ``clean``;
     lights beyond the lamps found (or with no source) get random origins.
+    ``fade(light_seed, origin)``: with ``options.visible``, a random origin
+    where it is 0 is drawn again (see :data:`MAX_REDRAWS`).
     """
     count = light_count(seed, options.lights)
     placed: list[tuple[tuple[float, float], object]] = []
@@ -161,9 +171,22 @@ def plan_light_sources(seed: int, options: SampleOptions, width: int, height: in
         elif j == 0 and mode == "centre":
             origin, lamp = centre_origin(stream("origin", ls), width, height), None
         else:
-            origin, lamp = random_origin(stream("origin", ls), width, height, options.outside_image), None
+            rng = stream("origin", ls)
+            origin, lamp = random_origin(rng, width, height, options.outside_image), None
+            if options.visible and fade is not None:
+                origin = _visible_origin(rng, origin, lambda o: fade(ls, o), width, height, options.outside_image)
         out.append((ls, origin, lamp))
     return out
+
+
+def _visible_origin(rng, origin, fade, width: int, height: int, outside: float) -> tuple[float, float]:
+    """``origin``, or the next draw of ``rng`` whose ``fade`` is above 0 (after
+    :data:`MAX_REDRAWS` draws, one inside the frame, where nothing fades)."""
+    for _ in range(MAX_REDRAWS):
+        if fade(origin) > 0:
+            return origin
+        origin = random_origin(rng, width, height, outside)
+    return origin if fade(origin) > 0 else random_origin(rng, width, height, 0.0)
 
 
 def light_spec(template: FlareTemplate, seed: int, lamp, color_mode: str = "spec") -> FlareSpec:
@@ -182,7 +205,15 @@ def draw_sample(template: FlareTemplate, seed: int, width: int, height: int,
 
     ``clean``: the uint8 RGB source (lamps for ``origin_mode="auto"``), or None on black.
     """
-    lights = plan_light_sources(seed, options, width, height, clean)
+    specs: dict[int, FlareSpec] = {}
+
+    def fade(ls: int, origin) -> float:
+        from lfw.render.renderer import light_fade
+        if ls not in specs:
+            specs[ls] = light_spec(template, ls, None)
+        return light_fade(specs[ls], width, height, origin)
+
+    lights = plan_light_sources(seed, options, width, height, clean, fade)
     return FlareSample(seed=int(seed), width=int(width), height=int(height),
                        light_seeds=[ls for ls, _, _ in lights], origins=[o for _, o, _ in lights],
                        specs=[light_spec(template, ls, lamp, options.color_mode) for ls, _, lamp in lights],

@@ -95,6 +95,9 @@ def register(sub) -> None:
                         "each flare on a lamp takes the colour of the lamp's halo)")
     p.add_argument("--lights", default="1", metavar="K|A-B",
                    help="flares per image: K, or a range A-B drawn per image (default 1)")
+    p.add_argument("--visible", action="store_true",
+                   help="redraw a random light origin until its flare shows (not the paper's behaviour, "
+                        "which keeps the flares its border fade puts out: black images on black)")
     p.add_argument("--workers", type=positive_int, default=None,
                    help=f"local worker processes (default: all cores, here {os.cpu_count()})")
     p.add_argument("--scheduler", metavar="ADDRESS",
@@ -246,7 +249,8 @@ def run(args) -> int:
                          outside_image=args.outside_image, seed=seed, mode=args.composite, fmt=fmt,
                          quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
                          layout=layout, hdr=args.hdr, components=args.components, gt_light=args.gt_light,
-                         color_mode=args.color, max_pixels=max_pixels(), png_level=png_level)
+                         color_mode=args.color, max_pixels=max_pixels(), png_level=png_level,
+                         visible=args.visible)
 
     def progress(total, initial):
         from tqdm import tqdm
@@ -276,4 +280,9 @@ def run(args) -> int:
         shown = ", ".join(Path(n).name for n in names[:10]) + (", ..." if len(names) > 10 else "")
         line += f"; skipped {len(names)} unreadable: {shown}"
     info(line)
+    if report.faded:
+        what = "black" if not source.is_dir() else "the source unchanged"
+        info(f"lfw gen: {report.faded} of {report.written} flares fall outside the frame: the border fade "
+             f"(-oi {args.outside_image:g}) puts every light out, so those images are {what} "
+             "(the paper's behaviour; --visible redraws such origins)")
     return 1 if report.skipped else 0

@@ -23,7 +23,8 @@ class RunStopped(OSError):
 
 @dataclass
 class GenReport:
-    """What a run did: images ``written`` now, ``kept`` from before, ``skipped`` sources."""
+    """What a run did: images ``written`` now, ``kept`` from before, ``skipped`` sources,
+    and ``faded``: images written whose every light the border fade put out (no flare)."""
 
     output: Path
     seed: int
@@ -32,6 +33,7 @@ class GenReport:
     kept: int = 0
     skipped: list[str] = field(default_factory=list)
     elapsed: float = 0.0
+    faded: int = 0
 
     @property
     def rate(self) -> float:
@@ -84,6 +86,9 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
                             stop = f"cannot write {log.path}: {exc.strerror or exc}"
                             break
                         report.written += 1
+                        fades = result.record.get("fades")
+                        if fades and not any(fades):
+                            report.faded += 1
                     elif result.error == "unreadable":
                         report.skipped.append(result.message)
                     else:

@@ -35,7 +35,8 @@ def run_fingerprint(template, options, size) -> str:
     if writes_png and options.png_level != default_png_level(options.layout):
         settings["png_level"] = options.png_level
     for name, default in (("layout", "pairs" if options.pairs else "paper"), ("hdr", False),
-                          ("components", False), ("gt_light", False)):
+                          ("components", False), ("gt_light", False),
+                          ("visible", False)):
         if getattr(options, name) != default:
             settings[name] = getattr(options, name)
     text = json.dumps(settings, sort_keys=True, default=str)

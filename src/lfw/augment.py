@@ -94,14 +94,15 @@ class Augment:
 @dataclass(frozen=True)
 class AugmentDraw:
     """One sample's random values: ``gamma`` (None: sRGB), ``gain``, the crop's
-    top-left corner (row, col; None: fit), the flips, and the noise seed."""
+    top-left corner (row, col; None: fit), the flips, and the sample seed (whose
+    stream ``augment.noise`` the noise draws from)."""
 
     gamma: float | None
     gain: float
     corner: tuple[int, int] | None
     flip_h: bool
     flip_v: bool
-    noise_seed: int
+    seed: int
 
 
 def draw_augment(aug: Augment, seed: int, source_hw: tuple[int, int], size_hw: tuple[int, int]) -> AugmentDraw:
@@ -116,8 +117,7 @@ def draw_augment(aug: Augment, seed: int, source_hw: tuple[int, int], size_hw: t
     flip_h = flip_v = False
     if aug.flip:
         flip_h, flip_v = (bool(b) for b in stream("augment.flip", seed).integers(0, 2, 2))
-    noise_seed = int(stream("augment.noise", seed).integers(0, 2 ** 63))
-    return AugmentDraw(gamma, gain, corner, flip_h, flip_v, noise_seed)
+    return AugmentDraw(gamma, gain, corner, flip_h, flip_v, int(seed))
 
 
 def crop_and_flip(image: np.ndarray, draw: AugmentDraw, size_hw: tuple[int, int]) -> np.ndarray:
@@ -161,7 +161,7 @@ def augment_background(linear: np.ndarray, aug: Augment, draw: AugmentDraw) -> n
     (the official order: noise, then gain, then the clip)."""
     out = linear
     if aug.noise is not None:
-        out = aug.noise.apply(out, np.random.default_rng(draw.noise_seed))
+        out = aug.noise.apply(out, stream("augment.noise", draw.seed))
     out = out * np.float32(draw.gain)
     return np.clip(out, 0.0, 1.0).astype(np.float32)
 

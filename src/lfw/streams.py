@@ -33,6 +33,7 @@ STREAMS: dict[str, int | None] = {
     "augment.crop": 0xA6A3,         # its background's crop window (key: sample seed)
     "augment.flip": 0xA6A4,         # its background's flips (key: sample seed)
     "augment.noise": 0xA6A5,        # its background's sensor noise (key: sample seed)
+    "epoch.order": 0xE90C,          # EpochSampler's order of an epoch (keys: seed, epoch)
 }
 
 #: key of built-in dirt texture ``dirt_<n>``: ``DIRT_KEY_BASE + n``

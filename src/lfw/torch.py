@@ -17,6 +17,7 @@ import cv2
 import numpy as np
 
 from lfw.colorspace import linear_to_srgb
+from lfw.streams import stream
 from lfw.pipeline import COLOR_MODES, SampleOptions, draw_sample, load_template, render_sample
 
 __all__ = ["KEYS", "LAYERS", "EpochSampler", "FlareDataset", "fit_to_size"]
@@ -312,6 +313,6 @@ class EpochSampler(torch.utils.data.Sampler):
         return self.length
 
     def __iter__(self):
-        order = (np.random.default_rng([self.seed, self.epoch]).permutation(self.length) if self.shuffle
+        order = (stream("epoch.order", self.seed, self.epoch).permutation(self.length) if self.shuffle
                  else np.arange(self.length))
         return iter([(self.epoch, int(i)) for i in order])

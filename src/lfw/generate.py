@@ -172,7 +172,7 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
     record["composite"] = options.mode if clean is not None else None
     record.update(tail)
     gt_file = None
-    if options.pairs and not options.gt_light and source_file is not None:
+    if options.pairs and not options.gt_light and source_file is not None and out.gt is clean:
         suffix = exact_copy_suffix(source_file)
         gt_file = (suffix, source_file) if suffix else None
     return Rendered(sample=sample, image=out.image, flare=out.flare, layers=out.layers, gt=out.gt,

@@ -66,6 +66,7 @@ class FlareSample:
     specs: list[FlareSpec]
     lamps: list | None = None  # the Lamp under each light (origin_mode auto), None otherwise
     layered: bool = False  # drawn for (and logged as) a layered render
+    sensor: object = None  # the lfw.sensor.Sensor whose noise the pictures get, None: no noise
 
     @property
     def flares(self) -> list[tuple[FlareSpec, tuple[float, float]]]:
@@ -88,6 +89,8 @@ class FlareSample:
             rec["lamps"] = [lamp.to_json() if lamp is not None else None for lamp in self.lamps]
         if self.layered:
             rec["layered"] = True
+        if self.sensor is not None:
+            rec["sensor"] = self.sensor.to_json()
         return rec
 
     @classmethod
@@ -96,9 +99,12 @@ class FlareSample:
         from lfw.spec import concrete_from_json
         specs = [concrete_from_json(s) for s in rec["specs"]]
         origins = [(float(o[0]), float(o[1])) for o in rec["origins"]]
+        from lfw.sensor import Sensor
         seeds = [int(s) for s in rec.get("light_seeds", [0] * len(specs))]
+        sensor = Sensor.from_json(rec["sensor"]) if rec.get("sensor") is not None else None
         return cls(seed=int(rec.get("seed", 0)), width=int(rec["width"]), height=int(rec["height"]),
-                   light_seeds=seeds, origins=origins, specs=specs, layered=bool(rec.get("layered")))
+                   light_seeds=seeds, origins=origins, specs=specs, layered=bool(rec.get("layered")),
+                   sensor=sensor)
 
 
 def load_template(spec) -> FlareTemplate:
@@ -182,12 +188,14 @@ def draw_sample(template: FlareTemplate, seed: int, width: int, height: int,
 
     ``clean``: the uint8 RGB source (lamps for ``origin_mode="auto"``), or None on black.
     """
+    from lfw.sensor import sensor_from_values
+    from lfw.spec.sample import sample_sensor_values
     lights = plan_light_sources(seed, options, width, height, clean)
     return FlareSample(seed=int(seed), width=int(width), height=int(height),
                        light_seeds=[ls for ls, _, _ in lights], origins=[o for _, o, _ in lights],
                        specs=[light_spec(template, ls, lamp, options.color_mode) for ls, _, lamp in lights],
                        lamps=[lamp for _, _, lamp in lights] if options.origin_mode == "auto" else None,
-                       layered=layered)
+                       layered=layered, sensor=sensor_from_values(sample_sensor_values(template, seed)))
 
 
 @dataclass
@@ -235,6 +243,9 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
     fused pass and ``flare`` is None: the same bytes, faster.
     ``flare16``: ``"array"`` or ``"stored"`` adds :attr:`RenderedSample.flare16`
     (made in that same pass when the image is; :func:`lfw.render.kernels.flare16_mask`).
+    With a ``sample.sensor``, ``image`` and ``gt`` carry its noise
+    (:func:`lfw.sensor.expose_images`; linear composite only); ``flare``, the layers
+    and ``flare16`` stay the clean flare.
     """
     from lfw.colorspace import encode_srgb8
     from lfw.composite import composite_image
@@ -242,7 +253,10 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
 
     layered = sample.layered if layers is None else layers
     layered = layered or gt_light
-    fused = (image and not keep_flare and not layered
+    noisy = sample.sensor is not None and image
+    if noisy and mode != "linear":
+        raise ValueError(f"the sensor model adds light in linear light: it needs the linear composite, not {mode!r}")
+    fused = (image and not keep_flare and not layered and not noisy
              and (background is None or (background.dtype == np.uint8 and mode == "linear")))
     if flare16 not in (None, "array", "stored"):
         raise ValueError(f"flare16 must be None, 'array' or 'stored', got {flare16!r}")
@@ -259,6 +273,11 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
     out = RenderedSample(sample=sample, flare=flare, layers=parts, gt=background)
     if flare16:
         out.flare16 = flare16_of(flare, flare16)
+    if noisy:
+        from lfw.sensor import expose_images
+        out.gt, out.image = expose_images(sample.sensor, sample.seed, background, flare,
+                                          parts["source"] if gt_light else None)
+        return out
     if image:
         out.image = encode_srgb8(flare) if background is None else composite_image(background, flare, mode)
     if gt_light:

@@ -28,6 +28,8 @@ STREAMS: dict[str, int | None] = {
     "aperture.scratches": 0x5C7A7C, # scratches on the aperture (key: DIFFRACTION seed)
     "coating.designs": 0x6C47,      # each lens surface's coating design (key: LENS_GHOSTS seed)
     "dirt.texture": None,           # a built-in dirt texture's orbs and specks (key: DIRT_KEY_BASE + n)
+    "sensor.scene": 0x5E5C,         # sensor noise field of the scene, gt/ and input/ alike (key: sample seed)
+    "sensor.flare": 0x5E5F,         # sensor noise field of the flare's own shot noise (key: sample seed)
 }
 
 #: key of built-in dirt texture ``dirt_<n>``: ``DIRT_KEY_BASE + n``

@@ -85,6 +85,10 @@ def register(sub) -> None:
                         "1-9 zlib levels (1: ~10x the time of 0, a third to two thirds of the size; "
                         "higher: slower, a little smaller). Default 0 with --pairs, 1 otherwise; "
                         "mask/ is always compressed. Logged as png_level")
+    p.add_argument("--sensor", choices=("spec", "on", "off"), default="spec",
+                   help="sensor noise (shot + read, linear light) on input/ and gt/: spec (default: the "
+                        "spec's 'sensor' setting), on (the spec's sensor_* settings, else a phone at night) "
+                        "or off; see docs/sensor.md")
     p.add_argument("--origin", default=None, metavar="random|auto|centre|X,Y",
                    help="light position: random (default, the paper), auto (the image's own lamps: small, "
                         "clipped, glowing sources, not lit walls or glints; random where there are none), "
@@ -147,6 +151,15 @@ def resolve_layout(args) -> tuple[str, str]:
     return layout, args.format or ("png" if layout == "pairs" else "jpg")
 
 
+def apply_sensor_option(template, choice: str) -> None:
+    """``--sensor on|off`` sets the template's ``sensor`` global (``spec`` leaves it)."""
+    if choice == "spec":
+        return
+    template.globals["sensor"] = 1 if choice == "on" else 0
+    if "sensor" not in template.global_order:
+        template.global_order.append("sensor")
+
+
 def parse_origin_option(text: str):
     """``random`` | ``auto`` | ``centre`` | ``X,Y`` -> (mode, (x, y) or None)."""
     from lfw.origins import parse_origin
@@ -183,6 +196,10 @@ def run(args) -> int:
     png_level = parse_png_level(args.png_level)
     layout, fmt = resolve_layout(args)
     template = load_template(args.lf_params, args.strict)
+    apply_sensor_option(template, args.sensor)
+    if args.composite != "linear" and template.globals.get("sensor", 0) != 0:
+        raise UsageError(f"the sensor model (--sensor, or the spec's 'sensor') adds noise in linear light: "
+                         f"use --composite linear, not {args.composite}")
     source, output = Path(args.source), Path(args.output).absolute()
     if layout == "flare7k" and source.is_dir():
         raise UsageError("--layout flare7k makes a flare library on black: give -s N (a number of "

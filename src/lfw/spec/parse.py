@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from lfw.spec.model import MAX_PROBLEMS_SHOWN, ElementTemplate, FlareTemplate, SpecError
-from lfw.spec.properties import ELEMENT_TYPES, GLOBAL, LABELS, MAX_ELEMENTS, Prop, element_props
+from lfw.spec.properties import ELEMENT_TYPES, GLOBAL_KEYS, LABELS, MAX_ELEMENTS, Prop, element_props
 from lfw.spec.values import HSV, RGB, Choice, RandInt, Uniform
 from lfw.suggest import closest, did_you_mean
 
@@ -61,9 +61,9 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
     for key, raw in raw_globals.items():
         if key in ("format", "name", "description"):
             continue
-        prop = GLOBAL.get(key)
+        prop = GLOBAL_KEYS.get(key)
         if prop is None:
-            unknown.append((key, key, GLOBAL))
+            unknown.append((key, key, GLOBAL_KEYS))
             continue
         value = parse_value(raw, prop, key, problems, base_dir)
         if value is not None:

@@ -4,7 +4,7 @@ Each element type is one module in :mod:`lfw.render.elements` that declares
 its own properties (``PROPERTIES``), the shared ones below it honours
 (``HONOURS``), its defaults for shared ones (``DEFAULTS``) and per-type notes
 on them (``NOTES``). The shared properties (:data:`COMMON`) and the flare's
-global ones (:data:`GLOBAL`) are declared here, once. Units follow the
+global ones (:data:`GLOBAL`, and the sensor model's :data:`SENSOR`) are declared here, once. Units follow the
 add-on: lengths in frame units (frame width = 10 units), angles in radians.
 A saved file holds only what the user changed; a missing key means the
 default.
@@ -19,6 +19,7 @@ import math
 from dataclasses import replace
 from typing import Any
 
+from lfw import sensor as _sensor
 from lfw.render.elements import COMPONENTS, ELEMENT_MODULES
 from lfw.render.elements._declare import (  # noqa: F401  (re-exported: the spec's limits)
     CURVES, FLOAT_LIMIT, INT_MAX, INT_MIN, POSITION_LIMIT, SEED_MAX, Prop, choice, colour, flag, number, offset,
@@ -64,6 +65,13 @@ GLOBAL = {
     "border_distance": number(0.25, 0.0, 100.0, "beyond the border where the flare reaches zero", unit="units",
                               ui=(0.0, 2.0)),
 }
+
+#: The sensor model's settings (:mod:`lfw.sensor`): globals of the object form, drawn once
+#: per sample (with the sample seed), not per light; not part of a light's spec.
+SENSOR: dict[str, Prop] = dict(_sensor.PROPERTIES)
+
+#: Every key the object form accepts beside ``elements``.
+GLOBAL_KEYS: dict[str, Prop] = {**GLOBAL, **SENSOR}
 
 
 def _check(name: str, module) -> None:

@@ -12,11 +12,12 @@ import numpy as np
 
 from lfw.spec.model import FlareSpec, FlareTemplate
 from lfw.spec.parse import resolve_texture_path
-from lfw.spec.properties import GLOBAL, element_props
+from lfw.spec.properties import GLOBAL, SENSOR, element_props
 from lfw.spec.values import HSV, RGB, Choice, is_random, sample_value
 from lfw.streams import property_stream
 
 _GLOBAL_SLOT = 1 << 20
+_SENSOR_SLOT = (1 << 20) + 1
 
 
 def _concrete(value, seed, slot, name):
@@ -69,6 +70,19 @@ def sample_spec(template: FlareTemplate, seed: int) -> FlareSpec:
             out[name] = v
         elements.append(out)
     return FlareSpec(globals=g, elements=elements)
+
+
+def sample_sensor_values(template: FlareTemplate, seed: int) -> dict:
+    """The sensor settings (:data:`lfw.spec.properties.SENSOR`) of a sample drawn with ``seed``
+    (its sample seed: one sensor per sample, whatever its number of lights); each range
+    draws from its own property stream. :func:`lfw.sensor.sensor_from_values` makes the model."""
+    seed = int(seed)
+    out = {}
+    for name, prop in SENSOR.items():
+        value = template.globals.get(name)
+        v = _default(prop) if value is None else _concrete(value, seed, _SENSOR_SLOT, name)
+        out[name] = float(v) if prop.kind == "float" else v
+    return out
 
 
 _PATHS_ATTR = "_resolved_paths"

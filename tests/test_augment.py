@@ -156,3 +156,19 @@ def test_default_items_are_unchanged_by_the_new_options(tmp_path):
     plain = FlareDataset(src, size=32, seed=9)[0]
     same = FlareDataset(src, size=32, seed=9, augment=Augment(), light_info=True)[0]
     assert all(torch.equal(plain[k], same[k]) for k in plain)
+
+
+def test_sensor_noise_keeps_the_pair_consistent_and_reruns_identically():
+    from lfw.sensor import Sensor
+    sensor = Sensor(gain=64.0, frames=1)
+    ds = FlareDataset(2, spec=LAMP_SPEC, size=(32, 32), seed=3, origin="centre", keys="flare7k",
+                      augment=Augment(gamma=2.2, noise=sensor))
+    item = ds[0]
+    assert torch.equal(item["lq"], ds[0]["lq"])
+    clean = FlareDataset(2, spec=LAMP_SPEC, size=(32, 32), seed=3, origin="centre", keys="flare7k",
+                         augment=Augment(gamma=2.2))[0]
+    assert torch.equal(item["flare"], clean["flare"])  # the flare target stays clean
+    noise = (item["lq"].double() ** 2.2 - clean["lq"].double() ** 2.2)
+    assert float(noise.std()) > 1e-3
+    with pytest.raises(TypeError, match="Sensor"):
+        Augment(noise=0.01)

@@ -56,8 +56,9 @@ class Augment:
     vertical flips of the background (each with probability 1/2). ``mask``:
     ``"core"`` (lfw's: 1 channel, 1 where the flare alone saturates) or the
     official ``"luminance"``, ``"color"``, ``"flare"`` (3 channels; see
-    :func:`official_mask`). ``noise``: None or a sensor noise model of
-    :mod:`lfw.sensor` applied to the linear background.
+    :func:`official_mask`). ``noise``: None or an :class:`lfw.sensor.Sensor`,
+    whose shot and read noise the linear pictures get (after the gain; a spec
+    with ``sensor`` on gives its own).
     """
 
     gamma: tuple[float, float] | float | None = None
@@ -76,6 +77,9 @@ class Augment:
             raise ValueError(f"mask must be one of {', '.join(MASKS)}, got {self.mask!r}")
         if not isinstance(self.flip, bool):
             raise TypeError(f"flip must be True or False, got {self.flip!r}")
+        from lfw.sensor import Sensor
+        if self.noise is not None and not isinstance(self.noise, Sensor):
+            raise TypeError(f"noise must be None or an lfw.sensor.Sensor, got {type(self.noise).__name__}")
 
     @classmethod
     def flare7k(cls, **changes) -> "Augment":
@@ -94,8 +98,8 @@ class Augment:
 @dataclass(frozen=True)
 class AugmentDraw:
     """One sample's random values: ``gamma`` (None: sRGB), ``gain``, the crop's
-    top-left corner (row, col; None: fit), the flips, and the sample seed (whose
-    stream ``augment.noise`` the noise draws from)."""
+    top-left corner (row, col; None: fit), the flips, and the sample seed (the
+    sensor noise fields are its streams ``sensor.*``)."""
 
     gamma: float | None
     gain: float
@@ -156,14 +160,34 @@ def encode(linear: np.ndarray, gamma: float | None) -> np.ndarray:
     return np.power(x, np.float32(1.0 / gamma)).astype(np.float32)
 
 
-def augment_background(linear: np.ndarray, aug: Augment, draw: AugmentDraw) -> np.ndarray:
-    """The linear background with the drawn noise and exposure gain, clipped to 0..1
-    (the official order: noise, then gain, then the clip)."""
-    out = linear
-    if aug.noise is not None:
-        out = aug.noise.apply(out, stream("augment.noise", draw.seed))
-    out = out * np.float32(draw.gain)
-    return np.clip(out, 0.0, 1.0).astype(np.float32)
+def augment_background(linear: np.ndarray, draw: AugmentDraw) -> np.ndarray:
+    """The linear background times the drawn exposure gain, clipped to 0..1."""
+    return np.clip(linear * np.float32(draw.gain), 0.0, 1.0).astype(np.float32)
+
+
+def compose(background: np.ndarray, flare: np.ndarray, light: np.ndarray | None, *, gt_light: bool,
+            flare_light: bool, sensor=None, seed: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(flared, target, flare) in linear light, each clipped to 0..1.
+
+    ``background``, ``flare`` and ``light`` (the flare's light-source layer, or
+    None) are linear float32 (H, W, 3). ``gt_light``: the target keeps the light;
+    ``flare_light``: the returned flare keeps it. ``sensor`` (an
+    :class:`lfw.sensor.Sensor`): its shot and read noise on the scene, shared by
+    both pictures, and the flare's own shot noise in the flared one
+    (:func:`lfw.sensor.expose`; fields of sample ``seed``).
+    """
+    scene, extra = background, flare
+    if gt_light:
+        scene, extra = background + light, flare - light
+    if sensor is None:
+        target, flared = scene, scene + extra
+    else:
+        from lfw.sensor import expose, noise_fields
+        h, w = background.shape[:2]
+        z_scene, z_flare = noise_fields(seed, h, w, scene=sensor.scene_noise)
+        target, flared = expose(sensor, scene, extra, z_scene, z_flare)
+    flare_out = flare if flare_light else flare - light
+    return tuple(np.clip(x, 0.0, 1.0).astype(np.float32) for x in (flared, target, flare_out))
 
 
 def official_mask(kind: str, flare_lin: np.ndarray, merged_lin: np.ndarray, gamma: float | None) -> np.ndarray:

@@ -32,8 +32,9 @@ STREAMS: dict[str, int | None] = {
     "augment.gain": 0xA6A2,         # its background's exposure gain (key: sample seed)
     "augment.crop": 0xA6A3,         # its background's crop window (key: sample seed)
     "augment.flip": 0xA6A4,         # its background's flips (key: sample seed)
-    "augment.noise": 0xA6A5,        # its background's sensor noise (key: sample seed)
     "epoch.order": 0xE90C,          # EpochSampler's order of an epoch (keys: seed, epoch)
+    "sensor.scene": 0x5E5C,         # sensor noise field of the scene, gt/ and input/ alike (key: sample seed)
+    "sensor.flare": 0x5E5F,         # sensor noise field of the flare's own shot noise (key: sample seed)
 }
 
 #: key of built-in dirt texture ``dirt_<n>``: ``DIRT_KEY_BASE + n``

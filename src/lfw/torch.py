@@ -238,8 +238,9 @@ class FlareDataset(Dataset):
         return item
 
     def _linear_item(self, sample, clean, draw) -> dict:
-        """The item made in linear light: the augmented background plus the flare, clipped."""
-        from lfw.augment import augment_background, decode, encode, official_mask
+        """The item made in linear light (gamma, gain or a sensor), or on 8 bits
+        (for the official masks or the flare without the light alone)."""
+        from lfw.augment import augment_background, compose, decode, encode, official_mask
         from lfw.composite import composite_image
         from lfw.lights import light_mask
 
@@ -247,17 +248,18 @@ class FlareDataset(Dataset):
         rendered = render_sample(sample, None, self.mode, image=False)
         flare, parts = rendered.flare, rendered.layers
         light = parts["source"] if parts else None
-        if aug.linear:
-            background = augment_background(decode(clean, gamma), aug, draw)
-            merged = np.clip(background + flare, 0.0, 1.0)
-            gt = np.clip(background + light, 0.0, 1.0) if self.gt_light else background
+        sensor = aug.noise if aug.noise is not None else sample.sensor
+        if aug.linear or sensor is not None:
+            background = augment_background(decode(clean, gamma), draw)
+            merged, gt, flare_out = compose(background, flare, light, gt_light=self.gt_light,
+                                            flare_light=self.flare_light, sensor=sensor, seed=sample.seed)
             flared_t, gt_t = _chw(encode(merged, gamma), 1.0), _chw(encode(gt, gamma), 1.0)
         else:  # 8-bit composite, as _srgb_item
             image = composite_image(clean, flare, self.mode)
             gt = composite_image(clean, light, self.mode) if self.gt_light else clean
             merged = decode(image, None)
             flared_t, gt_t = _chw(image, 1 / 255.0), _chw(gt, 1 / 255.0)
-        flare_out = np.clip(flare if self.flare_light else flare - light, 0.0, 1.0)
+            flare_out = np.clip(flare if self.flare_light else flare - light, 0.0, 1.0)
         item = {"flared": flared_t, "clean": gt_t, "flare": _chw(encode(flare_out, gamma), 1.0)}
         if aug.mask == "core":
             item["mask"] = _chw(light_mask(flare), 1 / 255.0)

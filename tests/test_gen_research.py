@@ -230,3 +230,39 @@ def test_a_light_output_without_a_light_source_element_is_warned_of(tmp_path, ca
         assert f"spec {preset} has no LIGHT_SOURCE element" in err and warned in err
     else:
         assert "LIGHT_SOURCE" not in err
+
+
+def test_a_gamma22_library_decodes_as_x_to_the_2_2_to_the_linear_flare(tmp_path, spec_file):
+    from lfw.pipeline import FlareSample, render_flare_of
+    out = tmp_path / "lib"
+    assert gen("-lf", spec_file, "-s", 2, "-o", out, "--layout", "flare7k", "-rx", 96, "-ry", 80,
+               "--seed", 4, "--transfer", "gamma2.2") == 0
+    srgb = tmp_path / "srgb"
+    assert gen("-lf", spec_file, "-s", 2, "-o", srgb, "--layout", "flare7k", "-rx", 96, "-ry", 80, "--seed", 4) == 0
+    for i, rec in enumerate(log_records(out)):
+        assert rec["transfer"] == "gamma2.2"
+        _, layers = render_flare_of(FlareSample.from_record(rec), layered=True)
+        name = f"lf_000{i}.png"
+        for folder, linear in ((F7K["compound"], layers["source"] + layers["scattering"]),
+                               (F7K["light"], layers["source"]), (F7K["reflective"], layers["reflective"])):
+            codes = rgb(out / folder / name).astype(np.float64)
+            decoded = (codes / 255.0) ** 2.2  # what the Flare7K++ loader does, at gamma 2.2
+            exact = np.clip(linear.astype(np.float64), 0, 1)
+            # within one 8-bit code: the code of the exact value is at most 1 away
+            assert np.abs(codes - 255.0 * exact ** (1 / 2.2)).max() <= 0.5 + 1e-6
+            upper = (np.minimum(codes + 1, 255) / 255.0) ** 2.2
+            lower = (np.maximum(codes - 1, 0) / 255.0) ** 2.2
+            assert ((exact >= lower - 1e-7) & (exact <= upper + 1e-7)).all()
+            assert decoded.max() > (0.9 if folder != F7K["reflective"] else 0)  # the core is there
+        # the sRGB library decoded so is off by far more in the faint tail
+        faint = rgb(srgb / F7K["compound"] / name).astype(np.float64)
+        tail = (faint > 0) & (faint < 40)
+        if tail.any():
+            srgb_as_gamma = (faint[tail] / 255.0) ** 2.2
+            exact = np.clip((layers["source"] + layers["scattering"]).astype(np.float64), 0, 1)[tail]
+            assert np.median(exact / np.maximum(srgb_as_gamma, 1e-12)) > 1.5
+
+
+def test_transfer_needs_the_flare7k_layout(tmp_path, capsys):
+    assert gen("-s", 1, "-o", tmp_path / "o", "--pairs", "--transfer", "gamma2.2") == 2
+    assert "use it with --layout flare7k" in capsys.readouterr().err

@@ -35,7 +35,9 @@ class GenOptions:
     sample), ``pairs`` (input/gt/flare/mask; ``pairs=True`` is the same) or
     ``flare7k`` (a Flare7K++ flare library). With pairs: ``hdr`` adds
     flare_hdr/ (OpenEXR), ``components`` adds light/, scatter/ and reflect/,
-    ``gt_light`` keeps the light source in gt/.
+    ``gt_light`` keeps the light source in gt/. ``transfer``: the flare7k
+    files' 8-bit curve (:mod:`lfw.transfer`). ``visible``: see
+    :class:`lfw.pipeline.SampleOptions`.
     ``png_level``: the PNG files' compression, 0 (stored: fastest, largest)
     to 9 (zlib; see :func:`lfw.imageio.png_params`); None: 0 for pairs (the
     files that make them slow: input, gt, flare, components), 1 otherwise;
@@ -64,8 +66,12 @@ class GenOptions:
     gt_light: bool = False
     png_level: int | None = None
     visible: bool = False
+    transfer: str = "srgb"
 
     def __post_init__(self):
+        from lfw.transfer import TRANSFERS
+        if self.transfer not in TRANSFERS:
+            raise ValueError(f"transfer must be one of {', '.join(TRANSFERS)}, got {self.transfer!r}")
         if self.layout not in LAYOUTS:
             raise ValueError(f"layout must be one of {', '.join(LAYOUTS)}, got {self.layout!r}")
         if self.pairs and self.layout == "paper":

@@ -71,6 +71,9 @@ def register(sub) -> None:
                    help="paper (default: one flared image per source), pairs (as --pairs) or flare7k "
                         "(a Flare7K++ flare library on black: Scattering_Flare/Compound_Flare, "
                         "Scattering_Flare/Light_Source, Reflective_Flare; 1440x1440 unless -rx/-ry)")
+    p.add_argument("--transfer", choices=("srgb", "gamma2.2"), default="srgb",
+                   help="with --layout flare7k: the files' 8-bit curve, srgb (default, exact sRGB) or "
+                        "gamma2.2 (x^(1/2.2), what the Flare7K++ loader decodes: the exact linear flare there)")
     p.add_argument("--hdr", action="store_true",
                    help="with --pairs: also flare_hdr/<stem>.exr, the flare in linear light, unclipped "
                         "(float32 RGB OpenEXR)")
@@ -147,6 +150,8 @@ def resolve_layout(args) -> tuple[str, str]:
     if extras and layout != "pairs":
         raise UsageError(f"{', '.join(extras)} add{'s' * (len(extras) == 1)} files to training pairs: "
                          f"use {'it' if len(extras) == 1 else 'them'} with --pairs")
+    if getattr(args, "transfer", "srgb") != "srgb" and layout != "flare7k":
+        raise UsageError(f"--transfer {args.transfer} sets the curve of a flare library: use it with --layout flare7k")
     if layout == "flare7k":
         if args.format == "jpg":
             raise UsageError("--layout flare7k writes PNG files (as Flare7K++); drop --format jpg")
@@ -267,7 +272,7 @@ def run(args) -> int:
                          quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
                          layout=layout, hdr=args.hdr, components=args.components, gt_light=args.gt_light,
                          color_mode=args.color, max_pixels=max_pixels(), png_level=png_level,
-                         visible=args.visible)
+                         visible=args.visible, transfer=args.transfer)
 
     def progress(total, initial):
         from tqdm import tqdm

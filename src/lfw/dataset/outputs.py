@@ -30,7 +30,8 @@ Paired layout (``--pairs``), one file per folder with the same stem:
   the ``source``, ``scattering`` and ``reflective`` components, encoded as
   ``flare/``; where none is clipped their linear sum is the flare.
 
-Flare7K++ layout (``--layout flare7k``), 8-bit sRGB PNGs on black:
+Flare7K++ layout (``--layout flare7k``), 8-bit PNGs on black, sRGB or with
+``--transfer gamma2.2`` a 2.2 power law (:mod:`lfw.transfer`):
 ``Scattering_Flare/Compound_Flare/<name>`` (source + scattering),
 ``Scattering_Flare/Light_Source/<name>`` (source alone) and
 ``Reflective_Flare/<name>`` (reflective); compound + reflective, in linear
@@ -122,10 +123,12 @@ def _encoders(rendered, options) -> dict:
         return lambda suffix: (lambda: encode_rgb(get_rgb(), suffix, quality, png_level))
 
     layers = rendered.layers
-    if options.layout == "flare7k":  # 8-bit sRGB on black; compound + reflective = the flare
-        return {"input": image(lambda: encode_srgb8(layers["source"] + layers["scattering"])),
-                "light": image(lambda: encode_srgb8(layers["source"])),
-                "reflect": image(lambda: encode_srgb8(layers["reflective"]))}
+    if options.layout == "flare7k":  # 8-bit on black (--transfer); compound + reflective = the flare
+        from lfw.transfer import encode8
+        transfer = options.transfer
+        return {"input": image(lambda: encode8(layers["source"] + layers["scattering"], transfer)),
+                "light": image(lambda: encode8(layers["source"], transfer)),
+                "reflect": image(lambda: encode8(layers["reflective"], transfer))}
 
     flare_files = []  # flare/ and mask/ files, made in one pass when the first is written
 

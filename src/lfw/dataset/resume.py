@@ -36,7 +36,7 @@ def run_fingerprint(template, options, size) -> str:
         settings["png_level"] = options.png_level
     for name, default in (("layout", "pairs" if options.pairs else "paper"), ("hdr", False),
                           ("components", False), ("gt_light", False),
-                          ("visible", False)):
+                          ("visible", False), ("transfer", "srgb")):
         if getattr(options, name) != default:
             settings[name] = getattr(options, name)
     text = json.dumps(settings, sort_keys=True, default=str)

@@ -63,4 +63,6 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
         record["layout"] = options.layout
     if options.gt_light:
         record["gt_light"] = True
+    if options.transfer != "srgb":
+        record["transfer"] = options.transfer
     return SampleResult(sample, True, record=record)

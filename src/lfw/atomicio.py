@@ -20,8 +20,17 @@ import stat
 from pathlib import Path
 from typing import Callable, Iterable, Union
 
-#: What to write: the bytes themselves, or a function returning them (called once).
-Payload = Union[bytes, bytearray, memoryview, Callable[[], bytes]]
+class Streamed:
+    """A payload written in pieces (a file too large to hold in memory):
+    ``write(f)`` writes it into the open temporary file ``f``."""
+
+    def __init__(self, write: Callable[[object], None]):
+        self.write = write
+
+
+#: What to write: the bytes themselves, a function returning them (called once),
+#: or a :class:`Streamed` writer.
+Payload = Union[bytes, bytearray, memoryview, Callable[[], bytes], Streamed]
 
 
 class FileWriteError(OSError):
@@ -50,7 +59,10 @@ def _temp_name(path: Path) -> Path:
 def fill(f, data: Payload, path: Path) -> None:
     """Write the payload into ``f``, the open temporary file for ``path`` (the
     one place where lfw's output bytes hit the disk)."""
-    f.write(data() if callable(data) else data)
+    if isinstance(data, Streamed):
+        data.write(f)
+    else:
+        f.write(data() if callable(data) else data)
 
 
 def write_temp(path: Path, data: Payload) -> Path:

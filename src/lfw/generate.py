@@ -22,7 +22,7 @@ from lfw.spec import FlareTemplate, sample_seed
 __all__ = ["LAYOUTS", "GenOptions", "Rendered", "Sample", "default_png_level", "list_source_images",
            "plan_black", "plan_folder", "render_arrays", "render_sample", "same_folder"]
 
-LAYOUTS = ("paper", "pairs", "flare7k")
+LAYOUTS = ("paper", "pairs", "flare7k", "webdataset")
 
 
 @dataclass
@@ -33,7 +33,8 @@ class GenOptions:
     ``color_mode`` are how lights are drawn (:class:`lfw.pipeline.SampleOptions`;
     ``centre`` is the flare7k default). ``layout``: ``paper`` (one image per
     sample), ``pairs`` (input/gt/flare/mask; ``pairs=True`` is the same) or
-    ``flare7k`` (a Flare7K++ flare library). With pairs: ``hdr`` adds
+    ``flare7k`` (a Flare7K++ flare library) or ``webdataset`` (the pairs in tar
+    shards of ``shard_size`` samples: :mod:`lfw.dataset.shards`). With pairs: ``hdr`` adds
     flare_hdr/ (OpenEXR), ``components`` adds light/, scatter/ and reflect/,
     ``gt_light`` keeps the light source in gt/. ``transfer``: the flare7k
     files' 8-bit curve (:mod:`lfw.transfer`). ``visible``: see
@@ -67,8 +68,11 @@ class GenOptions:
     png_level: int | None = None
     visible: bool = False
     transfer: str = "srgb"
+    shard_size: int = 100
 
     def __post_init__(self):
+        if isinstance(self.shard_size, bool) or int(self.shard_size) != self.shard_size or self.shard_size < 1:
+            raise ValueError(f"shard_size must be a positive integer, got {self.shard_size!r}")
         from lfw.transfer import TRANSFERS
         if self.transfer not in TRANSFERS:
             raise ValueError(f"transfer must be one of {', '.join(TRANSFERS)}, got {self.transfer!r}")

@@ -68,9 +68,12 @@ def register(sub) -> None:
                    help="write input/, gt/, flare/ and mask/ with matching names (training pairs; "
                         "same as --layout pairs)")
     p.add_argument("--layout", choices=LAYOUTS, default=None,
-                   help="paper (default: one flared image per source), pairs (as --pairs) or flare7k "
+                   help="paper (default: one flared image per source), pairs (as --pairs), flare7k "
                         "(a Flare7K++ flare library on black: Scattering_Flare/Compound_Flare, "
-                        "Scattering_Flare/Light_Source, Reflective_Flare; 1440x1440 unless -rx/-ry)")
+                        "Scattering_Flare/Light_Source, Reflective_Flare; 1440x1440 unless -rx/-ry) or "
+                        "webdataset (the pairs in tar shards: shard-000000.tar ..., one key per sample)")
+    p.add_argument("--shard-size", "--shard_size", dest="shard_size", type=positive_int, default=None, metavar="N",
+                   help="with --layout webdataset: samples per tar shard (default 100)")
     p.add_argument("--transfer", choices=("srgb", "gamma2.2"), default="srgb",
                    help="with --layout flare7k: the files' 8-bit curve, srgb (default, exact sRGB) or "
                         "gamma2.2 (x^(1/2.2), what the Flare7K++ loader decodes: the exact linear flare there)")
@@ -147,16 +150,18 @@ def resolve_layout(args) -> tuple[str, str]:
         raise UsageError(f"--pairs is --layout pairs; it cannot be combined with --layout {layout}")
     extras = [flag for flag, on in (("--hdr", args.hdr), ("--components", args.components),
                                     ("--gt-light", args.gt_light)) if on]
-    if extras and layout != "pairs":
+    if extras and layout not in ("pairs", "webdataset"):
         raise UsageError(f"{', '.join(extras)} add{'s' * (len(extras) == 1)} files to training pairs: "
-                         f"use {'it' if len(extras) == 1 else 'them'} with --pairs")
+                         f"use {'it' if len(extras) == 1 else 'them'} with --pairs or --layout webdataset")
+    if getattr(args, "shard_size", None) is not None and layout != "webdataset":
+        raise UsageError("--shard-size sets the samples per tar shard: use it with --layout webdataset")
     if getattr(args, "transfer", "srgb") != "srgb" and layout != "flare7k":
         raise UsageError(f"--transfer {args.transfer} sets the curve of a flare library: use it with --layout flare7k")
     if layout == "flare7k":
         if args.format == "jpg":
             raise UsageError("--layout flare7k writes PNG files (as Flare7K++); drop --format jpg")
         return layout, "png"
-    return layout, args.format or ("png" if layout == "pairs" else "jpg")
+    return layout, args.format or ("png" if layout in ("pairs", "webdataset") else "jpg")
 
 
 def light_warnings(template, layout: str, gt_light: bool, spec_name) -> list[str]:
@@ -166,8 +171,9 @@ def light_warnings(template, layout: str, gt_light: bool, spec_name) -> list[str
         return []
     what = {"flare7k": "Scattering_Flare/Light_Source/ will be all black and the Flare7K++ loader's gt "
                        "gets no lamp",
-            "pairs": "--gt-light adds nothing: gt/ will be the source alone"}
-    if layout == "flare7k" or (gt_light and layout == "pairs"):
+            "pairs": "--gt-light adds nothing: gt/ will be the source alone",
+            "webdataset": "--gt-light adds nothing: gt.png will be the source alone"}
+    if layout == "flare7k" or (gt_light and layout in what):
         return [f"spec {spec_name} has no LIGHT_SOURCE element: {what[layout]}; use a spec with one "
                 f"(the presets default, dslr_zoom_sun, smartphone_night, double_gauss_street and "
                 f"dashcam_windshield_night have one)"]
@@ -207,6 +213,7 @@ def run(args) -> int:
     from lfw.dataset import RunStopped, run_generation
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
+    from lfw.dataset.shards import OtherRun
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
     from lfw.imageio import read_rgb8
     from lfw.imagelimits import max_pixels
@@ -240,7 +247,7 @@ def run(args) -> int:
         images = [p.absolute() for p in list_source_images(source, regular_only=False)]
         if not images:
             raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
-        samples = plan_folder(images, fmt, layout == "pairs")
+        samples = plan_folder(images, fmt, layout in ("pairs", "webdataset"))
     else:
         try:
             count = int(args.source)
@@ -248,7 +255,7 @@ def run(args) -> int:
             raise UsageError(f"--source {args.source!r} is neither a folder nor a number of images") from None
         if count <= 0:
             raise UsageError(f"--source must be a positive number of images, got {count}")
-        samples = plan_black(count, fmt, layout == "pairs")
+        samples = plan_black(count, fmt, layout in ("pairs", "webdataset"))
         size = (args.res_x, args.res_y)
         if args.ref_image:
             ref = read_rgb8(args.ref_image)
@@ -272,7 +279,7 @@ def run(args) -> int:
                          quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
                          layout=layout, hdr=args.hdr, components=args.components, gt_light=args.gt_light,
                          color_mode=args.color, max_pixels=max_pixels(), png_level=png_level,
-                         visible=args.visible, transfer=args.transfer)
+                         visible=args.visible, transfer=args.transfer, shard_size=args.shard_size or 100)
 
     def progress(total, initial):
         from tqdm import tqdm
@@ -282,7 +289,7 @@ def run(args) -> int:
 
     try:
         report = run_generation(template, samples, options, size, args.workers, args.scheduler, progress)
-    except SchedulerError as exc:
+    except (SchedulerError, OtherRun) as exc:
         raise UsageError(str(exc)) from None
     except RunStopped as exc:
         r = exc.report

@@ -62,6 +62,8 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     if size is not None:
         check_output_size(size[0], size[1], f"the image size {size[0]}x{size[1]}")
     output = Path(options.output)
+    if options.layout == "webdataset":
+        return _run_webdataset(template, samples, options, size, workers, scheduler, progress)
     if samples:
         make_folders(output, sample_files(samples[0], options))
     else:
@@ -108,6 +110,18 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     if stop:
         raise RunStopped(stop, report)
     _sort_log(output / LOG_NAME)
+    return report
+
+
+def _run_webdataset(template, samples, options, size, workers, scheduler, progress) -> GenReport:
+    """:func:`run_generation` for ``--layout webdataset`` (:mod:`lfw.dataset.shards`)."""
+    from lfw.dataset.shards import run_shard_generation
+    fingerprint = run_fingerprint(template, options, size)
+    report = GenReport(output=Path(options.output), seed=options.seed, total=len(samples))
+    stop = run_shard_generation(template, samples, options, size, workers, scheduler, fingerprint, report,
+                                progress)
+    if stop:
+        raise RunStopped(stop, report)
     return report
 
 

@@ -32,7 +32,6 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     Unreadable sources give ``error="unreadable"``; an OSError while writing
     gives ``error="write"`` (files already in place are whole: writes are atomic).
     """
-    from lfw import __version__
     from lfw.imagelimits import pixel_limit
 
     try:
@@ -46,6 +45,14 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     except OSError as exc:  # FileWriteError names the file that failed
         where = getattr(exc, "filename", None) or Path(options.output) / files["input"]
         return SampleResult(sample, False, f"cannot write {where}: {exc.strerror or exc}", error="write")
+    return SampleResult(sample, True, record=sample_record(sample, files, rendered, options))
+
+
+def sample_record(sample: Sample, files: dict[str, str], rendered, options: GenOptions) -> dict:
+    """A written sample's log record: its files (``file_name``, ``<role>_file_name``),
+    source, sampled parameters and the run's settings."""
+    from lfw import __version__
+
     record = {"file_name": files["input"]}
     for role, rel in files.items():
         if role != "input":
@@ -65,4 +72,4 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
         record["gt_light"] = True
     if options.transfer != "srgb":
         record["transfer"] = options.transfer
-    return SampleResult(sample, True, record=record)
+    return record

@@ -14,7 +14,7 @@ import time
 import cv2
 import numpy as np
 
-from lfw.composite import composite
+from lfw.color.composite import composite
 from lfw.render import render_flare
 from lfw.spec import load_spec, sample_spec
 
@@ -59,15 +59,16 @@ def main() -> None:
     print(f"lfw {args.spec} render only      1920x1080: {render_ms:6.1f} ms median (float layer)")
     print(f"lfw {args.spec} render+composite 1920x1080: {total_ms:6.1f} ms median (target <= 40)")
     try:
-        from lfw.render import kernels, render_canvas
+        from lfw import jit
+        from lfw.render import render_canvas
     except ImportError:  # a tree from before the fused pass
         pass
     else:
-        kernels.warm()
+        jit.warm()
         fused_ms = median_ms(lambda: render_canvas([(spec, origin)], 1920, 1080).composite_onto(photo),
                              args.repeats)
         print(f"lfw {args.spec} render+composite 1920x1080: {fused_ms:6.1f} ms median (fused pass, "
-              f"compiled kernels: {kernels.compiled() is not None}; what `lfw gen` runs)")
+              f"compiled kernels: {jit.available()}; what `lfw gen` runs)")
     try:
         import albumentations as A
     except ImportError:

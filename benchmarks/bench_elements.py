@@ -20,7 +20,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 
-from lfw.composite import composite  # noqa: E402
+from lfw.color.composite import composite  # noqa: E402
 from lfw.presets import preset_names  # noqa: E402
 from lfw.render import render_flare  # noqa: E402
 from lfw.render.elements import ELEMENT_RENDERERS  # noqa: E402

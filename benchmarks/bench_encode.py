@@ -2,7 +2,7 @@
 
 A photo-like 1080p image with a flare composited on it (the ``input/`` file;
 smooth, and with sensor-like grain), encoded as JPEG q95, as lfw's PNG at
-``--png-level`` 0 (stored, written by ``lfw.pngstore``; and OpenCV's level 0
+``--png-level`` 0 (stored, written by ``lfw.io.pngstore``; and OpenCV's level 0
 without row filters, for comparison) and 1 (RLE, Sub filter), and as PNG with
 adaptive filters at zlib levels; the 16-bit ``flare/`` PNG (level 0: the
 codes written straight into the stored file, with the mask, in one pass;
@@ -40,9 +40,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=7)
     args = ap.parse_args()
-    from lfw.colorspace import encode_srgb8, encode_srgb16
-    from lfw.composite import composite
-    from lfw.exr import ZIP_COMPRESSION, encode_exr
+    from lfw.color.encode import encode_srgb8, encode_srgb16
+    from lfw.color.composite import composite
+    from lfw.io.exr import ZIP_COMPRESSION, encode_exr
     from lfw.render import render_flare
     from lfw.spec import load_spec, sample_spec
 
@@ -58,11 +58,12 @@ def main() -> None:
     def enc(img, ext, params):
         return lambda: cv2.imencode(ext, img, params)[1]
 
-    from lfw.colorspace import srgb16_formula
-    from lfw.imageio import encode_rgb, png_params
+    from lfw.color.codes import srgb16_formula
+    from lfw.io.images import encode_rgb, png_params
     from lfw.lights import light_mask
-    from lfw.pngstore import finish, layout
-    from lfw.render.kernels import flare16_mask, warm
+    from lfw.io.pngstore import finish, layout
+    from lfw.jit import warm
+    from lfw.pairs_pass import flare16_mask
 
     warm()
     black = cv2.cvtColor(encode_srgb8(flare), cv2.COLOR_RGB2BGR)

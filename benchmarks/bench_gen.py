@@ -84,6 +84,22 @@ def summary(values: list[float], digits: int = 1) -> str:
             f"max {max(values):6.{digits}f}")
 
 
+def warm_kernels(load: bool = True) -> bool:
+    """True when the tree under test uses compiled kernels; with ``load``, warm them
+    (``lfw.jit``, or ``lfw.render.kernels`` in a tree from before it)."""
+    try:
+        from lfw import jit
+        import lfw.dataset.runner  # noqa: F401 - registers every kernel module
+        return jit.warm() if load else jit.available()
+    except ImportError:
+        pass
+    try:
+        from lfw.render import kernels
+    except ImportError:  # a tree from before the compiled kernels
+        return False
+    return kernels.warm() if load else kernels.compiled() is not None
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--count", type=int, default=12, help="source images (default 12)")
@@ -97,11 +113,7 @@ def main() -> None:
     args = ap.parse_args()
     cv2.setNumThreads(1)
     import lfw
-    try:
-        from lfw.render import kernels
-        compiled = kernels.compiled() is not None
-    except ImportError:  # a tree from before the compiled kernels
-        compiled = False
+    compiled = warm_kernels(load=False)
     print(f"lfw from {Path(lfw.__file__).parent}; compiled kernels: {compiled}")
     with tempfile.TemporaryDirectory(prefix="lfw-bench-gen-") as tmp:
         root = Path(tmp)
@@ -113,11 +125,7 @@ def main() -> None:
         shutil.copy(files[0], warm / files[0].name)
         for spec in ("lf_spark", "default"):  # texture caches, page cache
             gen_rate(warm, root / "warm_out", spec, pairs=True)
-        try:  # a long run warms the compiled kernels before its workers start: do it here too
-            from lfw.render import kernels
-            kernels.warm()
-        except ImportError:
-            pass
+        warm_kernels()  # a long run warms the compiled kernels before its workers start: do it here too
         floor_rate(files, bare)
         runs = {"lf_spark": ("lf_spark", False), "default": ("default", False), "pairs": ("default", True)}
         only = [name.strip() for name in args.only.split(",") if name.strip()]

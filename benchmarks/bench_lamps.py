@@ -14,7 +14,7 @@ import time
 import cv2
 import numpy as np
 
-from lfw.colorspace import encode_srgb8
+from lfw.color.encode import encode_srgb8
 from lfw.lamps import find_lamps
 
 

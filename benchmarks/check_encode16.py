@@ -1,6 +1,6 @@
 """Exhaustive check of the exact 16-bit encode: every float32 from 0 to 1.
 
-``lfw.colorspace.encode_srgb16`` (the table look-up; compiled when Numba is
+``lfw.color.encode.encode_srgb16`` (the table look-up; compiled when Numba is
 there) against ``srgb16_formula`` (the float32 definition) on all
 1,065,353,217 bit patterns from 0.0 to 1.0, 16 M at a time; also checks that
 the formula rises by at most one code a step (what makes a threshold table
@@ -17,7 +17,8 @@ import numpy as np
 
 
 def main() -> None:
-    from lfw.colorspace import encode_srgb16, srgb16_formula
+    from lfw.color.codes import srgb16_formula
+    from lfw.color.encode import encode_srgb16
     one = int(np.float32(1.0).view(np.int32))
     step = 1 << 24
     mismatches = jumps = 0

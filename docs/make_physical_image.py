@@ -13,7 +13,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from lfw.colorspace import linear_to_srgb
+from lfw.color.srgb import linear_to_srgb
 from lfw.presets import preset_path
 from lfw.render import render_flare
 from lfw.spec import load_spec, sample_spec

@@ -108,13 +108,13 @@ except ImportError:  # pragma: no cover - hypothesis is a test dependency
 @pytest.fixture(params=["numba", "numpy"])
 def path(request, monkeypatch):
     """Run a test on the compiled kernels and on their NumPy twins (``LFW_NO_NUMBA``)."""
-    from lfw.render import kernels
+    from lfw import jit
     if request.param == "numba":
-        if kernels.compiled() is None:
+        if not jit.available():
             pytest.skip("numba not importable")
     else:
         monkeypatch.setenv("LFW_NO_NUMBA", "1")
-        assert kernels.compiled() is None
+        assert not jit.available()
     return request.param
 
 

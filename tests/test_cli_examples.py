@@ -18,7 +18,7 @@ import pytest
 
 from lfw.cli.main import build_parser, main
 from lfw.cli.typos import find_typo, subcommands
-from lfw.imageio import read_rgb8
+from lfw.io.images import read_rgb8
 from lfw.spec import load_spec
 from tests.conftest import write_json, write_photo
 

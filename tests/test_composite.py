@@ -2,9 +2,10 @@
 import numpy as np
 import pytest
 
-from lfw.colorspace import encode_srgb8, linear_to_srgb, srgb_to_linear
+from lfw.color.encode import encode_srgb8
+from lfw.color.srgb import linear_to_srgb, srgb_to_linear
 from lfw.compare import color_ssim, gray_ssim, psnr
-from lfw.composite import MODES, composite, composite_srgb
+from lfw.color.composite import MODES, composite, composite_srgb
 
 
 def test_linear_mode_adds_light_in_linear_space():
@@ -64,7 +65,7 @@ def test_metrics():
 
 
 def test_skipping_flare_free_blocks_gives_the_full_computation_exactly():
-    from lfw.colorspace import decode_srgb8
+    from lfw.color.encode import decode_srgb8
     rng = np.random.default_rng(5)
     for _ in range(10):
         h, w = rng.integers(1, 150, 2)

@@ -261,7 +261,7 @@ def test_setup_removes_its_upload_folder_on_sigterm(tmp_path):
 def test_a_full_disk_or_unwritable_save_path_is_not_a_500(editor, monkeypatch):
     import errno
 
-    import lfw.atomicio as atomicio
+    import lfw.io.atomic as atomicio
     client, _, save, _ = editor
 
     def full(f, data, path):

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from lfw.colorspace import linear_to_srgb
+from lfw.color.srgb import linear_to_srgb
 from lfw.render import render_flare
 from lfw.render.context import FlareContext, element_center
 from lfw.render.elements import ELEMENT_RENDERERS

@@ -1,11 +1,11 @@
-"""lfw.exr: float RGB OpenEXR files written and read without an OpenEXR library."""
+"""lfw.io.exr: float RGB OpenEXR files written and read without an OpenEXR library."""
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from lfw.exr import NO_COMPRESSION, ZIP_COMPRESSION, ExrError, decode_exr, encode_exr
+from lfw.io.exr import NO_COMPRESSION, ZIP_COMPRESSION, ExrError, decode_exr, encode_exr
 
 FLOATS = st.floats(-2.0**100, 2.0**100, allow_nan=False, allow_infinity=False, width=32, exclude_min=False)
 

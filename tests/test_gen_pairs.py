@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from lfw.cli.main import main
-from lfw.colorspace import decode_srgb8, encode_srgb8, srgb_to_linear
+from lfw.color.encode import decode_srgb8, encode_srgb8
+from lfw.color.srgb import srgb_to_linear
 
 W, H = 96, 64
 

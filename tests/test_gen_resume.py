@@ -121,7 +121,7 @@ def test_other_settings_rerender_and_seed_is_reused(tmp_path, capsys):
 def test_full_disk_stops_cleanly_and_keeps_what_was_written(tmp_path, capsys, monkeypatch):
     import errno
 
-    import lfw.atomicio as atomicio
+    import lfw.io.atomic as atomicio
     src = make_sources(tmp_path / "src", n=6, size=(32, 48))
     out = tmp_path / "out"
     real = atomicio.fill

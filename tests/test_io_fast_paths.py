@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from lfw.dataset.metadata import MetadataLog, read_log
-from lfw.imageio import read_rgb8
+from lfw.io.images import read_rgb8
 from lfw.spec.properties import element_props
 
 

@@ -9,9 +9,13 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 
-from lfw.colorspace import encode_srgb8, srgb8_code_tables, srgb8_reference_codes, srgb8_reference_decode
-from lfw.composite import composite
-from lfw.render import kernels, render_canvas
+from lfw.color.codes import srgb8_code_tables
+from lfw.color.encode import encode_srgb8
+from lfw.color.srgb import srgb8_reference_codes, srgb8_reference_decode
+from lfw.color.composite import composite
+from lfw import jit
+from lfw.render import pixel_kernels, render_canvas
+from lfw.render.canvas_pass import trim_level
 from lfw.render.canvas import Canvas
 from lfw.render.frame import Frame
 from lfw.spec import load_spec, sample_spec
@@ -37,7 +41,7 @@ def test_every_threshold_is_the_exact_decision_point_of_the_reference():
 def test_float32_thresholds_reproduce_every_float64_decision():
     """For float32 values, comparing with the float32 thresholds decides as the
     float64 reference does, at every threshold."""
-    from lfw.colorspace import srgb8_code_tables32
+    from lfw.color.codes import srgb8_code_tables32
     t32, table = srgb8_code_tables32()
     k = np.arange(1, 256)
     below = np.nextafter(t32[1:256], np.float32(-np.inf))
@@ -106,7 +110,7 @@ def _cv2_result(canvas):
 
 
 def test_canvas_pass_matches_cv2_upsampling_and_the_numpy_twin_exactly(monkeypatch):
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
     rng = np.random.default_rng(4)
     for _ in range(25):
@@ -148,14 +152,15 @@ def test_a_small_coarse_window_leaves_the_rest_of_the_frame_untouched(path):
 
 def test_kernels_import_with_no_writable_numba_cache(tmp_path):
     """With every cache location refused, the kernels fall back to a private temporary cache."""
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
     code = (
         "import numba, numba.core.caching as c\n"
         "c.CacheImpl._locator_classes = [c.UserProvidedCacheLocator]\n"
         "numba.config.CACHE_DIR = ''\n"
-        "from lfw.render import kernels\n"
-        "assert kernels.compiled() is not None\n"
+        "from lfw import jit\n"
+        "from lfw.color import encode\n"
+        "assert encode.compiled() is not None\n"
         "print(numba.config.CACHE_DIR)\n"
     )
     env = {**os.environ, "PYTHONPATH": str(SRC), "TMPDIR": str(tmp_path)}
@@ -169,7 +174,7 @@ def test_kernels_import_with_no_writable_numba_cache(tmp_path):
 def test_faint_flare_never_changes_a_code():
     """Below NO_VISIBLE_CHANGE (either sign) a flare leaves every 8-bit code as it is
     (a bound other code relies on to skip flare-free parts)."""
-    from lfw.composite import NO_VISIBLE_CHANGE
+    from lfw.color.composite import NO_VISIBLE_CHANGE
     below = np.float64(np.nextafter(np.float32(NO_VISIBLE_CHANGE), np.float32(0)))
     codes = np.arange(256)
     assert np.array_equal(srgb8_reference_codes(DECODE[codes] + below), codes)
@@ -177,10 +182,10 @@ def test_faint_flare_never_changes_a_code():
 
 
 def test_gen_writes_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_path, monkeypatch, photo_folder):
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
     from lfw.dataset import generate
-    monkeypatch.setattr(kernels, "COMPILE_MIN_SAMPLES", 1)  # compiled even for this small run
+    monkeypatch.setattr(jit, "COMPILE_MIN_SAMPLES", 1)  # compiled even for this small run
     generate(photo_folder, tmp_path / "compiled", "lf_spark", seed=3, workers=1)
     generate(4, tmp_path / "compiled_black", "lf_spark", seed=3, size=(96, 64), workers=1)
     monkeypatch.setenv("LFW_NO_NUMBA", "1")
@@ -195,7 +200,7 @@ def test_gen_writes_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_pat
 
 def test_linear_code_buckets_decide_as_the_reference_at_every_threshold():
     """The compiled kernels' tables: one threshold a 1/4096 bucket, exact on either side of each."""
-    from lfw.colorspace import CODE_BUCKETS, srgb8_bucket_tables
+    from lfw.color.codes import CODE_BUCKETS, srgb8_bucket_tables
     t64, c64, t32, c32 = srgb8_bucket_tables()
     for t, codes, dtype in ((t64, c64, np.float64), (t32, c32, np.float32)):
         edge = t[1:256]
@@ -221,15 +226,15 @@ def _faint_tailed_canvas(width, height, patches=True):
 
 
 def test_the_pass_leaves_out_faint_row_ends_with_the_same_bytes(monkeypatch):
-    """Columns where the coarse level stays below kernels.trim_level() are skipped by the compiled
+    """Columns where the coarse level stays below trim_level() are skipped by the compiled
     pass (rows without patches): the bytes equal the twin's and the float64 reference's."""
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
     rng = np.random.default_rng(5)
     for patches in (True, False):
         canvas = _faint_tailed_canvas(320, 120, patches)
         layer = canvas.result()
-        faint = (layer > 0) & (layer < kernels.trim_level())
+        faint = (layer > 0) & (layer < trim_level())
         assert faint.any() and (layer > 0.1).any()  # the case is there: tails to trim, a visible core
         target = rng.integers(0, 256, (120, 320, 3), dtype=np.uint8)
         target[:, -40:] = 0  # black under the faintest part (the steepest code step)
@@ -244,10 +249,11 @@ def test_the_pass_leaves_out_faint_row_ends_with_the_same_bytes(monkeypatch):
 
 
 def test_compiled_tables_are_the_live_ones():
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
-    from lfw.colorspace import srgb8_bucket_tables
-    k = kernels.compiled()
+    from lfw.color.codes import srgb8_bucket_tables
+    from lfw.color import encode
+    k = encode.compiled()
     baked = k.baked_tables()
     for a, b in zip(baked, (DECODE, *srgb8_bucket_tables())):
         assert np.array_equal(a, b, equal_nan=True)
@@ -255,15 +261,15 @@ def test_compiled_tables_are_the_live_ones():
 
 
 def test_kernels_with_stale_compiled_tables_are_rebuilt_from_the_live_ones():
-    """Numba's disk cache does not see a change of lfw.colorspace: the module compares the
+    """Numba's disk cache does not see a change of lfw.color.codes: the module compares the
     tables compiled into its kernels with the live ones and recompiles on a difference."""
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
     code = (
         "import numpy as np\n"
-        "from lfw.render import _compiled as k\n"
+        "from lfw.color import _encode_nb as k\n"
         "assert k.TABLES_CURRENT\n"
-        "k.C32 = k.C32.copy(); k.C32[0] = 7\n"  # as if colorspace had changed since the cache
+        "k.C32 = k.C32.copy(); k.C32[0] = 7\n"  # as if lfw.color.codes had changed since the cache
         "assert k._check_baked_tables() is False\n"
         "out = np.zeros(2, np.uint8)\n"
         "k.encode_flat32(np.array([0.0, 1.0], np.float32), out)\n"
@@ -279,9 +285,9 @@ def test_kernels_with_stale_compiled_tables_are_rebuilt_from_the_live_ones():
 def test_add_rgb_compiled_equals_numpy_for_every_value_shape_and_dtype(monkeypatch):
     """Elements add value x colour into a level's window: the compiled kernel gives NumPy's bytes
     (whole values, a broadcast row or column, a scalar, float64 values; colours with a 0 channel)."""
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
-    monkeypatch.setattr(kernels, "ADD_RGB_MIN_VALUES", 1)
+    monkeypatch.setattr(pixel_kernels, "ADD_RGB_MIN_VALUES", 1)
     rng = np.random.default_rng(11)
     base = rng.random((70, 90, 3), dtype=np.float32)
     values = [rng.random((40, 60), dtype=np.float32), rng.random((1, 60), dtype=np.float32),
@@ -293,7 +299,7 @@ def test_add_rgb_compiled_equals_numpy_for_every_value_shape_and_dtype(monkeypat
             for env in ("0", "1"):
                 monkeypatch.setenv("LFW_NO_NUMBA", env)
                 buf = base.copy()
-                kernels.add_rgb(buf[5:45, 10:70], value, rgb)
+                pixel_kernels.add_rgb(buf[5:45, 10:70], value, rgb)
                 results.append(buf)
             assert np.array_equal(results[0], results[1]), (np.shape(value), rgb)
             assert not np.array_equal(results[0], base)
@@ -301,7 +307,7 @@ def test_add_rgb_compiled_equals_numpy_for_every_value_shape_and_dtype(monkeypat
 
 
 def test_table_product_sum_compiled_equals_numpy(monkeypatch):
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
     rng = np.random.default_rng(12)
     ia = rng.integers(0, 64, (30, 40)).astype(np.int32)
@@ -309,9 +315,9 @@ def test_table_product_sum_compiled_equals_numpy(monkeypatch):
     for n in (1, 2, 5):
         ta = [rng.random(64, dtype=np.float32) for _ in range(n)]
         tb = [rng.random(100, dtype=np.float32) * 50 for _ in range(n)]
-        got = kernels.table_product_sum(ia, ib, ta, tb)
+        got = pixel_kernels.table_product_sum(ia, ib, ta, tb)
         monkeypatch.setenv("LFW_NO_NUMBA", "1")
-        twin = kernels.table_product_sum(ia, ib, ta, tb)
+        twin = pixel_kernels.table_product_sum(ia, ib, ta, tb)
         monkeypatch.delenv("LFW_NO_NUMBA")
         assert got.dtype == twin.dtype == np.float32 and np.array_equal(got, twin)
         assert np.allclose(got, sum(a[ia].astype(np.float64) * b[ib] for a, b in zip(ta, tb)), rtol=1e-5)
@@ -319,7 +325,7 @@ def test_table_product_sum_compiled_equals_numpy(monkeypatch):
 
 def test_streaks_of_unequal_lengths_render_the_same_compiled_and_in_numpy(monkeypatch):
     """STREAKS sums one angular x radial table product per ray (compiled: one pass)."""
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
     from lfw.render import render_flare
     from lfw.spec import parse_spec
@@ -334,7 +340,7 @@ def test_streaks_of_unequal_lengths_render_the_same_compiled_and_in_numpy(monkey
 def assert_compiled_equals_twin(monkeypatch, etype: str, props: dict, least: float) -> None:
     """One element rendered at 320x180 with the light inside, at the border and outside
     the frame: the compiled kernels and the NumPy twins give the same bits (and some light)."""
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
     from lfw.render import render_flare
     from lfw.spec import parse_spec
@@ -353,7 +359,7 @@ def assert_compiled_equals_twin(monkeypatch, etype: str, props: dict, least: flo
                                    {"light_falloff": 6.0, "intensity": 500.0, "temperature": 2700.0},
                                    {"scale_x": 0.001}])
 def test_light_source_renders_the_same_compiled_and_in_numpy(monkeypatch, props):
-    """LIGHT_SOURCE's compiled disc and bloom (kernels.lamp_draw) against its NumPy code, bit for bit,
+    """LIGHT_SOURCE's compiled disc and bloom (light_source.lamp_draw) against its NumPy code, bit for bit,
     with the light inside, at the border and outside the frame (the coarse tail alone)."""
     assert_compiled_equals_twin(monkeypatch, "LIGHT_SOURCE", props, 0.0)
 
@@ -364,5 +370,5 @@ def test_light_source_renders_the_same_compiled_and_in_numpy(monkeypatch, props)
                                     "circular_completion": 0.4},
                                    {"shimmer_complexity": 1000, "scale_x": 3.0}])
 def test_shimmer_renders_the_same_compiled_and_in_numpy(monkeypatch, props):
-    """SHIMMER's ray layers in one compiled pass (kernels.ray_layers) against its NumPy loop, bit for bit."""
+    """SHIMMER's ray layers in one compiled pass (shimmer.ray_layers) against its NumPy loop, bit for bit."""
     assert_compiled_equals_twin(monkeypatch, "SHIMMER", props, 0.05)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from lfw.colorspace import linear_to_srgb
+from lfw.color.srgb import linear_to_srgb
 from lfw.presets import preset_path
 from lfw.render import render_flare
 from lfw.render.context import FlareContext

@@ -11,8 +11,9 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from lfw.cli.main import main
-from lfw.colorspace import encode_srgb8, srgb_to_linear
-from lfw.imageio import write_image
+from lfw.color.encode import encode_srgb8
+from lfw.color.srgb import srgb_to_linear
+from lfw.io.images import write_image
 from lfw.lamps import find_lamps
 from lfw.lights import find_lights
 

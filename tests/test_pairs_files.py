@@ -10,10 +10,13 @@ from hypothesis.extra import numpy as hnp
 from PIL import Image
 
 from lfw.cli.main import main
-from lfw.colorspace import encode_srgb16, srgb16_code_tables, srgb16_codes, srgb16_formula
+from lfw.color.codes import srgb16_code_tables, srgb16_codes, srgb16_formula
+from lfw.color.encode import encode_srgb16
 from lfw.lights import light_mask
-from lfw.pngstore import adler32, encode_stored_png, finish, layout
-from lfw.render import kernels
+from lfw.io.pngstore import adler32, encode_stored_png, finish, layout
+from lfw import jit, pairs_pass
+from lfw.color.composite import composite_linear
+from lfw.io.pngstore import adler32_blocks
 from tests.conftest import random_canvas
 
 
@@ -69,11 +72,11 @@ def test_flare_pass_gives_the_encode_and_the_light_mask_exactly(path):
     flare = (rng.random((37, 53, 3), dtype=np.float32) ** 4 * 3).astype(np.float32)
     flare[0, 0] = (np.nan, 1.0, 5.0)
     flare[1, 1] = (1.0, 1.0, 1.0)  # luminance exactly at the limit
-    codes, mask = kernels.flare16_mask(flare)
+    codes, mask = pairs_pass.flare16_mask(flare)
     assert np.array_equal(codes, srgb16_formula(flare)[..., ::-1])
     assert np.array_equal(mask, light_mask(flare)) and mask[1, 1] == 255 and 0 < mask.mean() < 255
     png = layout(37, 53, 3, np.uint16)
-    adler, mask2 = kernels.flare16_mask(flare, png)
+    adler, mask2 = pairs_pass.flare16_mask(flare, png)
     assert np.array_equal(mask2, mask) and adler == adler32(png)  # the kernel's checksum is zlib's
     data = finish(png, adler)
     assert np.array_equal(cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED), codes)
@@ -179,7 +182,7 @@ def pil_bytes(img, fmt, **kw):
 
 
 def test_gt_is_a_copy_of_plain_jpeg_and_png_sources_and_decodes_to_what_the_flare_went_onto(tmp_path):
-    from lfw.imageio import read_rgb8
+    from lfw.io.images import read_rgb8
     src = tmp_path / "src"
     src.mkdir()
     rng = np.random.default_rng(5)
@@ -210,7 +213,7 @@ def test_gt_is_a_copy_of_plain_jpeg_and_png_sources_and_decodes_to_what_the_flar
 
 
 def test_gt_is_encoded_where_a_copy_would_not_decode_to_the_same_rgb_pixels(tmp_path):
-    from lfw.imageio import read_rgb8
+    from lfw.io.images import read_rgb8
     src = tmp_path / "src"
     src.mkdir()
     rng = np.random.default_rng(6)
@@ -251,11 +254,11 @@ def test_pairs_write_the_same_bytes_with_compiled_kernels_and_numpy_twins(tmp_pa
                                                                           level, hdr, black):
     """Without --hdr the compiled run makes input/, flare/ and mask/ in one pass over the canvas (no
     float layer), the NumPy run from the float layer; with --hdr both keep the layer."""
-    if kernels.compiled() is None:
+    if not jit.available():
         pytest.skip("numba not importable")
     from lfw.dataset import generate
     source, size = (3, (72, 40)) if black else (photo_folder, None)
-    monkeypatch.setattr(kernels, "COMPILE_MIN_SAMPLES", 1)  # compiled even for this small run
+    monkeypatch.setattr(jit, "COMPILE_MIN_SAMPLES", 1)  # compiled even for this small run
     generate(source, tmp_path / "compiled", "default", seed=3, workers=1, pairs=True, hdr=hdr, png_level=level,
              size=size)
     monkeypatch.setenv("LFW_NO_NUMBA", "1")
@@ -292,12 +295,12 @@ def test_the_pairs_pass_gives_the_layer_routes_bytes(path):
         layer = canvas.result()
         target = rng.integers(0, 256, (height, width, 3), dtype=np.uint8)
         for onto in (target, None):
-            image = kernels.composite_linear(onto, layer) if onto is not None else encode_srgb8_codes(layer)
-            codes, mask = kernels.flare16_mask(layer)
-            got = canvas.pair_files_onto(onto)
+            image = composite_linear(onto, layer) if onto is not None else encode_srgb8_codes(layer)
+            codes, mask = pairs_pass.flare16_mask(layer)
+            got = pairs_pass.pair_files_onto(canvas, onto)
             assert np.array_equal(got[0], image) and np.array_equal(got[1], codes) and np.array_equal(got[2], mask)
             png = layout(height, width, 3, np.uint16)
-            got_image, adler, got_mask = canvas.pair_files_onto(onto, png)
+            got_image, adler, got_mask = pairs_pass.pair_files_onto(canvas, onto, png)
             assert adler == adler32(png) and np.array_equal(got_image, image) and np.array_equal(got_mask, mask)
             assert np.array_equal(read_both(finish(png, adler))[0], codes[..., ::-1])
         assert mask.any() and (codes == 0).any() and (codes > 0).any()
@@ -305,7 +308,7 @@ def test_the_pairs_pass_gives_the_layer_routes_bytes(path):
 
 def encode_srgb8_codes(layer):
     """The flare on black as the pipeline encodes the float layer."""
-    from lfw.colorspace import encode_srgb8
+    from lfw.color.encode import encode_srgb8
     return encode_srgb8(layer)
 
 
@@ -316,7 +319,7 @@ def test_adler32_of_blocks_is_zlibs(data, cuts):
     buf = np.frombuffer(data, np.uint8)
     edges = sorted({0, len(data), *[min(c, len(data)) for c in cuts]})
     blocks = np.array(list(zip(edges[:-1], edges[1:])) or [(0, 0)], np.int64)
-    assert kernels.adler32_blocks(buf, blocks) == zlib.adler32(data)
+    assert adler32_blocks(buf, blocks) == zlib.adler32(data)
 
 
 @settings(max_examples=25, deadline=None)
@@ -327,7 +330,7 @@ def test_stored_8bit_png_is_the_same_file_compiled_and_in_numpy(h, w, channels, 
     shape = (h, w) if channels == 1 else (h, w, channels)
     pixels = np.random.default_rng(seed).integers(0, 256, shape, dtype=np.uint8)
     compiled = bytes(encode_stored_png(pixels))
-    with kernels.numpy_only():
+    with jit.numpy_only():
         twin = bytes(encode_stored_png(pixels))
     assert compiled == twin
     png = layout(h, w, channels, np.uint8)

@@ -158,7 +158,7 @@ def test_generate_does_not_import_the_dataset_package():
 
 
 def test_float_and_8bit_blend_modes_agree():
-    from lfw.composite import MODES, composite, composite_float
+    from lfw.color.composite import MODES, composite, composite_float
     rng = np.random.default_rng(1)
     img = rng.integers(0, 256, (8, 8, 3)).astype(np.uint8)
     flare = (rng.random((8, 8, 3)) ** 3).astype(np.float32)

@@ -1,4 +1,4 @@
-"""lfw.pngruns: run-deflated grey PNGs (the --pairs mask) decode to their pixels everywhere,
+"""lfw.io.pngruns: run-deflated grey PNGs (the --pairs mask) decode to their pixels everywhere,
 compiled and NumPy give the same bytes, and noise falls back to zlib."""
 import io
 
@@ -9,8 +9,8 @@ from hypothesis import given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 from PIL import Image
 
-from lfw import pngruns
-from lfw.render import kernels
+from lfw import jit
+from lfw.io import pngruns
 
 
 def both_paths(image, monkeypatch):
@@ -57,10 +57,10 @@ def test_a_1080p_mask_is_small_and_noise_is_left_to_zlib(monkeypatch):
                   elements=st.sampled_from([0, 0, 0, 255, 7])))
 def test_any_small_image_round_trips(image):
     data = pngruns.encode_runs_png(image)
-    with kernels.numpy_only():
+    with jit.numpy_only():
         assert pngruns.encode_runs_png(image) == data
     if data is None:
-        assert kernels.deflate_image_runs(image) is None
+        assert pngruns.deflate_image_runs(image) is None
         return
     cv, pil = decoded(data)
     assert np.array_equal(cv, image) and np.array_equal(pil, image)

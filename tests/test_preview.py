@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from lfw.cli.main import main
-from lfw.imageio import read_rgb8
+from lfw.io.images import read_rgb8
 from lfw.preview import GAP, contact_sheet, sheet_layout
 from lfw.spec import load_spec
 

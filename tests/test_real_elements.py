@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from lfw.colorspace import encode_srgb8
+from lfw.color.encode import encode_srgb8
 from lfw.render import render_flare
 from lfw.render.elements._lamp import lamp_rgb
 from lfw.spec import parse_spec, sample_spec

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 import lfw.render.elements as elements_package
 
-from lfw.colorspace import linear_to_srgb
+from lfw.color.srgb import linear_to_srgb
 from lfw.optics.lens import ALIASES, builtin_lenses
 from lfw.render import render_flare
 from lfw.render.elements import COMPONENTS, ELEMENT_MODULES

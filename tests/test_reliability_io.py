@@ -19,8 +19,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from lfw.cli.main import main
-from lfw.imageio import ImageReadError, ImageTooLarge, read_rgb8
-from lfw.imagelimits import DEFAULT_MAX_PIXELS, check_image_bytes, image_size, max_pixels, pixel_limit
+from lfw.io.images import ImageReadError, ImageTooLarge, read_rgb8
+from lfw.io.limits import DEFAULT_MAX_PIXELS, check_image_bytes, image_size, max_pixels, pixel_limit
 from tests.conftest import write_json, write_photo
 
 SRC = str(Path(__file__).resolve().parents[1] / "src")
@@ -268,7 +268,7 @@ def test_every_output_honours_the_umask(tmp_path, umask, mask, expected):
 
 
 def test_writing_over_an_existing_file_keeps_its_mode(tmp_path, umask):
-    from lfw.atomicio import atomic_write_bytes
+    from lfw.io.atomic import atomic_write_bytes
     umask(0o077)
     target = tmp_path / "spec.json"
     target.write_text("{}")
@@ -287,7 +287,7 @@ def _pair_files(out: Path) -> list[str]:
 
 @pytest.mark.parametrize("extra, fail_at, files", [([], 2, 4), (["--hdr", "--components"], 6, 8)])
 def test_disk_full_mid_sample_leaves_no_partial_sample(tmp_path, capsys, monkeypatch, extra, fail_at, files):
-    import lfw.atomicio as atomicio
+    import lfw.io.atomic as atomicio
     from lfw.dataset.outputs import record_files
     src = tmp_path / "src"
     src.mkdir()
@@ -318,8 +318,8 @@ def test_disk_full_mid_sample_leaves_no_partial_sample(tmp_path, capsys, monkeyp
 
 
 def test_a_failed_rename_removes_the_members_already_in_place(tmp_path, monkeypatch):
-    import lfw.atomicio as atomicio
-    from lfw.atomicio import FileWriteError, write_file_set
+    import lfw.io.atomic as atomicio
+    from lfw.io.atomic import FileWriteError, write_file_set
     real = os.replace
     calls = []
 
@@ -393,7 +393,7 @@ def test_temp_folders_are_removed_at_normal_exit():
 
 def _texture_by_formula(img: np.ndarray) -> np.ndarray:
     """The plain definition: code / max -> srgb_to_linear, BGR(A) -> RGB, alpha multiplies."""
-    from lfw.colorspace import srgb_to_linear
+    from lfw.color.srgb import srgb_to_linear
     img = img.astype(np.float32) / (255.0 if img.dtype == np.uint8 else 65535.0)
     if img.ndim == 2:
         return srgb_to_linear(img)

@@ -5,7 +5,7 @@ import cv2
 import numpy as np
 import pytest
 
-from lfw.colorspace import encode_srgb8
+from lfw.color.encode import encode_srgb8
 from lfw.compare import gray_ssim
 from lfw.render import render_flare, render_flares
 from lfw.render.frame import Frame

@@ -89,7 +89,7 @@ def test_object_form_with_globals_and_legacy_spelling_inside():
 
 def test_hsv_colours_stay_in_their_hue_interval():
     import colorsys
-    from lfw.colorspace import linear_to_srgb
+    from lfw.color.srgb import linear_to_srgb
     for hue, ok in (([100, 140], lambda h: 100 <= h <= 140), ([330, 30], lambda h: h >= 330 or h <= 30)):
         t = parse_spec({"elements": [{"type": "GLOW", "color": {"hsv": [hue, 1.0, [0.5, 1.0]]}}]})
         for seed in range(50):

@@ -70,7 +70,7 @@ LAMP_SPEC = {"elements": [{"type": "LIGHT_SOURCE"}, {"type": "STREAKS", "intensi
 
 
 def test_layers_on_request_match_the_flare(tmp_path):
-    from lfw.colorspace import srgb_to_linear
+    from lfw.color.srgb import srgb_to_linear
     ds = FlareDataset(4, spec=LAMP_SPEC, size=(48, 64), seed=2, origin="centre",
                       layers=("light", "scatter", "reflect", "flare_hdr"))
     item = ds[0]

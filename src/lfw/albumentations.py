@@ -39,7 +39,7 @@ class LensFlare(ImageOnlyTransform):
     def __init__(self, spec=None, lights=1, mode: str = "linear", origin: str = "random",
                  outside_image: float = 20.0, color: str = "spec", p: float = 0.5):
         super().__init__(p=p)
-        from lfw.composite import MODES
+        from lfw.color.composite import MODES
         from lfw.pipeline import COLOR_MODES, SampleOptions, load_template
 
         if mode not in MODES:

@@ -62,3 +62,18 @@ def empty(shape, dtype) -> np.ndarray:
                 break
         del pool[drop]
     return block.view(dtype).reshape(shape)
+
+
+_SCRATCH = threading.local()
+
+
+def scratch(name: str, shape: tuple, dtype) -> np.ndarray:
+    """A reusable work array of this thread (contents undefined): large fresh
+    arrays cost page faults, a render needs the same sizes again."""
+    pool = getattr(_SCRATCH, "arrays", None)
+    if pool is None:
+        pool = _SCRATCH.arrays = {}
+    a = pool.get(name)
+    if a is None or a.shape != tuple(shape) or a.dtype != np.dtype(dtype):
+        a = pool[name] = np.empty(shape, dtype)
+    return a

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lfw.imageio import IMAGE_SUFFIXES, PNG_LEVELS, exact_copy_suffix, read_rgb8_and_bytes
+from lfw.io.images import IMAGE_SUFFIXES, PNG_LEVELS, exact_copy_suffix, read_rgb8_and_bytes
 from lfw.pipeline import RenderedSample, SampleOptions, draw_sample, render_sample as render_drawn
 from lfw.spec import FlareTemplate, sample_seed
 
@@ -37,11 +37,11 @@ class GenOptions:
     flare_hdr/ (OpenEXR), ``components`` adds light/, scatter/ and reflect/,
     ``gt_light`` keeps the light source in gt/.
     ``png_level``: the PNG files' compression, 0 (stored: fastest, largest)
-    to 9 (zlib; see :func:`lfw.imageio.png_params`); None: 0 for pairs (the
+    to 9 (zlib; see :func:`lfw.io.images.png_params`); None: 0 for pairs (the
     files that make them slow: input, gt, flare, components), 1 otherwise;
     ``mask/`` is always compressed (tiny, cheap).
     ``max_pixels``: the image-size limit in the workers (None: their own
-    default, see :mod:`lfw.imagelimits`).
+    default, see :mod:`lfw.io.limits`).
     """
 
     output: Path | None = None
@@ -108,7 +108,7 @@ class Rendered(RenderedSample):
     ``gt``: its fields, as there) with what ``lfw gen`` writes besides:
     ``clean`` the source uint8 RGB (None on black), ``record`` the sample's
     log parameters, and ``gt_file`` (suffix, bytes): the source file itself
-    when it can stand as gt/ (:func:`lfw.imageio.exact_copy_suffix`; pairs
+    when it can stand as gt/ (:func:`lfw.io.images.exact_copy_suffix`; pairs
     without ``gt_light``), else None. ``image`` is None for the flare7k layout
     (no flared image), ``flare`` None when not asked for (``keep_flare=False``)."""
 
@@ -125,7 +125,7 @@ def list_source_images(folder: Path, regular_only: bool = True) -> list[Path]:
     ``regular_only=False`` also lists entries with an image suffix that are
     not regular files (a folder ``x.jpg``, a FIFO, a link to a device), so
     that ``lfw gen`` can report them as skipped instead of ignoring them;
-    reading one fails with :class:`~lfw.imageio.ImageReadError` (it never blocks).
+    reading one fails with :class:`~lfw.io.images.ImageReadError` (it never blocks).
     """
     entries = (p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
     return sorted(p for p in entries if not regular_only or p.is_file())

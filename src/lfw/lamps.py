@@ -37,7 +37,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from lfw.colorspace import decode_srgb8, luminance, srgb8_to_linear_lut
+from lfw.color.encode import decode_srgb8
+from lfw.color.srgb import luminance, srgb8_to_linear_lut
 
 #: Linear level (brightest channel) a pixel needs to be part of a light's core;
 #: 0.9 is sRGB code ~243.

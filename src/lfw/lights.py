@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from lfw.colorspace import luminance
+from lfw.color.srgb import luminance
 from lfw.lamps import find_lamps
 
 

@@ -234,10 +234,11 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
     composite onto 8 bits or black), the image comes from the canvas in one
     fused pass and ``flare`` is None: the same bytes, faster.
     ``flare16``: ``"array"`` or ``"stored"`` adds :attr:`RenderedSample.flare16`
-    (made in that same pass when the image is; :func:`lfw.render.kernels.flare16_mask`).
+    (made in that same pass when the image is; :func:`lfw.pairs_pass.flare16_mask`).
     """
-    from lfw.colorspace import encode_srgb8
-    from lfw.composite import composite_image
+    from lfw.color.composite import composite_image
+    from lfw.color.encode import encode_srgb8
+    from lfw.pairs_pass import pair_files_onto
     from lfw.render import render_canvas
 
     layered = sample.layered if layers is None else layers
@@ -250,7 +251,7 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
         canvas = render_canvas(sample.flares, sample.width, sample.height)
         if flare16:
             png = _flare16_layout(flare16, sample.width, sample.height)
-            composed, codes, mask = canvas.pair_files_onto(background, png)
+            composed, codes, mask = pair_files_onto(canvas, background, png)
             return RenderedSample(sample=sample, flare=None, image=composed, gt=background,
                                   flare16=_flare16_result(png, codes, mask))
         composed = canvas.encode_srgb8() if background is None else canvas.composite_onto(background)
@@ -270,7 +271,7 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
 def flare16_of(flare: np.ndarray, kind: str = "array") -> tuple:
     """:attr:`RenderedSample.flare16` of a float32 linear layer (``kind``
     ``"array"`` or ``"stored"``, as :func:`render_sample`'s ``flare16``)."""
-    from lfw.render.kernels import flare16_mask
+    from lfw.pairs_pass import flare16_mask
     png = _flare16_layout(kind, flare.shape[1], flare.shape[0])
     return _flare16_result(png, *flare16_mask(flare, png))
 
@@ -278,10 +279,10 @@ def flare16_of(flare: np.ndarray, kind: str = "array") -> tuple:
 def _flare16_layout(kind: str, width: int, height: int):
     """The uncompressed 16-bit PNG to write the codes into (``"stored"``; None
     where rows are too long for it, or for ``"array"``)."""
-    from lfw.pngstore import layout
+    from lfw.io.pngstore import layout
     return layout(height, width, 3, np.uint16) if kind == "stored" else None
 
 
 def _flare16_result(png, codes_or_adler, mask) -> tuple:
-    from lfw.pngstore import finish
+    from lfw.io.pngstore import finish
     return (finish(png, codes_or_adler) if png is not None else codes_or_adler), mask

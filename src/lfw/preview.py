@@ -14,7 +14,7 @@ from typing import Iterable
 import cv2
 import numpy as np
 
-from lfw.imagelimits import check_output_size
+from lfw.io.limits import check_output_size
 from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
 from lfw.spec import FlareTemplate
 
@@ -78,7 +78,7 @@ def contact_sheet(template: FlareTemplate, n: int = 16, *, seed: int = 0, cols: 
     tile_width : tile width in pixels; ``tile_height`` defaults to the
         background's aspect, else 16:9.
     background : optional uint8 RGB image, resized to the tile and flared in
-        linear light (``lfw.composite``, mode ``linear``).
+        linear light (``lfw.color.composite``, mode ``linear``).
     outside_percent : how far the light may go outside the tile (percent of
         its size, as ``lfw gen --outside_image``).
 

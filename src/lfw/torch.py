@@ -16,7 +16,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from lfw.colorspace import linear_to_srgb
+from lfw.color.srgb import linear_to_srgb
 from lfw.pipeline import COLOR_MODES, SampleOptions, draw_sample, load_template, render_sample
 
 __all__ = ["LAYERS", "FlareDataset", "fit_to_size"]
@@ -77,7 +77,7 @@ class FlareDataset(Dataset):
     def __init__(self, images, spec=None, size=256, seed: int = 0, lights=1, mode: str = "linear",
                  origin: str = "random", outside_image: float = 20.0, color: str = "spec",
                  layers=(), gt_light: bool = False):
-        from lfw.composite import MODES
+        from lfw.color.composite import MODES
         from lfw.generate import list_source_images
 
         if isinstance(images, bool):
@@ -124,7 +124,7 @@ class FlareDataset(Dataset):
         return self.count
 
     def __getitem__(self, index: int) -> dict:
-        from lfw.imageio import read_rgb8
+        from lfw.io.images import read_rgb8
         from lfw.lights import light_mask
         from lfw.spec import sample_seed
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from lfw.cli.common import UsageError, add_pixel_limit_option, add_size_options, add_spec_option, load_template
-from lfw.composite import MODES
+from lfw.color.composite import MODES
 
 
 def register(sub) -> None:
@@ -55,7 +55,7 @@ def register(sub) -> None:
 
 
 def run_render(args) -> int:
-    from lfw.imageio import read_rgb8, write_image
+    from lfw.io.images import read_rgb8, write_image
     from lfw.origins import parse_origin
     from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
     from lfw.render.frame import Frame
@@ -81,7 +81,7 @@ def run_render(args) -> int:
 def _render_from_metadata(args) -> int:
     """Re-render sample ``--index`` of a metadata.jsonl: the same pixels as the logged file."""
     from lfw.dataset.metadata import find_record
-    from lfw.imageio import read_rgb8, write_image
+    from lfw.io.images import read_rgb8, write_image
     from lfw.pipeline import FlareSample, render_sample
 
     if args.index is None:
@@ -119,8 +119,8 @@ def _check_output_suffix(path):
 
 
 def run_composite(args) -> int:
-    from lfw.composite import composite_srgb
-    from lfw.imageio import read_rgb8, write_image
+    from lfw.color.composite import composite_srgb
+    from lfw.io.images import read_rgb8, write_image
     flare, target = read_rgb8(args.flare), read_rgb8(args.target)
     if flare.shape != target.shape:
         raise UsageError(f"{args.flare} is {flare.shape[1]}x{flare.shape[0]} but {args.target} is "
@@ -133,7 +133,7 @@ def run_composite(args) -> int:
 
 def run_compare(args) -> int:
     from lfw.compare import color_ssim, gray_ssim, psnr
-    from lfw.imageio import read_rgb8
+    from lfw.io.images import read_rgb8
     a, b = read_rgb8(args.a), read_rgb8(args.b)
     if a.shape != b.shape:
         raise UsageError(f"{args.a} is {a.shape[1]}x{a.shape[0]} but {args.b} is {b.shape[1]}x{b.shape[0]}")

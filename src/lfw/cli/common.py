@@ -35,7 +35,7 @@ def add_size_options(parser):
 
 
 def add_pixel_limit_option(parser):
-    """``--max-pixels N``: the image-size limit (see :mod:`lfw.imagelimits`)."""
+    """``--max-pixels N``: the image-size limit (see :mod:`lfw.io.limits`)."""
     parser.add_argument("--max-pixels", "--max_pixels", dest="max_pixels", type=positive_int, default=None,
                         metavar="N", help="refuse images (read or rendered) over N pixels, checked from the "
                                           "file header before decoding (default 100000000, or "

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from lfw.cli.common import UsageError, add_size_options, add_spec_option, info, load_template, positive_int, warn
-from lfw.composite import MODES
+from lfw.color.composite import MODES
 from lfw.generate import LAYOUTS
 from lfw.presets import DEFAULT_PRESET
 
@@ -160,7 +160,7 @@ def parse_origin_option(text: str):
 
 def _check_size(width: int, height: int) -> None:
     """UsageError when -rx x -ry is over the pixel limit (before anything is written)."""
-    from lfw.imagelimits import OutputTooLarge, check_output_size
+    from lfw.io.limits import OutputTooLarge, check_output_size
     try:
         check_output_size(width, height, "the image size (-rx x -ry)")
     except OutputTooLarge as exc:
@@ -172,8 +172,8 @@ def run(args) -> int:
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
-    from lfw.imageio import read_rgb8
-    from lfw.imagelimits import max_pixels
+    from lfw.io.images import read_rgb8
+    from lfw.io.limits import max_pixels
 
     if not 0 <= args.outside_image <= 1000:
         raise UsageError(f"--outside_image must be a percentage between 0 and 1000, got {args.outside_image}")

@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from lfw import __version__
+from lfw.version import __version__
 from lfw.cli import commands, gen_cmd, setup_cmd, preview_cmd
 from lfw.cli.common import UsageError
 from lfw.cli.typos import find_typo
@@ -51,7 +51,7 @@ def main(argv=None) -> int:
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2
-    from lfw.imagelimits import pixel_limit
+    from lfw.io.limits import pixel_limit
     try:
         with pixel_limit(getattr(args, "max_pixels", None)):  # --max-pixels, for this command only
             return int(args.func(args) or 0)
@@ -62,7 +62,7 @@ def main(argv=None) -> int:
         print(f"lfw {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:  # bad input of any kind: one clear line, no traceback
-        from lfw.imageio import ImageReadError
+        from lfw.io.images import ImageReadError
         from lfw.spec import SpecError
         from lfw.textures import TextureError
         if isinstance(exc, (SpecError, ImageReadError, TextureError, OSError, ValueError)):

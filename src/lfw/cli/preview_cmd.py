@@ -37,7 +37,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from lfw.imageio import read_rgb8, write_image
+    from lfw.io.images import read_rgb8, write_image
     from lfw.preview import contact_sheet
 
     if args.count <= 0:

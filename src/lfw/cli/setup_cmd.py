@@ -68,7 +68,7 @@ def run_setup(args) -> int:
     except ImportError as exc:
         raise UsageError(f"the editor needs the 'editor' extras ({exc.name} is missing): "
                          "pip install 'lfw[editor]'") from None
-    from lfw.imageio import read_rgb8
+    from lfw.io.images import read_rgb8
     from lfw.presets import DEFAULT_PRESET
 
     template = load_template(args.lf_params or DEFAULT_PRESET, args.strict)

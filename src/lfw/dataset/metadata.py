@@ -20,7 +20,7 @@ import json
 import os
 from pathlib import Path
 
-from lfw.imageio import atomic_write_bytes
+from lfw.io.images import atomic_write_bytes
 
 LOG_NAME = "metadata.jsonl"
 

@@ -10,19 +10,19 @@ Paired layout (``--pairs``), one file per folder with the same stem:
 * ``gt/<stem>.jpg|.png`` the clean source exactly as decoded, at its own
   size: the source file itself (a byte copy) where every decoder reads it
   as those pixels (an 8-bit RGB JPEG or PNG without EXIF rotation:
-  :func:`lfw.imageio.exact_copy_suffix`), else a lossless PNG of the decoded
+  :func:`lfw.io.images.exact_copy_suffix`), else a lossless PNG of the decoded
   pixels; black on black (one compressed PNG, made once per size); with
   ``--gt-light`` the source plus the light-source layer, composited as
   ``input`` (PNG);
 * ``flare/<stem>.png``   the flare layer alone, **16-bit sRGB-encoded** PNG:
-  :func:`lfw.colorspace.encode_srgb16` of the layer (``rint(65535 *
+  :func:`lfw.color.encode.encode_srgb16` of the layer (``rint(65535 *
   linear_to_srgb(clip(flare, 0, 1)))`` in float32, exactly). For
   ``--composite linear``,
   ``input == encode_srgb8(decode_srgb8(gt) + srgb_to_linear(flare / 65535))``
   up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
 * ``mask/<stem>.png``    8-bit single-channel light-core mask, 255 where the
   flare alone saturates (linear luminance >= 1), else 0; always compressed
-  (its runs deflated, :mod:`lfw.pngruns`; zlib at :data:`MASK_PNG_LEVEL`
+  (its runs deflated, :mod:`lfw.io.pngruns`; zlib at :data:`MASK_PNG_LEVEL`
   where it has too many);
 * ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
   float32 RGB OpenEXR;
@@ -37,10 +37,10 @@ Flare7K++ layout (``--layout flare7k``), 8-bit sRGB PNGs on black:
 light, is the whole flare.
 
 PNG files (but ``mask/``) are written at ``--png-level`` (``options.png_level``):
-0, the pairs default, stores them uncompressed (:mod:`lfw.pngstore`: at
+0, the pairs default, stores them uncompressed (:mod:`lfw.io.pngstore`: at
 1920x1080 about 4 ms and 6.2 MB an 8-bit file, 12.4 MB the 16-bit flare,
 whose codes the compiled flare pass writes straight into the file); 1-9
-compress them with zlib (:func:`lfw.imageio.png_params`: ~55 ms and ~125 ms,
+compress them with zlib (:func:`lfw.io.images.png_params`: ~55 ms and ~125 ms,
 about half and a third of the size).
 
 A sample's files are one set: (path, payload) pairs from
@@ -53,9 +53,9 @@ from pathlib import Path
 
 import numpy as np
 
-from lfw.atomicio import write_file_set
-from lfw.colorspace import encode_srgb8, encode_srgb16
-from lfw.imageio import encode_bgr, encode_rgb
+from lfw.io.atomic import write_file_set
+from lfw.color.encode import encode_srgb8, encode_srgb16
+from lfw.io.images import encode_bgr, encode_rgb
 
 PAIR_FOLDERS = ("input", "gt", "flare", "mask")
 HDR_FOLDER = "flare_hdr"
@@ -114,7 +114,7 @@ MASK_PNG_LEVEL = 1
 
 def _encoders(rendered, options) -> dict:
     """Role -> (suffix -> payload: the file's bytes, or a function returning them)."""
-    from lfw.exr import encode_exr
+    from lfw.io.exr import encode_exr
 
     level = options.png_level
 
@@ -161,9 +161,9 @@ def _flare_and_mask_files(rendered, level: int) -> tuple:
 
 
 def _mask_file(mask: np.ndarray):
-    """mask/: its runs deflated (:mod:`lfw.pngruns`: ~1.5 ms and ~15 kB at
+    """mask/: its runs deflated (:mod:`lfw.io.pngruns`: ~1.5 ms and ~15 kB at
     1080p, against ~5 ms and ~5 kB for zlib), zlib where it is not run-shaped."""
-    from lfw.pngruns import encode_runs_png
+    from lfw.io.pngruns import encode_runs_png
     data = encode_runs_png(mask)
     return data if data is not None else encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
 
@@ -189,7 +189,7 @@ def _black_png(width: int, height: int) -> bytes:
 def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:
     """Write a sample's files as one atomic set: all present, or none.
 
-    Raises :class:`~lfw.atomicio.FileWriteError` (an OSError) naming the
+    Raises :class:`~lfw.io.atomic.FileWriteError` (an OSError) naming the
     file whose write failed; nothing of the sample is left behind.
     """
     write_file_set(sample_payloads(Path(output), files, rendered, options))

@@ -50,7 +50,7 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     is written; an OSError writing files or the log raises
     :class:`RunStopped` after closing the log (everything logged is whole).
     """
-    from lfw.imagelimits import check_output_size, max_pixels
+    from lfw.io.limits import check_output_size, max_pixels
     from lfw.pipeline import resolve_template
 
     template = resolve_template(template)  # paths looked up once, here, not in every worker sample

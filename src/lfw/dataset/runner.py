@@ -17,8 +17,9 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 from typing import Iterator
 
+from lfw import jit, pairs_pass, render  # noqa: F401 - imported: their kernels are registered for jit.warm()
 from lfw.dataset.worker import SampleResult, process_sample
-from lfw.render import kernels
+from lfw.io import pngruns  # noqa: F401 - (the mask's kernel)
 
 #: Seconds to wait for a Dask scheduler before giving up.
 DASK_CONNECT_TIMEOUT = 5.0
@@ -50,7 +51,7 @@ def run_samples(template, samples: list, options, size=None, workers: int | None
 
 def _small_run(count: int, workers: int) -> bool:
     """Too few samples a worker to repay loading the compiled kernels (same bytes either way)."""
-    return count < kernels.COMPILE_MIN_SAMPLES * max(1, workers)
+    return count < jit.COMPILE_MIN_SAMPLES * max(1, workers)
 
 
 @contextmanager
@@ -65,7 +66,7 @@ def _one_cv2_thread():
 
 
 def _run_here(template, samples, options, size):
-    with _one_cv2_thread(), kernels.numpy_only(_small_run(len(samples), 1)):
+    with _one_cv2_thread(), jit.numpy_only(_small_run(len(samples), 1)):
         for sample in samples:
             yield process_sample(template, sample, options, size)
 
@@ -77,7 +78,7 @@ def _init_worker(template, options, size, set_cv2_threads=True, numpy_only=False
     if set_cv2_threads:  # a forked child inherits the parent's single OpenCV thread instead
         import cv2
         cv2.setNumThreads(1)
-    kernels.set_numpy_only(numpy_only)
+    jit.set_numpy_only(numpy_only)
     _WORKER_STATE.update(template=template, options=options, size=size)
 
 
@@ -116,7 +117,7 @@ def _pool_results(template, samples, options, size, workers):
     forked = ctx.get_start_method() == "fork"
     small = _small_run(len(samples), workers)
     if forked and not small:
-        kernels.warm()  # load (or compile) the kernels once, here, for every forked worker
+        jit.warm()  # load (or compile) the kernels once, here, for every forked worker
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
                                initargs=(template, options, size, not forked, small))
     pending = set()

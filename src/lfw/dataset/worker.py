@@ -7,7 +7,7 @@ from pathlib import Path
 
 from lfw.dataset.outputs import sample_files, write_sample
 from lfw.generate import GenOptions, Sample, render_sample
-from lfw.imageio import ImageReadError
+from lfw.io.images import ImageReadError
 from lfw.spec import FlareTemplate
 
 
@@ -32,8 +32,8 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     Unreadable sources give ``error="unreadable"``; an OSError while writing
     gives ``error="write"`` (files already in place are whole: writes are atomic).
     """
-    from lfw import __version__
-    from lfw.imagelimits import pixel_limit
+    from lfw.version import __version__
+    from lfw.io.limits import pixel_limit
 
     try:
         with pixel_limit(options.max_pixels):

@@ -11,8 +11,8 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
-from lfw.colorspace import encode_srgb8
-from lfw.imageio import encode_image
+from lfw.color.encode import encode_srgb8
+from lfw.io.images import encode_image
 from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
 from lfw.preview import label_tile, tile_sheet
 from lfw.spec import FlareTemplate, SpecError

@@ -45,7 +45,7 @@ def _step(span: float) -> float:
 
 def schema_json(renderable) -> dict:
     """Everything the page needs to build its controls."""
-    from lfw.composite import MODES
+    from lfw.color.composite import MODES
     from lfw.textures import BUILTIN_TEXTURES
     return {
         "element_types": list(ELEMENT_TYPES),

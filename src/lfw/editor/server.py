@@ -23,13 +23,13 @@ from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, Field
 
-from lfw.composite import MODES
+from lfw.color.composite import MODES
 from lfw.editor.limits import BodyLimit
 from lfw.editor.render_service import PREVIEW_MAX_WIDTH, RenderBusy, RenderService, texture_thumbnail
 from lfw.editor.safety import TexturePolicy, split_problem, trusted_textures, validate_browser_spec
 from lfw.editor.schema import schema_json
-from lfw.imageio import ImageReadError, atomic_write_bytes, decode_image
-from lfw.imagelimits import check_image_bytes
+from lfw.io.images import ImageReadError, atomic_write_bytes, decode_image
+from lfw.io.limits import check_image_bytes
 from lfw.spec import FlareTemplate, SpecError, template_to_json
 from lfw.spec.io import decode_json
 from lfw.tempdirs import make_temp_dir, remove_temp_dir

@@ -16,7 +16,7 @@ import functools
 
 import numpy as np
 
-from lfw.colorspace import REC709_LUMINANCE
+from lfw.color.srgb import REC709_LUMINANCE
 
 VISIBLE_NM = (380.0, 780.0)
 

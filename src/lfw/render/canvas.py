@@ -4,7 +4,7 @@ Smooth components are rendered on coarse grids (every f-th pixel) and
 upsampled once at the end; sharp ones go to the full-resolution buffer, each
 only inside its bounding box. The last step (upsample to full resolution, add
 the patches, and optionally composite or encode) is one pass per output row
-(:func:`lfw.render.kernels.canvas_pass`), only over the rows and columns the
+(:func:`lfw.render.canvas_pass.canvas_pass`), only over the rows and columns the
 flare reaches.
 """
 from __future__ import annotations
@@ -14,6 +14,8 @@ import math
 import cv2
 import numpy as np
 
+from lfw.bufferpool import scratch
+from lfw.render.canvas_pass import canvas_pass
 from lfw.render.frame import Frame
 
 LEVELS = (1, 2, 4, 8)
@@ -121,34 +123,20 @@ class Canvas:
         """The flare on black as 8-bit sRGB: ``encode_srgb8(self.result())``."""
         return self._final_pass("encode")
 
-    def pair_files_onto(self, target_u8: np.ndarray | None, png=None, limit: float = 1.0) -> tuple:
-        """What ``--pairs`` writes, in one pass without the float layer:
-        (the composite onto ``target_u8``, or the flare encoded on black when
-        it is None; the 16-bit flare codes, or their Adler-32 once written
-        into ``png``; the light-core mask), bit for bit
-        :func:`lfw.render.kernels.flare16_mask` of ``self.result()`` and the
-        composite of it (:func:`lfw.render.kernels.canvas_pair_pass`)."""
-        from lfw.render.kernels import canvas_pair_pass
-
-        if target_u8 is not None and target_u8.shape != (self.frame.height, self.frame.width, 3):
-            raise ValueError(f"target {target_u8.shape[1]}x{target_u8.shape[0]} does not match "
-                             f"the {self.frame.width}x{self.frame.height} canvas")
+    def pass_inputs(self) -> tuple:
+        """What a final pass reads: (the coarse levels summed into the finest one
+        present, or None; its factor; the full-resolution box outside which it
+        upsamples to 0; the full-resolution patches). Work arrays: call once per pass."""
         coarse, factor = self._coarse_sum()
-        return canvas_pair_pass(coarse, factor, self._coarse_box(), self._patches, self.frame.width,
-                                self.frame.height, target_u8, png, limit)
+        return coarse, factor, self._coarse_box(), self._patches
 
     def _final_pass(self, mode: str, target: np.ndarray | None = None) -> np.ndarray:
-        from lfw.render.kernels import canvas_pass
-
-        coarse, factor = self._coarse_sum()
-        return canvas_pass(coarse, factor, self._coarse_box(), self._patches,
-                           self.frame.width, self.frame.height, mode, target)
+        coarse, factor, box, patches = self.pass_inputs()
+        return canvas_pass(coarse, factor, box, patches, self.frame.width, self.frame.height, mode, target)
 
     def _coarse_sum(self) -> tuple[np.ndarray | None, int]:
         """All coarse levels added into the finest one present, and its factor
         (in reused work arrays: call once per pass)."""
-        from lfw.render.kernels import scratch
-
         acc, acc_factor = None, 1
         for factor in sorted(self._buffers, reverse=True):
             buf = self._buffers[factor]
@@ -174,8 +162,6 @@ class Canvas:
         return (max(0, y0), min(self.frame.height, y1), max(0, x0), min(self.frame.width, x1))
 
     def _upsample(self, acc: np.ndarray, src: int, dst: int) -> np.ndarray:
-        from lfw.render.kernels import scratch
-
         h = math.ceil(self.frame.height / dst)
         w = math.ceil(self.frame.width / dst)
         r = src // dst

@@ -6,7 +6,7 @@ from typing import Sequence
 
 import numpy as np
 
-from lfw.imagelimits import check_output_size
+from lfw.io.limits import check_output_size
 from lfw.render.canvas import Canvas
 from lfw.render.context import FlareContext, border_fade
 from lfw.render.elements import COMPONENTS, ELEMENT_COMPONENTS, ELEMENT_RENDERERS

@@ -137,5 +137,5 @@ def dumps_spec(template: FlareTemplate, *, legacy: bool = False) -> str:
 
 def save_spec(template: FlareTemplate, path: str | os.PathLike, *, legacy: bool = False) -> None:
     """Write a spec atomically (temporary file, then rename)."""
-    from lfw.imageio import atomic_write_bytes
+    from lfw.io.images import atomic_write_bytes
     atomic_write_bytes(Path(path), dumps_spec(template, legacy=legacy).encode("utf-8"))

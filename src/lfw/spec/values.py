@@ -19,7 +19,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from lfw.colorspace import hsv_to_linear_rgb
+from lfw.color.srgb import hsv_to_linear_rgb
 
 
 class _Range:

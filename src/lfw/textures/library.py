@@ -54,7 +54,7 @@ def load_texture(name: str) -> np.ndarray:
 
 
 def _read_user_texture(path: str) -> np.ndarray:
-    from lfw.imageio import ImageReadError, read_image
+    from lfw.io.images import ImageReadError, read_image
     try:
         img = read_image(path, cv2.IMREAD_UNCHANGED, what=f"texture {_short(path)}")
     except ImageReadError as exc:
@@ -65,7 +65,7 @@ def _read_user_texture(path: str) -> np.ndarray:
 @lru_cache(maxsize=2)
 def _srgb_lut(levels: int) -> np.ndarray:
     """Integer code -> linear light, float32, for ``levels`` codes (256 or 65536)."""
-    from lfw.colorspace import srgb_to_linear
+    from lfw.color.srgb import srgb_to_linear
     return srgb_to_linear(np.arange(levels, dtype=np.float32) / float(levels - 1))
 
 
@@ -106,7 +106,7 @@ def _lookup(lut: np.ndarray, codes: np.ndarray) -> np.ndarray:
 
 def _texture_from_float(img: np.ndarray) -> np.ndarray:
     """Other decoded images (float TIFF, odd channel counts): the general formula."""
-    from lfw.colorspace import srgb_to_linear
+    from lfw.color.srgb import srgb_to_linear
     scale = 255.0 if img.dtype == np.uint8 else 65535.0
     img = img.astype(np.float32) / scale
     if img.ndim == 2:
@@ -127,7 +127,7 @@ def texture_file_problem(path: str | Path, name: str | None = None) -> str | Non
     """Why the user texture file ``path`` cannot be used (not a regular file,
     no image header, over the pixel limit), or None; reads the header only.
     Messages name the texture as ``name`` (default: the path)."""
-    from lfw.imagelimits import ImageReadError, check_image_bytes, regular_file_problem
+    from lfw.io.limits import ImageReadError, check_image_bytes, regular_file_problem
     what = f"texture {_short(str(path) if name is None else name)}"
     problem = regular_file_problem(path)
     if problem:

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lfw.render import pixel_kernels
 from lfw.render.canvas import Canvas, Region
 from lfw.render.elements._declare import number
 
@@ -63,11 +64,10 @@ def rotate(dx, dy, angle: float):
 
 
 def add_rgb(region: Region, value: np.ndarray, rgb: np.ndarray) -> None:
-    """region += value[..., None] * rgb (in place, float32; see kernels.add_rgb)."""
+    """region += value[..., None] * rgb (in place, float32; see :func:`lfw.render.pixel_kernels.add_rgb`)."""
     if region.empty:
         return
-    from lfw.render.kernels import add_rgb as add
-    add(region.pixels, value, rgb)
+    pixel_kernels.add_rgb(region.pixels, value, rgb)
 
 
 def arc_mask(theta: np.ndarray, completion: float, feather: float, gap_angle: float) -> np.ndarray | float:

@@ -23,7 +23,7 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
-from lfw.colorspace import luminance
+from lfw.color.srgb import luminance
 from lfw.render.context import placement, element_color, element_rotation
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._lamp import LAMP, LAMPS

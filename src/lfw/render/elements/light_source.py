@@ -25,11 +25,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lfw import jit
 from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._grid import Placed, add_rgb, box_region, offsets_px, rotate
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
 from lfw.render.elements._lamp import LAMP, lamp_rgb
-from lfw.render.kernels import lamp_draw
 
 _OVAL = {"scale_y": 0.015}  # a round disc does not show its rotation
 PROPERTIES = {
@@ -138,3 +138,40 @@ def draw(lay: LightSourceLayout, canvas) -> None:
     # ... the smooth tail (features >= INNER[0] disc radii) on a coarse level
     factor = canvas.level_for(lay.feature_px, SAMPLES)
     _draw(box_region(canvas, factor, lay.center, half_w * lay.reach, half_h * lay.reach), lay, "outer")
+
+
+def _load():
+    from lfw.render.elements import _light_source_nb
+    return _light_source_nb
+
+
+def lamp_draw(region, center_px, unit: float, sx: float, sy: float, rotation: float, falloff: float,
+              reach: float, inner: tuple[float, float], white, colour, outer: bool) -> bool:
+    """LIGHT_SOURCE's disc and bloom added into ``region`` by the compiled kernels
+    (:func:`_draw` is the NumPy twin: the same float32 operations in the
+    same order, and the same NumPy ``r ** n``, so the same bytes); False, with
+    nothing drawn, when the kernels are not in use."""
+    k = jit.load(_load)
+    if k is None or region.pixels.dtype != np.float32:
+        return False
+    f32 = np.float32
+    r = np.empty(region.pixels.shape[:2], np.float32)
+    k.elliptic_radius(np.ascontiguousarray(region.xs, np.float32), np.ascontiguousarray(region.ys, np.float32),
+                      f32(center_px[0]), f32(center_px[1]), f32(unit), f32(math.cos(rotation)),
+                      f32(math.sin(rotation)), f32(sx), f32(sy), r)
+    with np.errstate(over="ignore"):  # r^n -> inf far out (steep falloffs): the profile is 0 there
+        rn = r ** f32(max(falloff, 0.5))
+    coloured = colour is not None
+    k.lamp_add(region.pixels, r, rn, f32(reach), f32(inner[1]), f32(inner[1] - inner[0]), bool(outer),
+               np.asarray(white, np.float32), np.asarray(colour if coloured else (0, 0, 0), np.float32), coloured)
+    return True
+
+
+@jit.register_warmup
+def _warm() -> None:
+    k = jit.load(_load)
+    plane = np.zeros((2, 2), np.float32)
+    f = np.zeros((2, 2, 3), np.float32)
+    for pixels in (f, np.zeros((2, 4, 3), np.float32)[:, 1:3]):  # a patch, a window of a level
+        k.elliptic_radius(plane[0].copy(), plane[0].copy(), *np.ones(7, np.float32), plane)
+        k.lamp_add(pixels, plane, plane, *np.ones(3, np.float32), True, f[0, 0], f[0, 0], True)

@@ -15,13 +15,14 @@ from functools import lru_cache
 
 import numpy as np
 
+from lfw import jit
 from lfw.noise import cell_noise
 from lfw.render.context import (
     element_center, element_color, element_gain, element_rotation, element_scale, shape_curve,
 )
 from lfw.render.elements._declare import COLOURED, CURVES, GAIN, PLACED, PROFILE, TURNED, choice, integer, number, seed
 from lfw.render.elements._grid import COMPLETION, add_rgb, arc_mask, box_region, offsets_px
-from lfw.render.kernels import ray_layers
+from lfw.render.pixel_kernels import plane
 
 PROPERTIES = {
     "shimmer_complexity": integer(16, 3, 1000, "rays per layer", ui=(3.0, 200.0)),
@@ -126,3 +127,32 @@ def draw(lay: ShimmerLayout, canvas) -> None:
     if region.empty:
         return
     add_rgb(region, profile(lay, *offsets_px(region, lay.center)), lay.rgb)
+
+
+def _load():
+    from lfw.render.elements import _shimmer_nb
+    return _shimmer_nb
+
+
+def ray_layers(theta: np.ndarray, d: np.ndarray, layers, radial_table: np.ndarray, across_table: np.ndarray,
+               inv_step, last, total: np.ndarray) -> bool:
+    """SHIMMER's ray layers added into ``total`` by the compiled kernel (the NumPy
+    loop in :func:`render` is its twin: the same float32 operations, the same
+    bytes); ``layers``: (offset, 1 / reach per ray, gain) each. False, with nothing
+    added, when the kernels are not in use."""
+    k = jit.load(_load)
+    if k is None or not layers:
+        return False
+    shape = total.shape
+    k.ray_layers(plane(theta, shape, np.float32), plane(d, shape, np.float32),
+                 np.array([o for o, _, _ in layers], np.float32), np.stack([r for _, r, _ in layers]).astype(np.float32),
+                 np.array([g for _, _, g in layers], np.float32), np.ascontiguousarray(radial_table, np.float32),
+                 np.ascontiguousarray(across_table, np.float32), np.float32(inv_step), np.float32(last), total)
+    return True
+
+
+@jit.register_warmup
+def _warm() -> None:
+    f = np.zeros((2, 2), np.float32)
+    ray_layers(f, f, [(np.float32(0), np.ones(3, np.float32), np.float32(1))],
+               np.ones(4, np.float32), np.ones(4, np.float32), 1.0, 1.0, f.copy())

@@ -25,7 +25,7 @@ from lfw.render.context import (
 )
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._grid import add_rgb, box_region, offsets_px
-from lfw.render.kernels import table_product_sum
+from lfw.render.pixel_kernels import table_product_sum
 
 PROPERTIES = {
     "streaks_count": integer(1, 1, 30, "bars through the light (2 rays each)"),

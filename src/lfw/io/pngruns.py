@@ -18,7 +18,8 @@ import zlib
 
 import numpy as np
 
-from lfw.pngstore import SIGNATURE
+from lfw import jit
+from lfw.io.pngstore import SIGNATURE
 
 #: Above this many runs an image is not run-shaped: callers compress it with zlib.
 MAX_RUNS = 20000
@@ -119,7 +120,6 @@ def deflate_runs(values: np.ndarray, lengths: np.ndarray) -> bytes:
 def encode_runs_png(image: np.ndarray) -> bytes | None:
     """uint8 (H, W) grey image -> a PNG whose pixels are deflated run by run,
     or None when it has more than MAX_RUNS runs."""
-    from lfw.render.kernels import deflate_image_runs
     image = np.ascontiguousarray(image, np.uint8)
     h, w = image.shape
     stream = deflate_image_runs(image)
@@ -127,6 +127,31 @@ def encode_runs_png(image: np.ndarray) -> bytes | None:
         return None
     ihdr = struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)
     return SIGNATURE + _chunk(b"IHDR", ihdr) + _chunk(b"IDAT", stream) + _chunk(b"IEND", b"")
+
+
+def _load():
+    from lfw.io import _pngruns_nb
+    return _pngruns_nb
+
+
+def deflate_image_runs(image: np.ndarray) -> bytes | None:
+    """The zlib stream of a uint8 (H, W) image as runs, compiled or NumPy
+    (the same bytes); None past :data:`MAX_RUNS` runs."""
+    image = np.ascontiguousarray(image, np.uint8)
+    k = jit.load(_load)
+    if k is None:
+        runs = runs_numpy(image)
+        return None if runs is None else deflate_runs(*runs)
+    h, w = image.shape
+    size = MAX_RUNS * 8 + (h * (w + 1)) // 100 + 64  # bytes a stream of that many runs can take
+    out = np.empty(size, np.uint8)
+    n = k.deflate_image_runs(image, out, LITERALS, MATCHES, *END_OF_BLOCK, MAX_RUNS)
+    return None if n < 0 else out[:n].tobytes()
+
+
+@jit.register_warmup
+def _warm() -> None:
+    deflate_image_runs(np.zeros((2, 2), np.uint8))
 
 
 def _chunk(kind: bytes, data: bytes) -> bytes:

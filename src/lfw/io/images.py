@@ -1,5 +1,5 @@
-"""Image files: read as 8-bit RGB (after the checks of :mod:`lfw.imagelimits`),
-write atomically (:mod:`lfw.atomicio`: temporary name, then rename; umask honoured)."""
+"""Image files: read as 8-bit RGB (after the checks of :mod:`lfw.io.limits`),
+write atomically (:mod:`lfw.io.atomic`: temporary name, then rename; umask honoured)."""
 from __future__ import annotations
 
 import os
@@ -8,8 +8,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from lfw.atomicio import atomic_write_bytes  # noqa: F401 - the shared writer, re-exported
-from lfw.imagelimits import ImageReadError, ImageTooLarge, check_image_bytes, read_image_bytes  # noqa: F401
+from lfw.io.atomic import atomic_write_bytes  # noqa: F401 - the shared writer, re-exported
+from lfw.io.limits import ImageReadError, ImageTooLarge, check_image_bytes, read_image_bytes  # noqa: F401
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
 
@@ -92,9 +92,9 @@ def encode_image(rgb: np.ndarray, suffix: str, quality: int = 95, png_level: int
 
 def encode_rgb(rgb: np.ndarray, suffix: str, quality: int = 95, png_level: int = 1) -> memoryview:
     """As :func:`encode_image`, as a read-only buffer (no copy of the file).
-    PNG level 0 is written by :mod:`lfw.pngstore` (RGB as it is: no conversion)."""
+    PNG level 0 is written by :mod:`lfw.io.pngstore` (RGB as it is: no conversion)."""
     if suffix.lower() == ".png" and int(png_level) == 0:
-        from lfw.pngstore import encode_stored_png
+        from lfw.io.pngstore import encode_stored_png
         stored = encode_stored_png(rgb)
         if stored is not None:
             return stored

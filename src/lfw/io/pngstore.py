@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lfw import bufferpool
+from lfw import bufferpool, jit
 
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
 MAX_BLOCK = 65535  # bytes of data in one stored deflate block
@@ -124,9 +124,30 @@ def fill_rows(png: StoredPng, pixels: np.ndarray) -> None:
 
 def adler32(png: StoredPng) -> int:
     """The zlib Adler-32 of the rows (filter bytes and pixels) as filled in
-    (:func:`lfw.render.kernels.adler32_blocks`: compiled, ~40 % faster than zlib's)."""
-    from lfw.render.kernels import adler32_blocks
+    (:func:`adler32_blocks`)."""
     return adler32_blocks(png.buffer, png.blocks)
+
+
+def _load():
+    from lfw.io import _png_nb
+    return _png_nb
+
+
+def adler32_blocks(buf: np.ndarray, blocks: np.ndarray) -> int:
+    """zlib's Adler-32 of ``buf[b0:b1]`` (uint8) for each (b0, b1) row of
+    ``blocks`` in turn: the compiled sum (vectorised, faster than zlib's), or ``zlib.adler32``."""
+    k = jit.load(_load)
+    if k is not None:
+        return int(k.adler32_blocks(buf, np.ascontiguousarray(blocks, np.int64)))
+    adler = 1
+    for b0, b1 in np.asarray(blocks).tolist():
+        adler = zlib.adler32(buf[b0:b1], adler)
+    return adler
+
+
+@jit.register_warmup
+def _warm() -> None:
+    adler32_blocks(np.zeros(4, np.uint8), np.array([[0, 4]], np.int64))
 
 
 def finish(png: StoredPng, adler: int | None = None) -> memoryview:

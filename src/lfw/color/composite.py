@@ -9,10 +9,13 @@ is the physically right mode.
 """
 from __future__ import annotations
 
+import cv2
 import numpy as np
 
-from lfw.colorspace import decode_srgb8, encode_srgb8
-from lfw.render import kernels
+from lfw import jit
+from lfw.color.codes import srgb8_codes
+from lfw.color.encode import BAND_VALUES, compiled, decode_srgb8, decode_table, encode_srgb8
+from lfw.color.srgb import linear_to_srgb, srgb_to_linear
 
 MODES = ("linear", "max", "screen", "add", "alpha")
 
@@ -36,8 +39,27 @@ def composite(target_u8: np.ndarray, flare_linear: np.ndarray, mode: str = "line
 
 def _linear_add(target_u8: np.ndarray, flare: np.ndarray) -> np.ndarray:
     """sRGB -> linear, + flare, clip, -> sRGB: exactly the float64 reference
-    (:func:`lfw.colorspace.srgb8_reference_codes` of ``decode + flare``)."""
-    return kernels.composite_linear(target_u8, flare)
+    (:func:`lfw.color.srgb.srgb8_reference_codes` of ``decode + flare``)."""
+    return composite_linear(target_u8, flare)
+
+
+def composite_linear(target_u8: np.ndarray, flare: np.ndarray) -> np.ndarray:
+    """``code(decode(target) + flare)``: the exact linear composite (uint8),
+    compiled or NumPy (the same bytes)."""
+    target = np.ascontiguousarray(target_u8)
+    out = np.empty(target.shape, np.uint8)
+    k = compiled()
+    if k is not None:
+        k.composite_flat(target.reshape(-1), np.ascontiguousarray(flare, np.float32).reshape(-1),
+                         out.reshape(-1))
+        return out
+    t, f, o = target.reshape(-1), np.asarray(flare, np.float32).reshape(-1), out.reshape(-1)
+    lut = decode_table()
+    for s in range(0, t.size, BAND_VALUES):
+        x = cv2.LUT(t[s:s + BAND_VALUES], lut).reshape(-1)
+        x += f[s:s + BAND_VALUES]
+        o[s:s + BAND_VALUES] = srgb8_codes(x)
+    return out
 
 
 def composite_srgb(target_u8: np.ndarray, flare_u8: np.ndarray, mode: str = "linear") -> np.ndarray:
@@ -67,8 +89,6 @@ def blend_srgb(a: np.ndarray, b: np.ndarray, mode: str) -> np.ndarray:
 
 def composite_float(target: np.ndarray, flare_linear: np.ndarray, mode: str = "linear") -> np.ndarray:
     """Composite a linear flare onto a float32 sRGB image in 0..1, in float (no 8-bit step)."""
-    from lfw.colorspace import linear_to_srgb, srgb_to_linear
-
     a = np.clip(target, 0.0, 1.0)
     if mode == "linear":
         return linear_to_srgb(srgb_to_linear(a) + flare_linear)
@@ -82,3 +102,8 @@ def composite_image(target: np.ndarray, flare_linear: np.ndarray, mode: str = "l
     if target.dtype == np.float32:
         return composite_float(target, flare_linear, mode)
     raise TypeError(f"images must be uint8 or float32, got {target.dtype}")
+
+
+@jit.register_warmup
+def _warm() -> None:
+    composite_linear(np.zeros((2, 2, 3), np.uint8), np.zeros((2, 2, 3), np.float32))

@@ -13,7 +13,10 @@ and prints each ratio's min / median / max over the rounds. With
 black, warm caches) for this tree and for the trees given with ``--baseline``.
 
     python benchmarks/bench_gen.py [--count 12] [--rounds 3] [--only lf_spark,default]
-                                   [--startup] [--baseline OLD/src]
+                                   [--startup] [--baseline OLD/src] [--markdown]
+
+``--markdown`` also prints the result as the rows of docs/performance.md's
+"The targets" table (tree, date and machine in a heading line), to paste there.
 """
 from __future__ import annotations
 
@@ -84,6 +87,35 @@ def summary(values: list[float], digits: int = 1) -> str:
             f"max {max(values):6.{digits}f}")
 
 
+TARGETS = {"lf_spark / floor": ">= 50 %", "default / floor": ">= 40 %", "pairs / default": ">= 50 %"}
+
+
+def span(values: list[float], unit: str = " %", digits: int = 1) -> str:
+    """``min-max, **median**`` as docs/performance.md writes it."""
+    lo, hi, mid = min(values), max(values), statistics.median(values)
+    return f"{lo:.{digits}f}-{hi:.{digits}f}{unit}, **{mid:.{digits}f}{unit}**"
+
+
+def markdown(ratios: dict[str, dict[str, list[float]]], rounds: int, count: int,
+             startup: list[float] | None) -> str:
+    """The run as docs/performance.md's table: one row per ratio, CPU and wall time."""
+    try:
+        tree = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                              cwd=Path(__file__).parent, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        tree = "unknown tree"
+    head = (f"`python benchmarks/bench_gen.py --count {count} --rounds {rounds}`, tree `{tree}`, "
+            f"{time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, load average "
+            f"{os.getloadavg()[0]:.1f}; {count} grainy 1920 x 1080 JPEG q95 sources, one worker:")
+    rows = [head, "", "| `lfw gen`, one worker, 1920 x 1080 | by CPU time (min-max, median) | by wall time | target |",
+            "|---|---|---|---|"]
+    for k in ratios["cpu"]:
+        rows.append(f"| `{k}` | {span(ratios['cpu'][k])} | {span(ratios['wall'][k])} | {TARGETS.get(k, '')} |")
+    if startup:
+        rows.append(f"| `lfw gen -s 2` start-up, whole command | {span(startup, ' s', 2)} | | |")
+    return "\n".join(rows)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--count", type=int, default=12, help="source images (default 12)")
@@ -94,6 +126,8 @@ def main() -> None:
     ap.add_argument("--startup", action="store_true", help="also time `lfw gen -s 2` start-up")
     ap.add_argument("--baseline", action="append", default=[], metavar="SRC",
                     help="another tree's src/ folder to time start-up for (repeatable)")
+    ap.add_argument("--markdown", action="store_true",
+                    help="also print the result as docs/performance.md's table rows")
     args = ap.parse_args()
     cv2.setNumThreads(1)
     import lfw
@@ -149,6 +183,7 @@ def main() -> None:
             print(f"ratios by {clock} time (cpu: this process's CPU seconds, less sensitive to a loaded machine):")
             for k, v in ratios[clock].items():
                 print(f"  {k:<18} %      {summary(v)}")
+        startup = None
         if args.startup or args.baseline:
             trees = [str(Path(lfw.__file__).parent.parent)] + args.baseline
             for tree in trees:  # warm each tree's caches (numba kernels, .pyc) once
@@ -160,6 +195,10 @@ def main() -> None:
             print("`lfw gen -s 2` (1920x1080 on black, default workers), whole command, s:")
             for tree, v in results.items():
                 print(f"  {tree}: {summary(v, 2)}")
+            startup = results[trees[0]]
+        if args.markdown:
+            print()
+            print(markdown(ratios, args.rounds, args.count, startup))
 
 
 if __name__ == "__main__":

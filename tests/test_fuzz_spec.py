@@ -239,6 +239,7 @@ def load_sample_render(text: bytes, seed: int, light, size, folder: Path) -> str
     return "rendered"
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=1600)
 @given(data=spec_data(), seed=st.integers(-(2 ** 64), 2 ** 64), light=st.sampled_from(LIGHTS),
        size=st.sampled_from(SIZES))
@@ -269,6 +270,7 @@ def _lfw(*args, cwd) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, timeout=120)
 
 
+@pytest.mark.slow
 @settings(derandomize=True, database=None, deadline=None, max_examples=3,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=spec_data())

@@ -50,6 +50,7 @@ def test_black_runs_identical_for_worker_counts(tmp_path):
     assert tree_bytes(tmp_path / "a") == tree_bytes(tmp_path / "b")
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_identical_bytes(reference):
     distributed = pytest.importorskip("distributed")
     root, src, ref = reference

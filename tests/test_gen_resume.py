@@ -8,6 +8,7 @@ import time
 
 import cv2
 import numpy as np
+import pytest
 
 from lfw.cli.main import main
 
@@ -38,6 +39,7 @@ def image_files(out):
     return [p for p in out.rglob("*") if p.is_file() and p.suffix in (".png", ".jpg")]
 
 
+@pytest.mark.slow
 def test_kill_9_then_resume(tmp_path):
     src = make_sources(tmp_path / "src")
     out = tmp_path / "out"

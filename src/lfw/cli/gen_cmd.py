@@ -26,9 +26,9 @@ what is missing.
 8-bit RGB JPEG or PNG source, else PNG), flare/ (flare layer, 16-bit sRGB
 PNG: read it with cv2.IMREAD_UNCHANGED) and mask/ (light core, 8-bit PNG)
 with matching names. Their PNGs are stored uncompressed by default
-(--png-level 0: at 1920x1080 about 4 ms and 6.2 MB an 8-bit file, 12.4 MB
-the 16-bit flare/, ~20 MB a pair); --png-level 1 compresses them (~55 ms and
-1.3-4 MB an 8-bit file, ~125 ms and 2.5-4 MB flare/: ~9 MB a pair). --hdr
+(--png-level 0: fastest, and 3 or 6 bytes a pixel for an 8- or 16-bit file);
+--png-level 1 compresses them with zlib (fewer bytes for several times the
+CPU time; docs/performance.md has figures). --hdr
 adds flare_hdr/ (OpenEXR, linear, unclipped), --components adds light/,
 scatter/ and reflect/, and --gt-light keeps the light source in gt/. --layout flare7k writes a Flare7K++
 flare library (Scattering_Flare/Compound_Flare, Scattering_Flare/Light_Source,
@@ -82,8 +82,8 @@ def register(sub) -> None:
                         "Flare7K++ convention")
     p.add_argument("--png-level", "--png_level", dest="png_level", default=None, metavar="N",
                    help="PNG compression 0-9: 0 stores the pixels uncompressed (fastest, largest), "
-                        "1-9 zlib levels (1: ~10x the time of 0, a third to two thirds of the size; "
-                        "higher: slower, a little smaller). Default 0 with --pairs, 1 otherwise; "
+                        "1-9 zlib levels (smaller files for more CPU time; higher: slower, a little "
+                        "smaller). Default 0 with --pairs, 1 otherwise; "
                         "mask/ is always compressed. Logged as png_level")
     p.add_argument("--origin", default=None, metavar="random|auto|centre|X,Y",
                    help="light position: random (default, the paper), auto (the image's own lamps: small, "

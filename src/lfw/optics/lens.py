@@ -123,7 +123,7 @@ def back_focal_distance(lens: Lens, wavelength_nm: float = D_LINE_NM) -> float:
 
 _FIELDS = ("radius", "thickness", "n_d", "abbe", "semi_aperture")
 MAX_MAGNITUDE = 1.0e6  # mm (or index, Abbe number): keeps the ray-transfer matrices finite
-MAX_SURFACES = 32  # a 32-surface lens has 378 ghost pairs: about 0.5 s to lay out; bounds LENS_GHOSTS cost
+MAX_SURFACES = 32  # a 32-surface lens has 378 ghost pairs; bounds LENS_GHOSTS cost
 
 
 class LensError(SpecError):

@@ -73,13 +73,14 @@ def main() -> None:
     print(f"{W}x{H}, one core, median of {args.repeat}")
     for etype in ELEMENT_RENDERERS:
         spec = sample_spec(parse_spec({"elements": [{"type": etype, **TYPICAL.get(etype, {})}]}), 0)
-        print(f"  element {etype:<10} {median_ms(lambda: render_flare(spec, W, H, light), args.repeat):7.1f} ms")
+        print(f"  element {etype:<10} {median_ms(lambda spec=spec: render_flare(spec, W, H, light), args.repeat):7.1f} ms")
     photo = photo_like(W, H)
     results = []
     for name in preset_names():
         spec = sample_spec(load_spec(name), 0)
-        render_ms = median_ms(lambda: render_flare(spec, W, H, light), args.repeat)
-        ms, best = timings_ms(lambda: composite(photo, render_flare(spec, W, H, light), "linear"), args.repeat)
+        render_ms = median_ms(lambda spec=spec: render_flare(spec, W, H, light), args.repeat)
+        ms, best = timings_ms(lambda spec=spec: composite(photo, render_flare(spec, W, H, light), "linear"),
+                              args.repeat)
         results.append((ms, name))
         print(f"  preset  {name:<20} render {render_ms:6.1f} ms   render + composite {ms:6.1f} ms (min {best:.1f})")
     ms, name = max(results)

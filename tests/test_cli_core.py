@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from lfw.cli.main import main
-from tests.conftest import write_json, write_photo
+from tests.conftest import write_photo
 
 
 def digest(folder):

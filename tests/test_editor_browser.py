@@ -144,7 +144,8 @@ LAYOUT_PROBLEMS = """(panel) => {
     const key = row.dataset.prop, label = row.querySelector(":scope > label");
     if (label.scrollWidth > label.clientWidth) out.push(`${key}: label cut (${label.scrollWidth} > ${label.clientWidth} px)`);
     for (const num of row.querySelectorAll("input.num")) {
-      if (num.scrollWidth > num.clientWidth) out.push(`${key}: number ${num.value} cut (${num.scrollWidth} > ${num.clientWidth} px)`);
+      if (num.scrollWidth > num.clientWidth)
+        out.push(`${key}: number ${num.value} cut (${num.scrollWidth} > ${num.clientWidth} px)`);
     }
     const parts = [label, ...row.querySelectorAll("input, select, button, textarea")]
       .map((e) => [e, e.getBoundingClientRect()]).filter(([e, r]) => r.width > 0 && r.height > 0);

@@ -128,7 +128,8 @@ def _valid_value(prop) -> st.SearchStrategy:
     lo = prop.lo if prop.lo is not None else (-1e6 if prop.kind == "float" else 0)
     hi = prop.hi if prop.hi is not None else (1e6 if prop.kind == "float" else 2 ** 31)
     if prop.kind == "float":
-        num = st.one_of(st.sampled_from([lo, hi, prop.default]), st.floats(lo, hi), st.floats(min(max(lo, -3), hi), max(min(hi, 3), lo)))
+        near_zero = st.floats(min(max(lo, -3), hi), max(min(hi, 3), lo))
+        num = st.one_of(st.sampled_from([lo, hi, prop.default]), st.floats(lo, hi), near_zero)
     else:
         num = st.one_of(st.sampled_from([lo, hi, prop.default]), st.integers(lo, hi))
     pair = st.lists(num, min_size=2, max_size=2).map(sorted)

@@ -1,5 +1,4 @@
 """DIFFRACTION and LENS_GHOSTS as spec elements: placement, motion, energy, validation."""
-import math
 
 import numpy as np
 import pytest

@@ -19,7 +19,8 @@ from lfw.spec import load_spec, parse_spec, sample_seed
 W, H = 96, 64
 
 
-def pipeline_image(template, seed, options=SampleOptions(), background=None, w=W, h=H):
+def pipeline_image(template, seed, options=None, background=None, w=W, h=H):
+    options = options or SampleOptions()
     return render_sample(draw_sample(template, seed, w, h, options, background), background).image
 
 

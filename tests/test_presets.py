@@ -55,5 +55,5 @@ def test_cli_lists_every_preset_with_its_description(capsys):
     assert main(["presets"]) == 0
     out = capsys.readouterr().out
     for name in preset_names():
-        line = next(l for l in out.splitlines() if l.split()[0] == name)
+        line = next(row for row in out.splitlines() if row.split()[0] == name)
         assert preset_description(name) in line

@@ -111,7 +111,7 @@ def test_every_property_has_doc_bounds_and_an_editor_range(etype):
             assert prop.ui is not None and prop.lo <= prop.ui[0] < prop.ui[1] <= prop.hi, f"{where}: ui {prop.ui}"
         if prop.kind == "enum":
             assert len(prop.labels) == prop.hi - prop.lo + 1 and all(prop.labels), f"{where}: labels {prop.labels}"
-        for needed, value in prop.needs:
+        for needed, _value in prop.needs:
             assert needed in element_props(etype), f"{where} needs an unknown {needed}"
 
 

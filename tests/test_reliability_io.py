@@ -227,7 +227,7 @@ def test_special_files_among_sources_are_skipped_with_a_warning(tmp_path):
     assert "Traceback" not in proc.stderr
     for name, why in [("folder.jpg", "a folder"), ("pipe.png", "a FIFO"), ("zero.jpg", "character device"),
                       ("dangling.png", "cannot read")]:
-        line = next(l for l in proc.stderr.splitlines() if f"skipping {src / name}" in l)
+        line = next(row for row in proc.stderr.splitlines() if f"skipping {src / name}" in row)
         assert why in line, line
     assert "skipped 4 unreadable" in proc.stderr
     assert sorted(p.name for p in out.iterdir()) == ["a_lf.jpg", "metadata.jsonl"]
@@ -310,7 +310,7 @@ def test_disk_full_mid_sample_leaves_no_partial_sample(tmp_path, capsys, monkeyp
     failed = written[fail_at - 1]
     assert f"cannot write {failed}: No space left on device" in err
     assert _pair_files(out) == []
-    assert not [p for p in out.rglob(".*.tmp")]
+    assert not list(out.rglob(".*.tmp"))
     monkeypatch.setattr(atomicio, "fill", real)
     assert main(args) == 0
     record = json.loads((out / "metadata.jsonl").read_text())

@@ -128,7 +128,8 @@ def _valid_value(prop) -> st.SearchStrategy:
     lo = prop.lo if prop.lo is not None else (-1e6 if prop.kind == "float" else 0)
     hi = prop.hi if prop.hi is not None else (1e6 if prop.kind == "float" else 2 ** 31)
     if prop.kind == "float":
-        num = st.one_of(st.sampled_from([lo, hi, prop.default]), st.floats(lo, hi), st.floats(min(max(lo, -3), hi), max(min(hi, 3), lo)))
+        near_zero = st.floats(min(max(lo, -3), hi), max(min(hi, 3), lo))
+        num = st.one_of(st.sampled_from([lo, hi, prop.default]), st.floats(lo, hi), near_zero)
     else:
         num = st.one_of(st.sampled_from([lo, hi, prop.default]), st.integers(lo, hi))
     pair = st.lists(num, min_size=2, max_size=2).map(sorted)
@@ -239,6 +240,7 @@ def load_sample_render(text: bytes, seed: int, light, size, folder: Path) -> str
     return "rendered"
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=1600)
 @given(data=spec_data(), seed=st.integers(-(2 ** 64), 2 ** 64), light=st.sampled_from(LIGHTS),
        size=st.sampled_from(SIZES))
@@ -269,6 +271,7 @@ def _lfw(*args, cwd) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, timeout=120)
 
 
+@pytest.mark.slow
 @settings(derandomize=True, database=None, deadline=None, max_examples=3,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=spec_data())

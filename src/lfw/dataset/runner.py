@@ -17,6 +17,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 from typing import Iterator
 
+from lfw.dataset.orphans import guard_worker
 from lfw.dataset.worker import SampleResult, process_sample
 from lfw.render import kernels
 
@@ -73,7 +74,9 @@ def _run_here(template, samples, options, size):
 _WORKER_STATE: dict = {}
 
 
-def _init_worker(template, options, size, set_cv2_threads=True, numpy_only=False) -> None:
+def _init_worker(template, options, size, set_cv2_threads=True, numpy_only=False,
+                 parent: int | None = None) -> None:
+    guard_worker(parent)  # exit with the parent, however it dies
     if set_cv2_threads:  # a forked child inherits the parent's single OpenCV thread instead
         import cv2
         cv2.setNumThreads(1)
@@ -118,7 +121,8 @@ def _pool_results(template, samples, options, size, workers):
     if forked and not small:
         kernels.warm()  # load (or compile) the kernels once, here, for every forked worker
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
-                               initargs=(template, options, size, not forked, small))
+                               initargs=(template, options, size, not forked, small,
+                                         None if ctx.get_start_method() == "forkserver" else os.getpid()))
     pending = set()
     todo = iter(samples)
     try:

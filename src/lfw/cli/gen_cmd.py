@@ -169,6 +169,7 @@ def _check_size(width: int, height: int) -> None:
 
 def run(args) -> int:
     from lfw.dataset import RunStopped, run_generation
+    from lfw.dataset.lock import OutputLocked
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
@@ -239,7 +240,7 @@ def run(args) -> int:
 
     try:
         report = run_generation(template, samples, options, size, args.workers, args.scheduler, progress)
-    except SchedulerError as exc:
+    except (SchedulerError, OutputLocked) as exc:
         raise UsageError(str(exc)) from None
     except RunStopped as exc:
         r = exc.report
@@ -249,6 +250,9 @@ def run(args) -> int:
         if getattr(exc, "filename", None) is not None or exc.strerror:
             raise UsageError(f"cannot write to --output {output}: {exc.strerror or exc}") from None
         raise
+    if report.stale_lock:
+        info(f"lfw gen: took over {output} from a run that was stopped "
+             f"(PID {report.stale_lock.get('pid', '?')}, started {report.stale_lock.get('started', '?')})")
     for message in report.skipped:
         warn(f"skipping {message}")
     kept = f", {report.kept} already present" if report.kept else ""

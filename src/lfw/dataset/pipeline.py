@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lfw.dataset.metadata import LOG_NAME, MetadataLog, read_log, write_log
+from lfw.dataset.lock import OutputLock
 from lfw.dataset.outputs import make_folders, sample_files
 from lfw.dataset.resume import prepare_resume, run_fingerprint
 from lfw.dataset.runner import run_samples
@@ -23,7 +24,8 @@ class RunStopped(OSError):
 
 @dataclass
 class GenReport:
-    """What a run did: images ``written`` now, ``kept`` from before, ``skipped`` sources."""
+    """What a run did: images ``written`` now, ``kept`` from before, ``skipped`` sources;
+    ``stale_lock``: the lock record of a killed run whose folder this run took over."""
 
     output: Path
     seed: int
@@ -32,6 +34,7 @@ class GenReport:
     kept: int = 0
     skipped: list[str] = field(default_factory=list)
     elapsed: float = 0.0
+    stale_lock: dict | None = None
 
     @property
     def rate(self) -> float:
@@ -47,7 +50,8 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     ``close()`` (e.g. ``tqdm``). Unreadable sources (broken, not regular
     files, over the pixel limit) are skipped and listed in ``report.skipped``;
     a ``size`` over the pixel limit raises OutputTooLarge before anything
-    is written; an OSError writing files or the log raises
+    is written; another live run writing into ``options.output`` raises
+    :class:`~lfw.dataset.lock.OutputLocked` (nothing touched); an OSError writing files or the log raises
     :class:`RunStopped` after closing the log (everything logged is whole).
     """
     from lfw.imagelimits import check_output_size, max_pixels
@@ -60,10 +64,16 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     if size is not None:
         check_output_size(size[0], size[1], f"the image size {size[0]}x{size[1]}")
     output = Path(options.output)
+    output.mkdir(parents=True, exist_ok=True)
+    with OutputLock(output) as lock:  # OutputLocked while another run writes here
+        report = _run_locked(template, samples, options, size, workers, scheduler, progress, output)
+        report.stale_lock = lock.stale
+    return report
+
+
+def _run_locked(template, samples, options, size, workers, scheduler, progress, output) -> GenReport:
     if samples:
         make_folders(output, sample_files(samples[0], options))
-    else:
-        output.mkdir(parents=True, exist_ok=True)
     fingerprint = run_fingerprint(template, options, size)
     todo, kept = prepare_resume(output, samples, options, fingerprint)
     report = GenReport(output=output, seed=options.seed, total=len(samples),

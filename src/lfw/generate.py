@@ -20,7 +20,7 @@ from lfw.pipeline import RenderedSample, SampleOptions, draw_sample, render_samp
 from lfw.spec import FlareTemplate, sample_seed
 
 __all__ = ["LAYOUTS", "GenOptions", "Rendered", "Sample", "default_png_level", "list_source_images",
-           "plan_black", "plan_folder", "render_arrays", "render_sample", "same_folder"]
+           "plan_black", "plan_folder", "render_arrays", "render_sample", "same_folder", "unique_stems"]
 
 LAYOUTS = ("paper", "pairs", "flare7k")
 
@@ -132,17 +132,39 @@ def list_source_images(folder: Path, regular_only: bool = True) -> list[Path]:
 
 
 def plan_folder(images: list[Path], fmt: str, pairs: bool = False) -> list[Sample]:
-    """One sample per source; output ``<stem>_lf.<fmt>`` (``<stem>.<fmt>`` with pairs).
+    """One sample per source; output ``<stem>_lf.<fmt>`` (``<stem>.<fmt>`` with pairs),
+    with the stems of :func:`unique_stems`: every source its own files."""
+    return [Sample(i, p.name, p, f"{stem}.{fmt}" if pairs else f"{stem}_lf.{fmt}")
+            for i, (p, stem) in enumerate(zip(images, unique_stems(images)))]
 
-    Sources sharing a stem (a.png, a.jpg) keep their suffix in the name.
+
+def unique_stems(images: list[Path]) -> list[str]:
+    """An output stem per source, different for every source (compared ignoring
+    letter case, for case-insensitive filesystems), the same for the same names.
+
+    A source keeps its stem where no other source shares it; sources sharing
+    a stem (a.png, a.jpg) add their suffix (``a_png``, ``a_jpg``); a name
+    still taken (by a source called ``a_jpg.png``, or by b.JPG next to b.jpg)
+    gets ``_2``, ``_3``... in name order. Hidden sources (``.x.jpg``) lose
+    the leading dots, so their outputs are not hidden (``x_lf.jpg``).
     """
-    stems = [p.stem for p in images]
-    clash = {s for s in stems if stems.count(s) > 1}
-    out = []
+    bases = [p.stem.lstrip(".") or "image" for p in images]
+    counts: dict[str, int] = {}
+    for b in bases:
+        counts[b.casefold()] = counts.get(b.casefold(), 0) + 1
+    stems: list[str | None] = [b if counts[b.casefold()] == 1 else None for b in bases]
+    taken = {s.casefold() for s in stems if s is not None}
     for i, p in enumerate(images):
-        stem = f"{p.stem}_{p.suffix.lstrip('.').lower()}" if p.stem in clash else p.stem
-        out.append(Sample(i, p.name, p, f"{stem}.{fmt}" if pairs else f"{stem}_lf.{fmt}"))
-    return out
+        if stems[i] is not None:
+            continue
+        want = f"{bases[i]}_{p.suffix.lstrip('.').lower()}"
+        stem, n = want, 1
+        while stem.casefold() in taken:
+            n += 1
+            stem = f"{want}_{n}"
+        taken.add(stem.casefold())
+        stems[i] = stem
+    return [s for s in stems if s is not None]
 
 
 def plan_black(count: int, fmt: str, pairs: bool = False) -> list[Sample]:

@@ -167,6 +167,16 @@ def _check_size(width: int, height: int) -> None:
         raise UsageError(str(exc)) from None
 
 
+def _warn_renamed(images, samples) -> None:
+    """One warning listing the sources whose outputs do not carry their own stem."""
+    renamed = [f"{p.name} -> {s.out_name}" for p, s in zip(images, samples)
+               if Path(s.out_name).stem not in (p.stem, f"{p.stem}_lf")]
+    if renamed:
+        shown = ", ".join(renamed[:20]) + (f", ... ({len(renamed)} in all)" if len(renamed) > 20 else "")
+        warn(f"{len(renamed)} source{'s' * (len(renamed) != 1)} renamed so that every source gets its own "
+             f"files (names shared by another source, or hidden): {shown}")
+
+
 def run(args) -> int:
     from lfw.dataset import RunStopped, run_generation
     from lfw.dataset.lock import OutputLocked
@@ -200,6 +210,7 @@ def run(args) -> int:
         if not images:
             raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
         samples = plan_folder(images, fmt, layout == "pairs")
+        _warn_renamed(images, samples)
     else:
         try:
             count = int(args.source)

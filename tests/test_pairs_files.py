@@ -335,3 +335,83 @@ def test_stored_8bit_png_is_the_same_file_compiled_and_in_numpy(h, w, channels, 
     stream = twin[png.idat_type + 4:png.idat_end]
     assert zlib.decompress(stream) == b"".join(b"\0" + pixels.reshape(h, -1)[y].tobytes() for y in range(h))
     assert len(rows) == h * (w * channels + 1)
+
+
+def _chunk(kind: bytes, body: bytes, good_crc=True) -> bytes:
+    import struct
+    import zlib
+    crc = zlib.crc32(kind + body) ^ (0 if good_crc else 1)
+    return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", crc)
+
+
+def _png_with(photo, before_idat=b"", after_idat=b"", split_idat=b"", tail=b""):
+    """An 8-bit RGB PNG of ``photo`` with extra chunks put before or after its image data."""
+    import struct
+    data = cv2.imencode(".png", photo[..., ::-1])[1].tobytes()
+    chunks, pos = [], 8
+    while pos < len(data):
+        length = struct.unpack(">I", data[pos:pos + 4])[0]
+        chunks.append(data[pos:pos + 12 + length])
+        pos += 12 + length
+    head, idat, end = chunks[:1], [c for c in chunks if c[4:8] == b"IDAT"], chunks[-1:]
+    if split_idat:  # the image data in two IDATs with a chunk between them
+        body = b"".join(c[8:-4] for c in idat)
+        idat = [_chunk(b"IDAT", body[:len(body) // 2]), split_idat, _chunk(b"IDAT", body[len(body) // 2:])]
+    return data[:8] + b"".join(head) + before_idat + b"".join(idat) + after_idat + b"".join(end) + tail
+
+
+def _exif(orientation: int) -> bytes:
+    tags = Image.Exif()
+    tags[0x0112] = orientation
+    return tags.tobytes()[6:] if tags.tobytes().startswith(b"Exif\0\0") else tags.tobytes()
+
+
+def _crafted_pngs(photo):
+    import zlib
+    bomb = zlib.compress(b"\0" * (4 << 20), 9)  # 4 MB of text once inflated: past Pillow's 1 MB limit
+    return {
+        "bad_text_crc": (_png_with(photo, before_idat=_chunk(b"tEXt", b"Comment\0hi", good_crc=False)), None),
+        "exif_turned_after_idat": (_png_with(photo, after_idat=_chunk(b"eXIf", _exif(6))), None),
+        "ztxt_bomb": (_png_with(photo, after_idat=_chunk(b"zTXt", b"Comment\0\0" + bomb)), None),
+        "itxt": (_png_with(photo, before_idat=_chunk(b"iTXt", b"Comment\0\1\0\0\0" + bomb)), None),
+        "iccp": (_png_with(photo, before_idat=_chunk(b"iCCP", b"icc\0\0" + bomb)), None),
+        "private_chunk": (_png_with(photo, before_idat=_chunk(b"prVt", b"x")), None),
+        "after_iend": (_png_with(photo, tail=b"garbage"), None),
+        "split_idat": (_png_with(photo, split_idat=_chunk(b"tEXt", b"a\0b")), None),
+        "text_after_idat": (_png_with(photo, after_idat=_chunk(b"tEXt", b"Comment\0fine")), ".png"),
+        "exif_upright_after_idat": (_png_with(photo, after_idat=_chunk(b"eXIf", _exif(1))), ".png"),
+        "plain_ancillary": (_png_with(photo, before_idat=_chunk(b"gAMA", b"\0\0\xb1\x8f")
+                                      + _chunk(b"pHYs", b"\0\0\x0b\x13\0\0\x0b\x13\1")), ".png"),
+    }
+
+
+def test_a_png_is_copied_only_when_every_chunk_is_whole_and_plain():
+    from lfw.imageio import exact_copy_suffix
+    photo = np.random.default_rng(8).integers(0, 256, (24, 32, 3), dtype=np.uint8)
+    for name, (data, expected) in _crafted_pngs(photo).items():
+        assert exact_copy_suffix(data) == expected, name
+        if expected:  # what is copied, Pillow and OpenCV both read as the pixels
+            assert np.array_equal(np.asarray(Image.open(io.BytesIO(data)).convert("RGB")), photo), name
+            assert np.array_equal(cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)[..., ::-1],
+                                  photo), name
+
+
+def test_crafted_png_sources_get_a_gt_that_pillow_and_opencv_read_as_the_composited_pixels(tmp_path):
+    from lfw.imageio import read_rgb8
+    src = tmp_path / "src"
+    src.mkdir()
+    photo = np.random.default_rng(9).integers(0, 256, (24, 32, 3), dtype=np.uint8)
+    crafted = _crafted_pngs(photo)
+    del crafted["split_idat"]  # OpenCV cannot read it: a skipped source
+    for name, (data, _) in crafted.items():
+        (src / f"{name}.png").write_bytes(data)
+    out = tmp_path / "out"
+    assert main(["gen", "-s", str(src), "-o", str(out), "--pairs", "--seed", "2", "--workers", "1"]) == 0
+    for rec in map(json.loads, (out / "metadata.jsonl").read_text().splitlines()):
+        gt = out / rec["gt_file_name"]
+        name = gt.stem
+        copied = gt.read_bytes() == crafted[name][0]
+        assert copied == (crafted[name][1] is not None), name
+        pixels = read_rgb8(rec["source"])
+        assert np.array_equal(np.asarray(Image.open(gt).convert("RGB")), pixels), name
+        assert np.array_equal(cv2.imread(str(gt))[..., ::-1], pixels), name

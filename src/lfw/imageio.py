@@ -134,9 +134,10 @@ def exact_copy_suffix(data: bytes) -> str | None:
     else None.
 
     That is an 8-bit RGB PNG (colour type 2: no palette, grey, alpha or
-    ``tRNS``; not animated) or a JPEG with three 8-bit colour components, and
-    no EXIF orientation but 1 (OpenCV turns the pixels by it, Pillow does not).
-    Only the header is read.
+    ``tRNS``; not animated) whose every chunk is checked (CRCs, only plain
+    chunks: :func:`_plain_rgb8_png`), or a JPEG with three 8-bit colour
+    components (its header read); both with no EXIF orientation but 1
+    (OpenCV turns the pixels by it, Pillow does not).
     """
     try:
         if data[:8] == _PNG_SIGNATURE:
@@ -148,22 +149,52 @@ def exact_copy_suffix(data: bytes) -> str | None:
     return None
 
 
+#: PNG chunks a byte copy may hold: each is read the same way (or ignored) by every decoder.
+#: Not: compressed text (zTXt, iTXt), ICC profiles (iCCP: both inflate, past Pillow's limit),
+#: palettes and transparency, animation, or any chunk not named here.
+_PLAIN_PNG_CHUNKS = frozenset({b"IHDR", b"IDAT", b"IEND", b"gAMA", b"cHRM", b"sRGB", b"pHYs", b"tIME",
+                               b"tEXt", b"eXIf"})
+#: Bytes of tEXt a byte copy may hold in all (far under Pillow's text-memory limit).
+_PLAIN_PNG_TEXT = 1 << 20
+
+
 def _plain_rgb8_png(data: bytes) -> bool:
+    """True for an 8-bit RGB PNG whose every chunk is whole, has its CRC, is one
+    of :data:`_PLAIN_PNG_CHUNKS` and whose IDATs are consecutive, with no EXIF
+    rotation (wherever the eXIf is) and nothing after IEND."""
     import struct
-    pos, first = 8, True
-    while pos + 8 <= len(data):
+    import zlib
+
+    pos, text, seen_idat, after_idat = 8, 0, False, False
+    first = True
+    while pos + 12 <= len(data):
         length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + length]
-        if first and (kind != b"IHDR" or body[8:10] != b"\x08\x02"):  # bit depth 8, colour type 2
+        end = pos + 12 + length
+        if end > len(data):
             return False
+        body = data[pos + 8:end - 4]
+        if zlib.crc32(kind + body) != struct.unpack(">I", data[end - 4:end])[0]:
+            return False
+        if first and (kind != b"IHDR" or length != 13 or body[8:10] != b"\x08\x02" or body[10:12] != b"\0\0"):
+            return False  # bit depth 8, colour type 2, deflate, standard filters
         first = False
-        if kind in (b"tRNS", b"acTL"):
-            return False
-        if kind == b"eXIf" and _orientation(body) != 1:
+        if kind not in _PLAIN_PNG_CHUNKS:
             return False
         if kind == b"IDAT":
-            return True
-        pos += 12 + length
+            if after_idat:
+                return False  # IDATs split by another chunk
+            seen_idat = True
+        elif seen_idat:
+            after_idat = True
+        if kind == b"tEXt":
+            text += length
+            if text > _PLAIN_PNG_TEXT:
+                return False
+        if kind == b"eXIf" and _orientation(body) != 1:
+            return False
+        if kind == b"IEND":
+            return seen_idat and end == len(data)
+        pos = end
     return False
 
 

@@ -285,3 +285,86 @@ def test_fuzzed_specs_through_the_cli(data, tmp_path):
     assert (checked.returncode == 0) == (rendered.returncode == 0), (checked.stderr, rendered.stderr)
     if checked.returncode == 2:
         assert len(checked.stderr.strip().splitlines()[0]) > 10
+
+
+# --- lens files ------------------------------------------------------------------------------
+
+LENS_NUMBERS = [0, 1, -1, 1.5, 50, -50, 1e-300, -1e-300, 5e-324, 1e-3, 1e6, -1e6, 1e6 + 1, 10 ** 400,
+                -(10 ** 400), 2 ** 63, math.nan, math.inf, "1", None]
+
+
+def _lens_number(lo=-1e6, hi=1e6):
+    return st.one_of(st.sampled_from(LENS_NUMBERS), st.floats(lo, hi), st.floats(allow_nan=True))
+
+
+BUILTIN_LENS = json.loads((Path(__file__).resolve().parents[1] / "src/lfw/data/lenses/heliar-105mm-f3.5.json")
+                          .read_text())
+
+
+@st.composite
+def lens_files(draw):
+    """Lens prescriptions: a real one with up to three fields made hostile (huge integers, tiny
+    radii, values at the bounds), or one made up from hostile numbers."""
+    if draw(st.booleans()):
+        data = json.loads(json.dumps(BUILTIN_LENS))
+        for _ in range(draw(st.integers(0, 3))):
+            surface = data["surfaces"][draw(st.integers(0, len(data["surfaces"]) - 1))]
+            field = draw(st.sampled_from(sorted(surface)))
+            surface[field] = draw(st.one_of(_lens_number(), st.floats(-100, 100)))
+        return data
+    count = draw(st.integers(1, 8))
+    surfaces = []
+    for i in range(count):
+        s = {"radius": draw(_lens_number()), "thickness": draw(st.one_of(st.floats(0, 100), _lens_number())),
+             "n_d": draw(st.one_of(st.just(1.0), st.floats(1, 2), _lens_number())),
+             "abbe": draw(st.one_of(st.floats(0, 90), _lens_number())),
+             "semi_aperture": draw(st.one_of(st.floats(0.1, 30), _lens_number()))}
+        if i == count - 1 and draw(st.booleans()):
+            s["n_d"] = 1.0
+        surfaces.append(s)
+    data = {"surfaces": surfaces, "stop_surface": draw(st.one_of(st.integers(-1, 8), st.sampled_from([10 ** 400, 1.0]))),
+            "focal_length_mm": draw(st.one_of(st.floats(1, 500), _lens_number())),
+            "f_number": draw(st.one_of(st.floats(0.7, 32), _lens_number()))}
+    if draw(st.integers(0, 9)) == 0:
+        data.pop(draw(st.sampled_from(sorted(data))))
+    return data
+
+
+@settings(FUZZ, max_examples=300)
+@given(lens=lens_files(), light=st.sampled_from(LIGHTS))
+def test_fuzzed_lens_files_are_rejected_or_render_finite_without_warnings(lens, light, spec_dir):
+    import warnings
+    lens_path = spec_dir / "lens.json"
+    lens_path.write_bytes(_dumps(lens))
+    spec = _dumps({"elements": [{"type": "LENS_GHOSTS", "lens": str(lens_path)}]})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no NumPy overflow warnings either
+        outcome = load_sample_render(spec, 0, light, (48, 32), spec_dir)
+    _count(spec_dir / ("lens_" + outcome))
+
+
+def test_the_lens_fuzz_both_renders_and_rejects(spec_dir):
+    counts = {p.name: int(p.read_text()) for p in spec_dir.iterdir() if p.name.startswith("lens_")}
+    if not counts:
+        pytest.skip("run with the lens fuzz test above")
+    assert counts.get("lens_rendered", 0) >= 30 and counts.get("lens_rejected", 0) >= 30, counts
+
+
+@pytest.mark.parametrize("field, value", [("radius", 10 ** 400), ("thickness", -(10 ** 400)),
+                                          ("radius", 1e-300), ("n_d", 10 ** 400)],
+                         ids=["400-digit-radius", "400-digit-thickness", "radius-1e-300", "400-digit-index"])
+def test_a_hostile_lens_number_is_one_line_naming_file_surface_and_field(tmp_path, field, value):
+    data = json.loads(json.dumps(BUILTIN_LENS))
+    data["surfaces"][1][field] = value
+    lens = tmp_path / "lens.json"
+    lens.write_text(json.dumps(data))
+    spec = tmp_path / "spec.json"
+    spec.write_text(json.dumps({"elements": [{"type": "LENS_GHOSTS", "lens": str(lens)}]}))
+    for args in (["validate", "-lf", str(spec)],
+                 ["render", "-lf", str(spec), "-o", str(tmp_path / "o.png"), "-rx", "48", "-ry", "32"]):
+        run = _lfw(*args, cwd=tmp_path)
+        assert run.returncode == 2, run.stderr
+        assert "Traceback" not in run.stderr and "Warning" not in run.stderr, run.stderr
+        first = run.stderr.strip().splitlines()[0]
+        assert "lens.json" in first and "surface 1" in first and field in first, first
+        assert len(first) < 400, first

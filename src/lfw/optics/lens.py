@@ -123,6 +123,7 @@ def back_focal_distance(lens: Lens, wavelength_nm: float = D_LINE_NM) -> float:
 
 _FIELDS = ("radius", "thickness", "n_d", "abbe", "semi_aperture")
 MAX_MAGNITUDE = 1.0e6  # mm (or index, Abbe number): keeps the ray-transfer matrices finite
+MIN_RADIUS = 1.0e-3  # mm, a curved surface's smallest radius (a microscope lens's are ~1 mm)
 MAX_SURFACES = 32  # a 32-surface lens has 378 ghost pairs: about 0.5 s to lay out; bounds LENS_GHOSTS cost
 
 
@@ -133,18 +134,39 @@ class LensError(SpecError):
         super().__init__([message])
 
 
+def _shown(value) -> str:
+    """A value for a message: a huge integer as its size, anything else as ``repr`` cut to 60 characters."""
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 10 ** 30:
+        return f"an integer of {len(str(abs(value)))} digits" if abs(value) < 10 ** 4000 else "a huge integer"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _number(where: str, field: str, value, *, minimum=None, strict=False) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise LensError(f"{where}: field '{field}' must be a number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise LensError(f"{where}: field '{field}' must be finite, got {value!r}")
-    if abs(value) > MAX_MAGNITUDE:
-        raise LensError(f"{where}: field '{field}' must be within +-{MAX_MAGNITUDE:g}, got {value!r}")
+        raise LensError(f"{where}: field '{field}' must be a number, got {_shown(value)}")
+    try:
+        number = float(value)
+    except OverflowError:  # an integer beyond float range
+        number = math.inf
+    if math.isnan(number) or (math.isinf(number) and isinstance(value, float)):
+        raise LensError(f"{where}: field '{field}' must be finite, got {_shown(value)}")
+    if abs(number) > MAX_MAGNITUDE:
+        raise LensError(f"{where}: field '{field}' must be within +-{MAX_MAGNITUDE:g}, got {_shown(value)}")
+    value = number
     if minimum is not None and (value <= minimum if strict else value < minimum):
         op = ">" if strict else ">="
-        raise LensError(f"{where}: field '{field}' must be {op} {minimum}, got {value!r}")
+        raise LensError(f"{where}: field '{field}' must be {op} {minimum}, got {_shown(value)}")
     return value
+
+
+def _radius(where: str, value) -> float:
+    """A surface radius: 0 (flat) or at least :data:`MIN_RADIUS` mm in size."""
+    radius = _number(where, "radius", value)
+    if radius != 0.0 and abs(radius) < MIN_RADIUS:
+        raise LensError(f"{where}: field 'radius' must be 0 (flat) or at least {MIN_RADIUS:g} mm in size, "
+                        f"got {_shown(value)}")
+    return radius
 
 
 def parse_lens(data, origin: str = "<dict>") -> Lens:
@@ -166,7 +188,7 @@ def parse_lens(data, origin: str = "<dict>") -> Lens:
             if field not in s:
                 raise LensError(f"{where}: missing field '{field}'")
         surfaces.append(Surface(
-            radius=_number(where, "radius", s["radius"]),
+            radius=_radius(where, s["radius"]),
             thickness=_number(where, "thickness", s["thickness"], minimum=0.0),
             n_d=_number(where, "n_d", s["n_d"], minimum=1.0),
             abbe=_number(where, "abbe", s["abbe"], minimum=0.0),
@@ -179,7 +201,7 @@ def parse_lens(data, origin: str = "<dict>") -> Lens:
     stop = data["stop_surface"]
     if isinstance(stop, bool) or not isinstance(stop, int) or not 0 <= stop < len(surfaces):
         raise LensError(f"{origin}: field 'stop_surface' must be a surface index "
-                         f"0..{len(surfaces) - 1}, got {stop!r}")
+                         f"0..{len(surfaces) - 1}, got {_shown(stop)}")
     lens = Lens(
         name=str(data.get("name", Path(origin).stem)),
         surfaces=tuple(surfaces),
@@ -190,9 +212,22 @@ def parse_lens(data, origin: str = "<dict>") -> Lens:
         source=str(data.get("source", "")),
         path=origin,
     )
-    if system_matrix(lens)[1, 0] == 0.0:
-        raise LensError(f"{origin}: lens is afocal (no focal length)")
+    _check_matrices(lens, origin)
     return lens
+
+
+def _check_matrices(lens: Lens, origin: str) -> None:
+    """LensError unless every ray-transfer matrix the renderer uses (the system's
+    and each ghost path's, at every wavelength) is finite and the lens has a focus."""
+    from lfw.optics.ghosts import ghost_matrices
+    with np.errstate(all="ignore"):
+        system = system_matrix(lens)
+        ghosts = ghost_matrices(lens) if np.isfinite(system).all() else system
+    if not (np.isfinite(system).all() and np.isfinite(ghosts).all()):
+        raise LensError(f"{origin}: the surfaces' radii, thicknesses and indices send paraxial rays beyond "
+                        "float range (radii too small or indices too large for this many surfaces)")
+    if system[1, 0] == 0.0 or not math.isfinite(-1.0 / system[1, 0]):
+        raise LensError(f"{origin}: lens is afocal (no focal length)")
 
 
 def load_lens_file(path) -> Lens:

@@ -167,8 +167,19 @@ def _check_size(width: int, height: int) -> None:
         raise UsageError(str(exc)) from None
 
 
+def _warn_renamed(images, samples) -> None:
+    """One warning listing the sources whose outputs do not carry their own stem."""
+    renamed = [f"{p.name} -> {s.out_name}" for p, s in zip(images, samples)
+               if Path(s.out_name).stem not in (p.stem, f"{p.stem}_lf")]
+    if renamed:
+        shown = ", ".join(renamed[:20]) + (f", ... ({len(renamed)} in all)" if len(renamed) > 20 else "")
+        warn(f"{len(renamed)} source{'s' * (len(renamed) != 1)} renamed so that every source gets its own "
+             f"files (names shared by another source, or hidden): {shown}")
+
+
 def run(args) -> int:
     from lfw.dataset import RunStopped, run_generation
+    from lfw.dataset.lock import OutputLocked
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
@@ -199,6 +210,7 @@ def run(args) -> int:
         if not images:
             raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
         samples = plan_folder(images, fmt, layout == "pairs")
+        _warn_renamed(images, samples)
     else:
         try:
             count = int(args.source)
@@ -239,7 +251,7 @@ def run(args) -> int:
 
     try:
         report = run_generation(template, samples, options, size, args.workers, args.scheduler, progress)
-    except SchedulerError as exc:
+    except (SchedulerError, OutputLocked) as exc:
         raise UsageError(str(exc)) from None
     except RunStopped as exc:
         r = exc.report
@@ -249,6 +261,9 @@ def run(args) -> int:
         if getattr(exc, "filename", None) is not None or exc.strerror:
             raise UsageError(f"cannot write to --output {output}: {exc.strerror or exc}") from None
         raise
+    if report.stale_lock:
+        info(f"lfw gen: took over {output} from a run that was stopped "
+             f"(PID {report.stale_lock.get('pid', '?')}, started {report.stale_lock.get('started', '?')})")
     for message in report.skipped:
         warn(f"skipping {message}")
     kept = f", {report.kept} already present" if report.kept else ""

@@ -13,7 +13,7 @@ from .aperture import (ApertureSpec, add_dust, add_scratches, aperture_mask, ape
                        defocus_phase, make_pupil, pupil_radius_px)
 from .cie import (LAMP_NAMES, XYZ_TO_LINEAR_SRGB, band_colours, blackbody, cie_xyz_cmf,
                   lamp_spectrum, rgb_cmf, spectrum_to_linear_srgb, xyz_to_linear_srgb)
-from .ghosts import (RGB_WAVELENGTHS, GhostLayout, ghost_intensities, ghost_matrices,
+from .ghosts import (RGB_WAVELENGTHS, GhostLayout, checked_lens, ghost_intensities, ghost_matrices,
                      ghost_pairs, layout_ghosts, pixel_to_field_angle, reflecting_surfaces,
                      sensor_mm_to_pixel, stop_radius_mm, thin_film_reflectance)
 from .lens import (Lens, Surface, back_focal_distance, builtin_lenses, effective_focal_length,
@@ -27,7 +27,7 @@ __all__ = [
     "defocus_phase", "make_pupil", "pupil_radius_px",
     "LAMP_NAMES", "XYZ_TO_LINEAR_SRGB", "band_colours", "blackbody", "cie_xyz_cmf",
     "lamp_spectrum", "rgb_cmf", "spectrum_to_linear_srgb", "xyz_to_linear_srgb",
-    "RGB_WAVELENGTHS", "GhostLayout", "ghost_intensities", "ghost_matrices", "ghost_pairs",
+    "RGB_WAVELENGTHS", "GhostLayout", "checked_lens", "ghost_intensities", "ghost_matrices", "ghost_pairs",
     "layout_ghosts", "pixel_to_field_angle", "reflecting_surfaces", "sensor_mm_to_pixel",
     "stop_radius_mm", "thin_film_reflectance",
     "Lens", "Surface", "back_focal_distance", "builtin_lenses", "effective_focal_length",

@@ -33,7 +33,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .coating import MULTI_LAYER, stack_reflectance
-from .lens import D_LINE_NM, Lens, back_focal_distance, effective_focal_length, refractive_index
+from .lens import (D_LINE_NM, Lens, LensError, back_focal_distance, beyond_float_range, effective_focal_length,
+                   load_lens, refractive_index)
 from lfw.streams import stream
 
 RGB_WAVELENGTHS = (610.0, 550.0, 465.0)
@@ -157,6 +158,21 @@ def ghost_matrices(lens: Lens, wavelengths=RGB_WAVELENGTHS) -> np.ndarray:
     n = _indices(lens, np.atleast_1d(np.asarray(wavelengths, dtype=np.float64)))
     bfd = back_focal_distance(lens)
     return np.stack([_path(lens, n, tuple(p), bfd)[0] for p in ghost_pairs(lens)])
+
+
+def checked_lens(name_or_path) -> Lens:
+    """:func:`lfw.optics.lens.load_lens`, and a LensError unless every ghost path's
+    ray-transfer matrix (each wavelength) is finite."""
+    lens = load_lens(name_or_path)
+    if not _ghost_paths_finite(lens):
+        raise LensError(beyond_float_range(lens.path or lens.name))
+    return lens
+
+
+@functools.lru_cache(maxsize=64)
+def _ghost_paths_finite(lens: Lens) -> bool:
+    with np.errstate(all="ignore"):
+        return bool(np.isfinite(ghost_matrices(lens)).all())
 
 
 @functools.lru_cache(maxsize=64)

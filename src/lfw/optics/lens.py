@@ -217,17 +217,20 @@ def parse_lens(data, origin: str = "<dict>") -> Lens:
 
 
 def _check_matrices(lens: Lens, origin: str) -> None:
-    """LensError unless every ray-transfer matrix the renderer uses (the system's
-    and each ghost path's, at every wavelength) is finite and the lens has a focus."""
-    from lfw.optics.ghosts import ghost_matrices
+    """LensError unless the system's ray-transfer matrix (every wavelength) is finite and
+    the lens has a focus (each ghost path's: :func:`lfw.optics.ghosts.checked_lens`)."""
     with np.errstate(all="ignore"):
         system = system_matrix(lens)
-        ghosts = ghost_matrices(lens) if np.isfinite(system).all() else system
-    if not (np.isfinite(system).all() and np.isfinite(ghosts).all()):
-        raise LensError(f"{origin}: the surfaces' radii, thicknesses and indices send paraxial rays beyond "
-                        "float range (radii too small or indices too large for this many surfaces)")
+    if not np.isfinite(system).all():
+        raise LensError(beyond_float_range(origin))
     if system[1, 0] == 0.0 or not math.isfinite(-1.0 / system[1, 0]):
         raise LensError(f"{origin}: lens is afocal (no focal length)")
+
+
+def beyond_float_range(origin: str) -> str:
+    """The message for a prescription whose paraxial rays overflow."""
+    return (f"{origin}: the surfaces' radii, thicknesses and indices send paraxial rays beyond "
+            "float range (radii too small or indices too large for this many surfaces)")
 
 
 def load_lens_file(path) -> Lens:

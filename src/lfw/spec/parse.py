@@ -355,7 +355,7 @@ def _texture_problem(path: str) -> str | None:
 
 def _parse_lens(raw, path, problems, base_dir):
     """A lens: built-in name/alias or prescription file; ``{"choice": [...]}`` for several."""
-    from lfw.optics import load_lens
+    from lfw.optics import checked_lens
     names = raw["choice"] if isinstance(raw, dict) and set(raw) == {"choice"} else [raw]
     if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
         problems.add(path, f"expected a lens name or file, got {_show(raw)}")
@@ -365,7 +365,7 @@ def _parse_lens(raw, path, problems, base_dir):
     for name in names:
         candidate = resolve_texture_path(name, base_dir) if base_dir is not None else None
         try:
-            load_lens(str(candidate) if candidate else name)
+            checked_lens(str(candidate) if candidate else name)
         except (ValueError, OSError, RecursionError) as exc:
             problems.add(path, f"lens {_short(name)}: {exc}")
             return None

@@ -74,9 +74,9 @@ def ghost_texture(blades: int, roundness: float) -> str:
 
 def lens_layout(el: dict, frame, light_px):
     """(layout, pixel centres (n, 3, 2), pixel radii (n, 3)) for the element's lens and the light."""
-    from lfw.optics import (effective_focal_length, layout_ghosts, load_lens, pixel_to_field_angle,
+    from lfw.optics import (effective_focal_length, layout_ghosts, checked_lens, pixel_to_field_angle,
                             sensor_mm_to_pixel)
-    lens = load_lens(el["lens"])
+    lens = checked_lens(el["lens"])
     focal = el["focal_length_mm"] or effective_focal_length(lens)
     sensor = el["sensor_width_mm"]
     angle = pixel_to_field_angle(light_px[0], light_px[1], frame.width, frame.height, focal, sensor)

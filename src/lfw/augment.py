@@ -144,7 +144,7 @@ def crop_and_flip(image: np.ndarray, draw: AugmentDraw, size_hw: tuple[int, int]
 
 def decode(image: np.ndarray, gamma: float | None) -> np.ndarray:
     """uint8 or float (0..1) encoded RGB -> float32 linear: ``x ** gamma``, or exact sRGB for None."""
-    from lfw.colorspace import srgb_to_linear
+    from lfw.color.srgb import srgb_to_linear
     x = image.astype(np.float32) / np.float32(255.0) if image.dtype == np.uint8 else image.astype(np.float32)
     if gamma is None:
         return srgb_to_linear(x).astype(np.float32)
@@ -153,7 +153,7 @@ def decode(image: np.ndarray, gamma: float | None) -> np.ndarray:
 
 def encode(linear: np.ndarray, gamma: float | None) -> np.ndarray:
     """float32 linear -> encoded in 0..1 (clipped): ``x ** (1 / gamma)``, or exact sRGB for None."""
-    from lfw.colorspace import linear_to_srgb
+    from lfw.color.srgb import linear_to_srgb
     x = np.clip(linear, 0.0, 1.0).astype(np.float32)
     if gamma is None:
         return linear_to_srgb(x).astype(np.float32)

@@ -15,12 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
-from lfw.imageio import IMAGE_SUFFIXES, PNG_LEVELS, exact_copy_suffix, read_rgb8_and_bytes
+from lfw.io.images import IMAGE_SUFFIXES, PNG_LEVELS, exact_copy_suffix, read_rgb8_and_bytes
 from lfw.pipeline import RenderedSample, SampleOptions, draw_sample, render_sample as render_drawn
 from lfw.spec import FlareTemplate, sample_seed
 
 __all__ = ["LAYOUTS", "GenOptions", "Rendered", "Sample", "default_png_level", "list_source_images",
-           "plan_black", "plan_folder", "render_arrays", "render_sample", "same_folder"]
+           "plan_black", "plan_folder", "render_arrays", "render_sample", "same_folder", "unique_stems"]
 
 LAYOUTS = ("paper", "pairs", "flare7k", "webdataset")
 
@@ -40,11 +40,11 @@ class GenOptions:
     files' 8-bit curve (:mod:`lfw.transfer`). ``visible``: see
     :class:`lfw.pipeline.SampleOptions`.
     ``png_level``: the PNG files' compression, 0 (stored: fastest, largest)
-    to 9 (zlib; see :func:`lfw.imageio.png_params`); None: 0 for pairs (the
+    to 9 (zlib; see :func:`lfw.io.images.png_params`); None: 0 for pairs (the
     files that make them slow: input, gt, flare, components), 1 otherwise;
     ``mask/`` is always compressed (tiny, cheap).
     ``max_pixels``: the image-size limit in the workers (None: their own
-    default, see :mod:`lfw.imagelimits`).
+    default, see :mod:`lfw.io.limits`).
     """
 
     output: Path | None = None
@@ -120,7 +120,7 @@ class Rendered(RenderedSample):
     ``gt``: its fields, as there) with what ``lfw gen`` writes besides:
     ``clean`` the source uint8 RGB (None on black), ``record`` the sample's
     log parameters, and ``gt_file`` (suffix, bytes): the source file itself
-    when it can stand as gt/ (:func:`lfw.imageio.exact_copy_suffix`; pairs
+    when it can stand as gt/ (:func:`lfw.io.images.exact_copy_suffix`; pairs
     without ``gt_light``), else None. ``image`` is None for the flare7k layout
     (no flared image), ``flare`` None when not asked for (``keep_flare=False``)."""
 
@@ -137,24 +137,46 @@ def list_source_images(folder: Path, regular_only: bool = True) -> list[Path]:
     ``regular_only=False`` also lists entries with an image suffix that are
     not regular files (a folder ``x.jpg``, a FIFO, a link to a device), so
     that ``lfw gen`` can report them as skipped instead of ignoring them;
-    reading one fails with :class:`~lfw.imageio.ImageReadError` (it never blocks).
+    reading one fails with :class:`~lfw.io.images.ImageReadError` (it never blocks).
     """
     entries = (p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
     return sorted(p for p in entries if not regular_only or p.is_file())
 
 
 def plan_folder(images: list[Path], fmt: str, pairs: bool = False) -> list[Sample]:
-    """One sample per source; output ``<stem>_lf.<fmt>`` (``<stem>.<fmt>`` with pairs).
+    """One sample per source; output ``<stem>_lf.<fmt>`` (``<stem>.<fmt>`` with pairs),
+    with the stems of :func:`unique_stems`: every source its own files."""
+    return [Sample(i, p.name, p, f"{stem}.{fmt}" if pairs else f"{stem}_lf.{fmt}")
+            for i, (p, stem) in enumerate(zip(images, unique_stems(images)))]
 
-    Sources sharing a stem (a.png, a.jpg) keep their suffix in the name.
+
+def unique_stems(images: list[Path]) -> list[str]:
+    """An output stem per source, different for every source (compared ignoring
+    letter case, for case-insensitive filesystems), the same for the same names.
+
+    A source keeps its stem where no other source shares it; sources sharing
+    a stem (a.png, a.jpg) add their suffix (``a_png``, ``a_jpg``); a name
+    still taken (by a source called ``a_jpg.png``, or by b.JPG next to b.jpg)
+    gets ``_2``, ``_3``... in name order. Hidden sources (``.x.jpg``) lose
+    the leading dots, so their outputs are not hidden (``x_lf.jpg``).
     """
-    stems = [p.stem for p in images]
-    clash = {s for s in stems if stems.count(s) > 1}
-    out = []
+    bases = [p.stem.lstrip(".") or "image" for p in images]
+    counts: dict[str, int] = {}
+    for b in bases:
+        counts[b.casefold()] = counts.get(b.casefold(), 0) + 1
+    stems: list[str | None] = [b if counts[b.casefold()] == 1 else None for b in bases]
+    taken = {s.casefold() for s in stems if s is not None}
     for i, p in enumerate(images):
-        stem = f"{p.stem}_{p.suffix.lstrip('.').lower()}" if p.stem in clash else p.stem
-        out.append(Sample(i, p.name, p, f"{stem}.{fmt}" if pairs else f"{stem}_lf.{fmt}"))
-    return out
+        if stems[i] is not None:
+            continue
+        want = f"{bases[i]}_{p.suffix.lstrip('.').lower()}"
+        stem, n = want, 1
+        while stem.casefold() in taken:
+            n += 1
+            stem = f"{want}_{n}"
+        taken.add(stem.casefold())
+        stems[i] = stem
+    return [s for s in stems if s is not None]
 
 
 def plan_black(count: int, fmt: str, pairs: bool = False) -> list[Sample]:

@@ -153,7 +153,8 @@ def expose_images(sensor: Sensor, seed: int, background: np.ndarray | None, flar
     Returns images of ``background``'s type (uint8 on black); gt is ``background``
     itself (None on black) where the sensor leaves the scene as it is.
     """
-    from lfw.colorspace import decode_srgb8, encode_srgb8, linear_to_srgb, srgb_to_linear
+    from lfw.color.encode import decode_srgb8, encode_srgb8
+    from lfw.color.srgb import linear_to_srgb, srgb_to_linear
 
     h, w = flare.shape[:2]
     if background is None:

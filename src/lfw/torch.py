@@ -16,7 +16,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from lfw.colorspace import linear_to_srgb
+from lfw.color.srgb import linear_to_srgb
 from lfw.streams import stream
 from lfw.pipeline import COLOR_MODES, SampleOptions, draw_sample, load_template, render_sample
 
@@ -101,7 +101,7 @@ class FlareDataset(Dataset):
                  epoch: int = 0, flare_light: bool = True, augment=None, keys: str = "lfw",
                  light_info: bool = False):
         from lfw.augment import Augment
-        from lfw.composite import MODES
+        from lfw.color.composite import MODES
         from lfw.generate import list_source_images
 
         if isinstance(images, bool):
@@ -212,7 +212,7 @@ class FlareDataset(Dataset):
     def _background(self, image_index: int, seed: int):
         """(the sample's uint8 RGB background, its augmentation draw)."""
         from lfw.augment import crop_and_flip, draw_augment
-        from lfw.imageio import read_rgb8
+        from lfw.io.images import read_rgb8
 
         h, w = self.size
         if self.paths is None:
@@ -241,7 +241,7 @@ class FlareDataset(Dataset):
         """The item made in linear light (gamma, gain or a sensor), or on 8 bits
         (for the official masks or the flare without the light alone)."""
         from lfw.augment import augment_background, compose, decode, encode, official_mask
-        from lfw.composite import composite_image
+        from lfw.color.composite import composite_image
         from lfw.lights import light_mask
 
         aug, gamma = self.augment, draw.gamma

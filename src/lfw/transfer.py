@@ -1,6 +1,6 @@
 """Transfer functions of flare libraries: how 8-bit codes stand for linear light.
 
-``srgb`` (lfw's default): the exact sRGB curve (:func:`lfw.colorspace.encode_srgb8`).
+``srgb`` (lfw's default): the exact sRGB curve (:func:`lfw.color.encode.encode_srgb8`).
 ``gamma2.2``: a pure power law, code = round(255 * x ** (1 / 2.2)), the curve the
 Flare7K++ loader decodes with (``x ** gamma``, gamma drawn in 1.8..2.2): a
 library written so decodes there to the linear flare, to within one code.
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from lfw.colorspace import encode_srgb8
+from lfw.color.encode import encode_srgb8
 
 TRANSFERS = ("srgb", "gamma2.2")
 #: exponent of the ``gamma2.2`` transfer
@@ -29,7 +29,7 @@ def encode8(linear: np.ndarray, transfer: str = "srgb") -> np.ndarray:
 def decode8(codes: np.ndarray, transfer: str = "srgb") -> np.ndarray:
     """uint8 codes of ``transfer`` -> float32 linear light."""
     if transfer == "srgb":
-        from lfw.colorspace import decode_srgb8
+        from lfw.color.encode import decode_srgb8
         return decode_srgb8(codes)
     if transfer == "gamma2.2":
         return ((codes.astype(np.float64) / 255.0) ** GAMMA).astype(np.float32)

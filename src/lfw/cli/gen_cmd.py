@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from lfw.cli.common import UsageError, add_size_options, add_spec_option, info, load_template, positive_int, warn
-from lfw.composite import MODES
+from lfw.color.composite import MODES
 from lfw.generate import LAYOUTS
 from lfw.presets import DEFAULT_PRESET
 
@@ -26,9 +26,9 @@ what is missing.
 8-bit RGB JPEG or PNG source, else PNG), flare/ (flare layer, 16-bit sRGB
 PNG: read it with cv2.IMREAD_UNCHANGED) and mask/ (light core, 8-bit PNG)
 with matching names. Their PNGs are stored uncompressed by default
-(--png-level 0: at 1920x1080 about 4 ms and 6.2 MB an 8-bit file, 12.4 MB
-the 16-bit flare/, ~20 MB a pair); --png-level 1 compresses them (~55 ms and
-1.3-4 MB an 8-bit file, ~125 ms and 2.5-4 MB flare/: ~9 MB a pair). --hdr
+(--png-level 0: fastest, and 3 or 6 bytes a pixel for an 8- or 16-bit file);
+--png-level 1 compresses them with zlib (fewer bytes for several times the
+CPU time; docs/performance.md has figures). --hdr
 adds flare_hdr/ (OpenEXR, linear, unclipped), --components adds light/,
 scatter/ and reflect/, and --gt-light keeps the light source in gt/. --layout flare7k writes a Flare7K++
 flare library (Scattering_Flare/Compound_Flare, Scattering_Flare/Light_Source,
@@ -88,8 +88,8 @@ def register(sub) -> None:
                         "Flare7K++ convention")
     p.add_argument("--png-level", "--png_level", dest="png_level", default=None, metavar="N",
                    help="PNG compression 0-9: 0 stores the pixels uncompressed (fastest, largest), "
-                        "1-9 zlib levels (1: ~10x the time of 0, a third to two thirds of the size; "
-                        "higher: slower, a little smaller). Default 0 with --pairs, 1 otherwise; "
+                        "1-9 zlib levels (smaller files for more CPU time; higher: slower, a little "
+                        "smaller). Default 0 with --pairs, 1 otherwise; "
                         "mask/ is always compressed. Logged as png_level")
     p.add_argument("--sensor", choices=("spec", "on", "off"), default="spec",
                    help="sensor noise (shot + read, linear light) on input/ and gt/: spec (default: the "
@@ -202,21 +202,32 @@ def parse_origin_option(text: str):
 
 def _check_size(width: int, height: int) -> None:
     """UsageError when -rx x -ry is over the pixel limit (before anything is written)."""
-    from lfw.imagelimits import OutputTooLarge, check_output_size
+    from lfw.io.limits import OutputTooLarge, check_output_size
     try:
         check_output_size(width, height, "the image size (-rx x -ry)")
     except OutputTooLarge as exc:
         raise UsageError(str(exc)) from None
 
 
+def _warn_renamed(images, samples) -> None:
+    """One warning listing the sources whose outputs do not carry their own stem."""
+    renamed = [f"{p.name} -> {s.out_name}" for p, s in zip(images, samples)
+               if Path(s.out_name).stem not in (p.stem, f"{p.stem}_lf")]
+    if renamed:
+        shown = ", ".join(renamed[:20]) + (f", ... ({len(renamed)} in all)" if len(renamed) > 20 else "")
+        warn(f"{len(renamed)} source{'s' * (len(renamed) != 1)} renamed so that every source gets its own "
+             f"files (names shared by another source, or hidden): {shown}")
+
+
 def run(args) -> int:
     from lfw.dataset import RunStopped, run_generation
+    from lfw.dataset.lock import OutputLocked
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
     from lfw.dataset.shards import OtherRun
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
-    from lfw.imageio import read_rgb8
-    from lfw.imagelimits import max_pixels
+    from lfw.io.images import read_rgb8
+    from lfw.io.limits import max_pixels
 
     if not 0 <= args.outside_image <= 1000:
         raise UsageError(f"--outside_image must be a percentage between 0 and 1000, got {args.outside_image}")
@@ -248,6 +259,7 @@ def run(args) -> int:
         if not images:
             raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
         samples = plan_folder(images, fmt, layout in ("pairs", "webdataset"))
+        _warn_renamed(images, samples)
     else:
         try:
             count = int(args.source)
@@ -289,7 +301,7 @@ def run(args) -> int:
 
     try:
         report = run_generation(template, samples, options, size, args.workers, args.scheduler, progress)
-    except (SchedulerError, OtherRun) as exc:
+    except (SchedulerError, OutputLocked, OtherRun) as exc:
         raise UsageError(str(exc)) from None
     except RunStopped as exc:
         r = exc.report
@@ -299,6 +311,9 @@ def run(args) -> int:
         if getattr(exc, "filename", None) is not None or exc.strerror:
             raise UsageError(f"cannot write to --output {output}: {exc.strerror or exc}") from None
         raise
+    if report.stale_lock:
+        info(f"lfw gen: took over {output} from a run that was stopped "
+             f"(PID {report.stale_lock.get('pid', '?')}, started {report.stale_lock.get('started', '?')})")
     for message in report.skipped:
         warn(f"skipping {message}")
     kept = f", {report.kept} already present" if report.kept else ""

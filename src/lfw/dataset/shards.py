@@ -90,11 +90,11 @@ def _add(tar: tarfile.TarFile, name: str, data: bytes) -> None:
 def write_shard(template, shard: Shard, options, size=None) -> ShardResult:
     """Render ``shard``'s samples and write its tar atomically; never raises for bad
     input or a full disk (``error`` says what stopped it; nothing of it is left)."""
-    from lfw.atomicio import Streamed, atomic_write_bytes
+    from lfw.io.atomic import Streamed, atomic_write_bytes
     from lfw.dataset.worker import sample_record
     from lfw.generate import render_sample
-    from lfw.imageio import ImageReadError
-    from lfw.imagelimits import pixel_limit
+    from lfw.io.images import ImageReadError
+    from lfw.io.limits import pixel_limit
 
     pairs = pairs_options(options)
     result = ShardResult(shard)
@@ -134,16 +134,24 @@ def shard_records(path: Path) -> list[dict]:
         return [json.loads(tar.extractfile(m).read()) for m in tar if m.name.endswith(".json")]
 
 
+def _dask_shard(template, shard: Shard, options, size) -> ShardResult:
+    import cv2
+    cv2.setNumThreads(1)
+    return write_shard(template, shard, options, size)
+
+
 def _run_shards(template, shards, options, size, workers, scheduler):
     """Yield a :class:`ShardResult` per shard, as they complete."""
+    import os
+
+    from lfw import jit
     from lfw.dataset.runner import _init_worker, _mp_context, _one_cv2_thread, _small_run, connect
-    from lfw.render import kernels
     if scheduler:
         from distributed import as_completed
         client = connect(scheduler)
         try:
             remote = client.scatter(template, broadcast=True, hash=False)
-            futures = [client.submit(write_shard, remote, s, options, size, pure=False) for s in shards]
+            futures = [client.submit(_dask_shard, remote, s, options, size, pure=False) for s in shards]
             for fut in as_completed(futures):
                 yield fut.result()
         finally:
@@ -152,7 +160,7 @@ def _run_shards(template, shards, options, size, workers, scheduler):
     count = sum(len(s.samples) for s in shards)
     with _one_cv2_thread():
         if workers <= 1 or len(shards) <= 1:
-            with kernels.numpy_only(_small_run(count, 1)):
+            with jit.numpy_only(_small_run(count, 1)):
                 for shard in shards:
                     yield write_shard(template, shard, options, size)
             return
@@ -160,9 +168,10 @@ def _run_shards(template, shards, options, size, workers, scheduler):
         ctx = _mp_context()
         forked, small = ctx.get_start_method() == "fork", _small_run(count, workers)
         if forked and not small:
-            kernels.warm()  # load (or compile) the kernels once, here, for every forked worker
+            jit.warm()  # load (or compile) the kernels once, here, for every forked worker
         with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
-                                 initargs=(template, options, size, not forked, small)) as pool:
+                                 initargs=(template, options, size, not forked, small,
+                                           None if ctx.get_start_method() == "forkserver" else os.getpid())) as pool:
             pending = {pool.submit(write_shard, template, s, options, size) for s in shards}
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -173,7 +182,7 @@ def _run_shards(template, shards, options, size, workers, scheduler):
 def check_manifest(output: Path, settings: dict) -> None:
     """Write the run's manifest, or check that of the run being resumed; :class:`OtherRun`
     when the folder holds shards of other settings."""
-    from lfw.atomicio import atomic_write_bytes
+    from lfw.io.atomic import atomic_write_bytes
     path = output / MANIFEST
     text = json.dumps(settings, sort_keys=True, indent=1) + "\n"
     if path.is_file():

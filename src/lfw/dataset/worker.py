@@ -7,7 +7,7 @@ from pathlib import Path
 
 from lfw.dataset.outputs import sample_files, write_sample
 from lfw.generate import GenOptions, Sample, render_sample
-from lfw.imageio import ImageReadError
+from lfw.io.images import ImageReadError
 from lfw.spec import FlareTemplate
 
 
@@ -32,7 +32,7 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     Unreadable sources give ``error="unreadable"``; an OSError while writing
     gives ``error="write"`` (files already in place are whole: writes are atomic).
     """
-    from lfw.imagelimits import pixel_limit
+    from lfw.io.limits import pixel_limit
 
     try:
         with pixel_limit(options.max_pixels):
@@ -51,7 +51,7 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
 def sample_record(sample: Sample, files: dict[str, str], rendered, options: GenOptions) -> dict:
     """A written sample's log record: its files (``file_name``, ``<role>_file_name``),
     source, sampled parameters and the run's settings."""
-    from lfw import __version__
+    from lfw.version import __version__
 
     record = {"file_name": files["input"]}
     for role, rel in files.items():

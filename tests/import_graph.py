@@ -89,9 +89,9 @@ LAYERS = (
     ("lfw.color", "lfw.colorspace", "lfw.composite"),
     ("lfw.optics", "lfw.textures"),
     ("lfw.render",),
-    ("lfw.spec",),
+    ("lfw.spec", "lfw.sensor"),
     ("lfw.lamps", "lfw.lights", "lfw.pairs_pass", "lfw._pairs_pass_nb"),
-    ("lfw.pipeline", "lfw.generate", "lfw.preview", "lfw.compare", "lfw.dataset"),
+    ("lfw.pipeline", "lfw.generate", "lfw.preview", "lfw.compare", "lfw.dataset", "lfw.augment"),
     ("lfw.torch", "lfw.albumentations", "lfw.editor", "lfw.cli"),
 )
 

@@ -37,7 +37,7 @@ class GenOptions:
     shards of ``shard_size`` samples: :mod:`lfw.dataset.shards`). With pairs: ``hdr`` adds
     flare_hdr/ (OpenEXR), ``components`` adds light/, scatter/ and reflect/,
     ``gt_light`` keeps the light source in gt/. ``transfer``: the flare7k
-    files' 8-bit curve (:mod:`lfw.transfer`). ``visible``: see
+    files' 8-bit curve (:mod:`lfw.color.transfer`). ``visible``: see
     :class:`lfw.pipeline.SampleOptions`.
     ``png_level``: the PNG files' compression, 0 (stored: fastest, largest)
     to 9 (zlib; see :func:`lfw.io.images.png_params`); None: 0 for pairs (the
@@ -73,7 +73,7 @@ class GenOptions:
     def __post_init__(self):
         if isinstance(self.shard_size, bool) or int(self.shard_size) != self.shard_size or self.shard_size < 1:
             raise ValueError(f"shard_size must be a positive integer, got {self.shard_size!r}")
-        from lfw.transfer import TRANSFERS
+        from lfw.color.transfer import TRANSFERS
         if self.transfer not in TRANSFERS:
             raise ValueError(f"transfer must be one of {', '.join(TRANSFERS)}, got {self.transfer!r}")
         if self.layout not in LAYOUTS:

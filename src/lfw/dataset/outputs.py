@@ -31,7 +31,7 @@ Paired layout (``--pairs``), one file per folder with the same stem:
   ``flare/``; where none is clipped their linear sum is the flare.
 
 Flare7K++ layout (``--layout flare7k``), 8-bit PNGs on black, sRGB or with
-``--transfer gamma2.2`` a 2.2 power law (:mod:`lfw.transfer`):
+``--transfer gamma2.2`` a 2.2 power law (:mod:`lfw.color.transfer`):
 ``Scattering_Flare/Compound_Flare/<name>`` (source + scattering),
 ``Scattering_Flare/Light_Source/<name>`` (source alone) and
 ``Reflective_Flare/<name>`` (reflective); compound + reflective, in linear
@@ -124,7 +124,7 @@ def _encoders(rendered, options) -> dict:
 
     layers = rendered.layers
     if options.layout == "flare7k":  # 8-bit on black (--transfer); compound + reflective = the flare
-        from lfw.transfer import encode8
+        from lfw.color.transfer import encode8
         transfer = options.transfer
         return {"input": image(lambda: encode8(layers["source"] + layers["scattering"], transfer)),
                 "light": image(lambda: encode8(layers["source"], transfer)),

@@ -13,13 +13,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from lfw.cli.main import main
-from lfw.pipeline import FlareSample, SampleOptions, draw_sample, render_sample
+from lfw.options import FlareOptions
+from lfw.pipeline import FlareSample, RenderRequest, draw_sample, render_sample
 from lfw.spec import load_spec, parse_spec, sample_seed
 
 W, H = 96, 64
 
 
-def pipeline_image(template, seed, options=SampleOptions(), background=None, w=W, h=H):
+def pipeline_image(template, seed, options=FlareOptions(), background=None, w=W, h=H):
     return render_sample(draw_sample(template, seed, w, h, options, background), background).image
 
 
@@ -32,7 +33,7 @@ def test_gen_writes_the_pipeline_sample(tmp_path):
         rec = json.loads(line)
         seed = sample_seed(5, rec["index"])
         assert rec["seed"] == seed
-        sample = draw_sample(template, seed, W, H, SampleOptions(lights=(1, 3)))
+        sample = draw_sample(template, seed, W, H, FlareOptions(lights=(1, 3)))
         assert sample.origins == [tuple(o) for o in rec["origins"]]
         written = cv2.cvtColor(cv2.imread(str(out / rec["file_name"])), cv2.COLOR_BGR2RGB)
         assert np.array_equal(render_sample(sample).image, written)
@@ -40,7 +41,7 @@ def test_gen_writes_the_pipeline_sample(tmp_path):
 
 def test_logged_sample_reads_back_as_the_drawn_one(tmp_path):
     template = load_spec("vintage_lens")
-    sample = draw_sample(template, 77, W, H, SampleOptions(lights=(2, 2)), layered=True)
+    sample = draw_sample(template, 77, W, H, FlareOptions(lights=(2, 2)), layered=True)
     again = FlareSample.from_record(json.loads(json.dumps(sample.record())))
     assert again.origins == sample.origins and again.layered
     a, b = render_sample(sample), render_sample(again)
@@ -52,7 +53,7 @@ def test_render_command_is_the_pipeline_sample_at_a_fixed_origin(tmp_path):
     out = tmp_path / "r.png"
     assert main(["render", "-lf", "vintage_lens", "-o", str(out), "-rx", str(W), "-ry", str(H),
                  "--seed", "9", "--origin", "30,20"]) == 0
-    want = pipeline_image(load_spec("vintage_lens"), 9, SampleOptions(origin_mode="fixed", origin=(30, 20)))
+    want = pipeline_image(load_spec("vintage_lens"), 9, FlareOptions(origin_mode="fixed", origin=(30, 20)))
     assert np.array_equal(cv2.cvtColor(cv2.imread(str(out)), cv2.COLOR_BGR2RGB), want)
 
 
@@ -60,7 +61,7 @@ def test_preview_tile_is_the_pipeline_sample():
     from lfw.preview import render_tile
     template = load_spec("vintage_lens")
     tile = render_tile(template, 4, W, H, outside_percent=10.0, label=False)
-    assert np.array_equal(tile, pipeline_image(template, 4, SampleOptions(outside_image=10.0)))
+    assert np.array_equal(tile, pipeline_image(template, 4, FlareOptions(outside_image=10.0)))
 
 
 def test_editor_preview_is_the_pipeline_sample_at_its_size():
@@ -69,7 +70,7 @@ def test_editor_preview_is_the_pipeline_sample_at_its_size():
     background = np.full((2 * H, 2 * W, 3), 50, np.uint8)
     service = RenderService(2 * W, 2 * H, background)
     view = service.render_view(template, 6, (60.0, 40.0), max_width=W)  # half size: light at (30, 20)
-    want = pipeline_image(template, 6, SampleOptions(origin_mode="fixed", origin=(30.0, 20.0)),
+    want = pipeline_image(template, 6, FlareOptions(origin_mode="fixed", origin=(30.0, 20.0)),
                           np.full((H, W, 3), 50, np.uint8))
     assert np.array_equal(view, want)
 
@@ -79,7 +80,7 @@ def test_flare_dataset_item_is_the_pipeline_sample():
     from lfw.torch import FlareDataset
     ds = FlareDataset(4, spec="vintage_lens", size=(H, W), seed=2, lights=(1, 2), layers=("flare_hdr",))
     item = ds[3]
-    sample = draw_sample(load_spec("vintage_lens"), sample_seed(2, 3), W, H, SampleOptions(lights=(1, 2)))
+    sample = draw_sample(load_spec("vintage_lens"), sample_seed(2, 3), W, H, FlareOptions(lights=(1, 2)))
     rendered = render_sample(sample, np.zeros((H, W, 3), np.uint8))
     assert torch.equal(item["flare_hdr"], torch.from_numpy(rendered.flare.transpose(2, 0, 1).copy()))
     flared = torch.round(item["flared"] * 255.0).to(torch.uint8).numpy().transpose(1, 2, 0)
@@ -96,13 +97,13 @@ def test_lens_flare_is_the_pipeline_sample(dtype):
     transform = LensFlare(spec="vintage_lens", lights=(1, 3), p=1.0)
     out = transform.apply(img, flare_seed=12345)
     assert out.dtype == dtype
-    assert np.array_equal(out, pipeline_image(load_spec("vintage_lens"), 12345, SampleOptions(lights=(1, 3)), img))
+    assert np.array_equal(out, pipeline_image(load_spec("vintage_lens"), 12345, FlareOptions(lights=(1, 3)), img))
 
 
 def test_more_lights_keep_the_first_lights_draws():
     template = load_spec("vintage_lens")
-    one = draw_sample(template, 31, W, H, SampleOptions(lights=(1, 1)))
-    three = draw_sample(template, 31, W, H, SampleOptions(lights=(3, 3)))
+    one = draw_sample(template, 31, W, H, FlareOptions(lights=(1, 1)))
+    three = draw_sample(template, 31, W, H, FlareOptions(lights=(3, 3)))
     assert three.origins[0] == one.origins[0] and three.light_seeds[0] == one.light_seeds[0] == 31
     assert three.specs[0].to_json() == one.specs[0].to_json()
     assert len(set(three.origins)) == 3
@@ -150,8 +151,8 @@ def test_texture_paths_are_looked_up_once_per_template(tmp_path, monkeypatch):
     assert len(calls) == 2  # once per path, not once per sample
 
 
-def test_generate_does_not_import_the_dataset_package():
-    code = ("import sys, lfw.generate, lfw.pipeline\n"
+def test_the_pipeline_does_not_import_the_dataset_package():
+    code = ("import sys, lfw.options, lfw.pipeline\n"
             "assert not any(m.startswith('lfw.dataset') for m in sys.modules), sorted(sys.modules)\n"
             "import lfw.dataset.runner\n")
     subprocess.run([sys.executable, "-c", code], check=True)
@@ -170,10 +171,10 @@ def test_float_and_8bit_blend_modes_agree():
 
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**64 - 1), lo=st.integers(1, 3), extra=st.integers(0, 3),
-       outside=st.floats(0, 200), mode=st.sampled_from(["random", "centre"]))
+       outside=st.floats(0, 200), mode=st.sampled_from(["random", "center", "centre"]))
 def test_drawn_lights_stay_in_their_ranges_and_repeat(seed, lo, extra, outside, mode):
     template = load_spec("default")
-    options = SampleOptions(origin_mode=mode, lights=(lo, lo + extra), outside_image=outside)
+    options = FlareOptions(origin_mode=mode, lights=(lo, lo + extra), outside_image=outside)
     a = draw_sample(template, seed, 40, 30, options)
     assert lo <= len(a.origins) <= lo + extra == options.lights[1]
     mx, my = 40 * outside / 200, 30 * outside / 200
@@ -182,10 +183,10 @@ def test_drawn_lights_stay_in_their_ranges_and_repeat(seed, lo, extra, outside, 
 
 
 def test_the_fused_image_is_the_image_of_the_flare():
-    sample = draw_sample(load_spec("lf_spark"), 3, W, H, SampleOptions(lights=(2, 2)))
+    sample = draw_sample(load_spec("lf_spark"), 3, W, H, FlareOptions(lights=(2, 2)))
     photo = np.random.default_rng(3).integers(0, 256, (H, W, 3)).astype(np.uint8)
     for background in (None, photo):
-        fused = render_sample(sample, background, keep_flare=False)
+        fused = render_sample(sample, background, RenderRequest(keep_flare=False))
         kept = render_sample(sample, background)
         assert fused.flare is None and kept.flare is not None
         assert np.array_equal(fused.image, kept.image)
@@ -202,4 +203,4 @@ def test_a_non_finite_render_is_an_error_on_the_fused_path_too(monkeypatch):
     sample = draw_sample(parse_spec([{"type": "GLOW"}]), 0, W, H)
     for keep_flare in (True, False):
         with pytest.raises(SpecError, match=r"elements\[0\] \(GLOW\)"):
-            render_sample(sample, np.zeros((H, W, 3), np.uint8), keep_flare=keep_flare)
+            render_sample(sample, np.zeros((H, W, 3), np.uint8), RenderRequest(keep_flare=keep_flare))

@@ -84,15 +84,17 @@ def test_smartphone_night_ghost_near_the_mirrored_point_in_most_seeds(night_rend
 
 @pytest.mark.parametrize("name", ["default", "smartphone_night"])
 def test_a_random_origin_never_gives_a_near_black_sample(name):
-    from lfw.generate import GenOptions, render_arrays
+    from lfw.dataset.plan import GenOptions
+    from lfw.dataset.sample import render_arrays
     template = load_spec(name)
     w, h = 160, 120
     for seed in range(60):
-        rendered = render_arrays(template, None, w, h, seed, GenOptions(outside_image=20.0))
-        x, y = rendered.record["origins"][0]
-        light_in_frame = 0 <= x < w and 0 <= y < h and rendered.image[int(y), int(x)].max() >= 250
-        assert rendered.image.mean() > 1.0 or light_in_frame, f"{name} seed {seed}: near-black, light at {x:.0f},{y:.0f}"
-        assert rendered.record["fades"][0] > 0.3
+        rendered = render_arrays(template, None, w, h, seed, GenOptions())
+        x, y = rendered.sample.origins[0]
+        image = rendered.out.image
+        light_in_frame = 0 <= x < w and 0 <= y < h and image[int(y), int(x)].max() >= 250
+        assert image.mean() > 1.0 or light_in_frame, f"{name} seed {seed}: near-black, light at {x:.0f},{y:.0f}"
+        assert rendered.sample.record()["fades"][0] > 0.3
 
 
 @pytest.mark.parametrize("seed", [0, 3, 7])
@@ -104,17 +106,18 @@ def test_a_light_just_outside_still_casts_glare_into_the_frame(seed):
 
 
 def test_the_log_says_when_the_papers_border_fade_leaves_no_flare(paper_specs):
-    from lfw.generate import GenOptions, render_arrays
+    from lfw.dataset.plan import GenOptions
+    from lfw.dataset.sample import render_arrays
     template = load_spec(str(paper_specs["lf_basic"]))
     faded = None
     for seed in range(200):
-        rendered = render_arrays(template, None, 160, 120, seed, GenOptions(outside_image=20.0))
-        x, y = rendered.record["origins"][0]
+        rendered = render_arrays(template, None, 160, 120, seed, GenOptions())
+        x, y = rendered.sample.origins[0]
         if x > 160 + 8:  # more than 0.5 units right of the frame: beyond the add-on's 0.25 units
             faded = rendered
             break
     assert faded is not None
-    assert faded.record["fades"] == [0.0] and faded.image.max() == 0
+    assert faded.sample.record()["fades"] == [0.0] and faded.out.image.max() == 0
 
 
 # ---- every realistic preset ---------------------------------------------------------------------

@@ -57,7 +57,7 @@ def test_black_samples_and_list_of_paths(tmp_path):
 
 
 def test_import_lfw_does_not_import_torch_and_missing_torch_is_explained():
-    code = ("import sys, lfw, lfw.generate, lfw.dataset, lfw.cli.main\n"
+    code = ("import sys, lfw, lfw.options, lfw.dataset, lfw.cli.main\n"
             "assert 'torch' not in sys.modules, 'lfw imported torch'\n"
             "sys.modules['torch'] = None\n"
             "try:\n    import lfw.torch\nexcept ImportError as e:\n    print(e)\n")

@@ -13,6 +13,8 @@ except ImportError as _exc:  # pragma: no cover
 
 import numpy as np
 
+from lfw.options import FlareOptions
+
 __all__ = ["LensFlare"]
 
 
@@ -22,12 +24,13 @@ class LensFlare(ImageOnlyTransform):
     Parameters
     ----------
     spec : None (default preset), a spec path or preset name, spec JSON (dict) or FlareTemplate.
-    lights : K or (min, max) flares per image.
-    mode : compositing mode (``linear``: additive light, the default; ``max``, ``screen``, ...).
-    origin : ``"random"`` (over the frame enlarged by ``outside_image`` percent) or ``"auto"``
-        (the image's own lamps, random where there are none).
-    color : ``"spec"`` (the spec's global colour) or ``"auto"`` (with ``origin="auto"``, a
-        flare on a lamp takes the lamp's halo colour).
+    lights, mode, origin, outside_image, color : how flares are drawn and composited, checked
+        as everywhere (:meth:`lfw.options.FlareOptions.parse`): K or (min, max) flares per
+        image; the compositing mode (``linear``: additive light, the default; ``max``,
+        ``screen``, ...); ``"random"`` (over the frame enlarged by ``outside_image``
+        percent), ``"auto"`` (the image's own lamps, random where there are none),
+        ``"center"`` (``"centre"``) or (x, y) px; ``"spec"`` (the spec's global colour) or
+        ``"auto"`` (with ``origin="auto"``, a flare on a lamp takes the lamp's halo colour).
     p : probability of applying.
 
     Images: RGB (H, W, 3), uint8 (0..255) or float32 (0..1, sRGB); the result has the
@@ -36,24 +39,17 @@ class LensFlare(ImageOnlyTransform):
     reproducible); ``apply`` is a pure function of image and seed.
     """
 
-    def __init__(self, spec=None, lights=1, mode: str = "linear", origin: str = "random",
-                 outside_image: float = 20.0, color: str = "spec", p: float = 0.5):
+    def __init__(self, spec=None, lights=FlareOptions.lights, mode: str = FlareOptions.mode, origin="random",
+                 outside_image: float = FlareOptions.outside_image, color: str = FlareOptions.color_mode,
+                 p: float = 0.5):
         super().__init__(p=p)
-        from lfw.composite import MODES
-        from lfw.pipeline import COLOR_MODES, SampleOptions, load_template
+        from lfw.pipeline import load_template
 
-        if mode not in MODES:
-            raise ValueError(f"unknown compositing mode {mode!r}; expected one of {', '.join(MODES)}")
-        if origin not in ("random", "auto"):
-            raise ValueError(f"origin must be 'random' or 'auto', got {origin!r}")
-        if color not in COLOR_MODES:
-            raise ValueError(f"color must be 'spec' or 'auto', got {color!r}")
-        lo, hi = (lights, lights) if isinstance(lights, int) else lights
+        self._options = FlareOptions.parse(lights=lights, origin=origin, outside_image=outside_image, color=color,
+                                           mode=mode)
         self.spec, self.lights, self.mode, self.origin, self.outside_image = spec, lights, mode, origin, outside_image
         self.color = color
         self.template = load_template(spec)
-        self._options = SampleOptions(outside_image=outside_image, origin_mode=origin,
-                                      lights=(int(lo), int(hi)), color_mode=color)
 
     def get_params(self) -> dict:
         return {"flare_seed": int(self.random_generator.integers(0, 2**63 - 1))}
@@ -63,7 +59,7 @@ class LensFlare(ImageOnlyTransform):
 
     def render(self, img: np.ndarray, flare_seed: int):
         """The :class:`~lfw.pipeline.RenderedSample` whose image :meth:`apply` returns (no float flare kept)."""
-        from lfw.pipeline import draw_sample, render_sample
+        from lfw.pipeline import RenderRequest, draw_sample, render_sample
 
         if img.ndim != 3 or img.shape[2] != 3:
             raise ValueError(f"LensFlare needs RGB images (H, W, 3), got shape {img.shape}")
@@ -72,7 +68,7 @@ class LensFlare(ImageOnlyTransform):
         h, w = img.shape[:2]
         probe = img if img.dtype == np.uint8 else np.clip(img * 255.0 + 0.5, 0, 255).astype(np.uint8)
         sample = draw_sample(self.template, flare_seed, w, h, self._options, probe)
-        return render_sample(sample, img, self.mode, keep_flare=False)
+        return render_sample(sample, img, RenderRequest(mode=self._options.mode, keep_flare=False))
 
     def get_transform_init_args_names(self) -> tuple[str, ...]:
         return ("spec", "lights", "mode", "origin", "outside_image", "color")

@@ -8,9 +8,9 @@ the editor, :class:`lfw.torch.FlareDataset` and :class:`lfw.albumentations.LensF
    (random, fixed, near the centre or on the source's own lamps), each
    light's concrete spec and colour. Plain data: it is what ``lfw gen`` logs
    (:meth:`FlareSample.record`) and :meth:`FlareSample.from_record` reads back.
-2. :func:`render_sample` renders it: the linear HDR flare, on request its
-   per-component layers, and the 8-bit (or float) image composited onto a
-   background (or encoded on black).
+2. :func:`render_sample` renders it as a :class:`RenderRequest` asks: the
+   linear HDR flare, on request its per-component layers, and the 8-bit (or
+   float) image composited onto a background (or encoded on black).
 
 Random streams: every draw comes from a named stream of the sample seed.
 ``light_count`` (how many lights) and ``origin`` (a light's position, of the
@@ -26,32 +26,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lfw.options import FlareOptions
 from lfw.origins import centre_origin, random_origin
 from lfw.spec import FlareSpec, FlareTemplate, sample_seed, sample_spec
 from lfw.streams import stream
 
-ORIGIN_MODES = ("random", "fixed", "auto", "centre")
-COLOR_MODES = ("spec", "auto")
-
-
-
-@dataclass(frozen=True)
-class SampleOptions:
-    """How a sample's lights are drawn (the same for every sample of a run).
-
-    ``origin_mode``: ``random`` (over the frame enlarged by ``outside_image``
-    percent), ``fixed`` (light 0 at ``origin``, pixels), ``auto`` (the
-    source's own lamps) or ``centre`` (light 0 near the frame centre); lights
-    not placed so are random. ``lights``: (min, max) per sample, inclusive.
-    ``color_mode``: ``spec`` or ``auto`` (a light on a lamp takes the lamp's
-    halo colour as its global colour).
-    """
-
-    origin_mode: str = "random"
-    origin: tuple[float, float] | None = None
-    lights: tuple[int, int] = (1, 1)
-    outside_image: float = 20.0
-    color_mode: str = "spec"
+DEFAULT_OPTIONS = FlareOptions()
 
 
 @dataclass
@@ -78,12 +58,22 @@ class FlareSample:
         return [light_fade(s, self.width, self.height, o) for s, o in self.flares]
 
     def record(self) -> dict:
-        """The sample as JSON-ready parameters (what ``lfw gen`` logs per image)."""
-        rec = {"seed": int(self.seed), "width": int(self.width), "height": int(self.height),
-               "lights": len(self.specs), "light_seeds": [int(s) for s in self.light_seeds],
-               "origins": [[float(o[0]), float(o[1])] for o in self.origins],
-               "fades": [round(f, 4) for f in self.fades()],
-               "specs": [s.to_json() for s in self.specs]}
+        """The sample as JSON-ready parameters (what ``lfw gen`` logs per image, see
+        :class:`lfw.dataset.record.SampleRecord`): :meth:`params`, then ``lamps``
+        (with ``origin_mode="auto"``) and ``layered`` (when true)."""
+        return {**self.params(), **self.extras()}
+
+    def params(self) -> dict:
+        """Seed, size, lights, light seeds, origins (px), border fades and concrete specs, JSON-ready."""
+        return {"seed": int(self.seed), "width": int(self.width), "height": int(self.height),
+                "lights": len(self.specs), "light_seeds": [int(s) for s in self.light_seeds],
+                "origins": [[float(o[0]), float(o[1])] for o in self.origins],
+                "fades": [round(f, 4) for f in self.fades()],
+                "specs": [s.to_json() for s in self.specs]}
+
+    def extras(self) -> dict:
+        """``lamps`` (per light the lamp under it, or None) where drawn on lamps; ``layered`` when true."""
+        rec: dict = {}
         if self.lamps is not None:
             rec["lamps"] = [lamp.to_json() if lamp is not None else None for lamp in self.lamps]
         if self.layered:
@@ -91,7 +81,7 @@ class FlareSample:
         return rec
 
     @classmethod
-    def from_record(cls, rec: dict) -> "FlareSample":
+    def from_record(cls, rec: dict) -> FlareSample:
         """A logged sample (:meth:`record`) back; KeyError/TypeError/ValueError if it is not one."""
         from lfw.spec import concrete_from_json
         specs = [concrete_from_json(s) for s in rec["specs"]]
@@ -138,7 +128,7 @@ def light_seed(seed: int, j: int) -> int:
     return int(seed) if j == 0 else sample_seed(seed, j)
 
 
-def plan_light_sources(seed: int, options: SampleOptions, width: int, height: int,
+def plan_light_sources(seed: int, options: FlareOptions, width: int, height: int,
                        clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float], object]]:
     """(light seed, origin px, the :class:`~lfw.lamps.Lamp` it sits on or None) per light.
 
@@ -147,7 +137,7 @@ def plan_light_sources(seed: int, options: SampleOptions, width: int, height: in
     """
     count = light_count(seed, options.lights)
     placed: list[tuple[tuple[float, float], object]] = []
-    mode = "fixed" if options.origin is not None and options.origin_mode == "random" else options.origin_mode
+    mode = options.origin_mode
     if mode == "fixed" and options.origin is not None:
         placed = [((float(options.origin[0]), float(options.origin[1])), None)]
     elif mode == "auto" and clean is not None:
@@ -158,7 +148,7 @@ def plan_light_sources(seed: int, options: SampleOptions, width: int, height: in
         ls = light_seed(seed, j)
         if j < len(placed):
             origin, lamp = placed[j]
-        elif j == 0 and mode == "centre":
+        elif j == 0 and mode == "center":
             origin, lamp = centre_origin(stream("origin", ls), width, height), None
         else:
             origin, lamp = random_origin(stream("origin", ls), width, height, options.outside_image), None
@@ -176,7 +166,7 @@ def light_spec(template: FlareTemplate, seed: int, lamp, color_mode: str = "spec
 
 
 def draw_sample(template: FlareTemplate, seed: int, width: int, height: int,
-                options: SampleOptions = SampleOptions(), clean: np.ndarray | None = None,
+                options: FlareOptions = DEFAULT_OPTIONS, clean: np.ndarray | None = None,
                 layered: bool = False) -> FlareSample:
     """Draw one sample of ``template`` with sample seed ``seed`` at ``width`` x ``height`` px.
 
@@ -221,50 +211,79 @@ def render_flare_of(sample: FlareSample, layered: bool = False):
     return sum_layers(layers), layers
 
 
-def render_sample(sample: FlareSample, background: np.ndarray | None = None, mode: str = "linear", *,
-                  layers: bool | None = None, image: bool = True, gt_light: bool = False,
-                  keep_flare: bool = True, flare16: str | None = None) -> RenderedSample:
-    """Render ``sample``: its flare, the layers asked for and the composite.
+@dataclass(frozen=True)
+class RenderRequest:
+    """What :func:`render_sample` makes besides the flare's pixels.
+
+    ``mode``: the compositing mode. ``layers`` (None: the sample's
+    ``layered``): the per-component layers too. ``image``: the composite (or,
+    on black, the flare encoded to 8 bits). ``gt_light``: ``gt`` is the
+    background plus the light-source layer, composited as the image.
+    ``keep_flare``: keep the float layer; without it, where only the image is
+    wanted (no layers, and a linear composite onto 8 bits or black), the image
+    comes from the canvas in one fused pass and ``flare`` is None: the same
+    bytes, faster. ``flare16``: ``"array"`` or ``"stored"`` adds
+    :attr:`RenderedSample.flare16` (made in that same pass when the image is;
+    :func:`lfw.render.kernels.flare16_mask`).
+    """
+
+    mode: str = "linear"
+    layers: bool | None = None
+    image: bool = True
+    gt_light: bool = False
+    keep_flare: bool = True
+    flare16: str | None = None
+
+    def __post_init__(self):
+        if self.flare16 not in (None, "array", "stored"):
+            raise ValueError(f"flare16 must be None, 'array' or 'stored', got {self.flare16!r}")
+
+    def layered(self, sample: FlareSample) -> bool:
+        """True when the render splits the flare by component."""
+        return bool(sample.layered if self.layers is None else self.layers) or self.gt_light
+
+    def fused(self, sample: FlareSample, background: np.ndarray | None) -> bool:
+        """True when the image can come from the canvas in one pass, without the float layer."""
+        return (self.image and not self.keep_flare and not self.layered(sample)
+                and (background is None or (background.dtype == np.uint8 and self.mode == "linear")))
+
+
+def render_sample(sample: FlareSample, background: np.ndarray | None = None,
+                  request: RenderRequest = RenderRequest()) -> RenderedSample:
+    """Render ``sample``: its flare and what ``request`` asks for.
 
     ``background``: uint8 or float32 (0..1 sRGB) RGB of the sample's size, or
-    None (the image is the flare encoded on black). ``layers`` (default: the
-    sample's ``layered``) adds the per-component layers; ``gt_light`` makes
-    ``gt`` the background plus the light-source layer, composited as the image. Without
-    ``keep_flare``, where only the image is wanted (no layers, and a linear
-    composite onto 8 bits or black), the image comes from the canvas in one
-    fused pass and ``flare`` is None: the same bytes, faster.
-    ``flare16``: ``"array"`` or ``"stored"`` adds :attr:`RenderedSample.flare16`
-    (made in that same pass when the image is; :func:`lfw.render.kernels.flare16_mask`).
+    None (the image is the flare encoded on black).
     """
+    if request.fused(sample, background):
+        return _render_fused(sample, background, request)
     from lfw.colorspace import encode_srgb8
     from lfw.composite import composite_image
+
+    flare, parts = render_flare_of(sample, request.layered(sample))
+    out = RenderedSample(sample=sample, flare=flare, layers=parts, gt=background)
+    if request.flare16:
+        out.flare16 = flare16_of(flare, request.flare16)
+    if request.image:
+        out.image = encode_srgb8(flare) if background is None else composite_image(background, flare, request.mode)
+    if request.gt_light:
+        base = background if background is not None else np.zeros((sample.height, sample.width, 3), np.uint8)
+        out.gt = composite_image(base, parts["source"], request.mode)
+    return out
+
+
+def _render_fused(sample: FlareSample, background: np.ndarray | None, request: RenderRequest) -> RenderedSample:
+    """The image (and the flare16 files) straight from the canvas, without the float layer."""
     from lfw.render import render_canvas
 
-    layered = sample.layered if layers is None else layers
-    layered = layered or gt_light
-    fused = (image and not keep_flare and not layered
-             and (background is None or (background.dtype == np.uint8 and mode == "linear")))
-    if flare16 not in (None, "array", "stored"):
-        raise ValueError(f"flare16 must be None, 'array' or 'stored', got {flare16!r}")
-    if fused:
-        canvas = render_canvas(sample.flares, sample.width, sample.height)
-        if flare16:
-            png = _flare16_layout(flare16, sample.width, sample.height)
-            composed, codes, mask = canvas.pair_files_onto(background, png)
-            return RenderedSample(sample=sample, flare=None, image=composed, gt=background,
-                                  flare16=_flare16_result(png, codes, mask))
-        composed = canvas.encode_srgb8() if background is None else canvas.composite_onto(background)
-        return RenderedSample(sample=sample, flare=None, image=composed, gt=background)
-    flare, parts = render_flare_of(sample, layered)
-    out = RenderedSample(sample=sample, flare=flare, layers=parts, gt=background)
-    if flare16:
-        out.flare16 = flare16_of(flare, flare16)
-    if image:
-        out.image = encode_srgb8(flare) if background is None else composite_image(background, flare, mode)
-    if gt_light:
-        base = background if background is not None else np.zeros((sample.height, sample.width, 3), np.uint8)
-        out.gt = composite_image(base, parts["source"], mode)
-    return out
+    canvas = render_canvas(sample.flares, sample.width, sample.height)
+    if request.flare16:
+        png = _flare16_layout(request.flare16, sample.width, sample.height)
+        composed, codes, mask = canvas.pair_files_onto(background, png)
+        return RenderedSample(sample=sample, flare=None, image=composed, gt=background,
+                              flare16=_flare16_result(png, codes, mask))
+    composed = canvas.encode_srgb8() if background is None else canvas.composite_onto(background)
+    return RenderedSample(sample=sample, flare=None, image=composed, gt=background)
 
 
 def flare16_of(flare: np.ndarray, kind: str = "array") -> tuple:

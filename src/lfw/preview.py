@@ -15,7 +15,8 @@ import cv2
 import numpy as np
 
 from lfw.imagelimits import check_output_size
-from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
+from lfw.options import FlareOptions
+from lfw.pipeline import RenderRequest, draw_sample, render_sample, resolve_template
 from lfw.spec import FlareTemplate
 
 GAP = 2  # pixels of dark grey between tiles
@@ -40,8 +41,8 @@ def render_tile(template: FlareTemplate, seed: int, tile_w: int, tile_h: int, *,
                 background: np.ndarray | None = None, outside_percent: float = 20.0,
                 label: bool = True) -> np.ndarray:
     """One tile, the pipeline's sample of ``seed``: uint8 sRGB (tile_h, tile_w, 3), labelled."""
-    sample = draw_sample(template, seed, tile_w, tile_h, SampleOptions(outside_image=outside_percent))
-    tile = render_sample(sample, background, keep_flare=False).image
+    sample = draw_sample(template, seed, tile_w, tile_h, FlareOptions(outside_image=outside_percent))
+    tile = render_sample(sample, background, RenderRequest(keep_flare=False)).image
     if label:
         label_tile(tile, f"seed {seed}")
     return tile

@@ -17,7 +17,8 @@ import cv2
 import numpy as np
 
 from lfw.colorspace import linear_to_srgb
-from lfw.pipeline import COLOR_MODES, SampleOptions, draw_sample, load_template, render_sample
+from lfw.options import FlareOptions
+from lfw.pipeline import RenderRequest, draw_sample, load_template, render_sample
 
 __all__ = ["LAYERS", "FlareDataset", "fit_to_size"]
 
@@ -38,11 +39,48 @@ def fit_to_size(image: np.ndarray, height: int, width: int) -> np.ndarray:
     return np.ascontiguousarray(resized[y0:y0 + height, x0:x0 + width])
 
 
-def _chw(array: np.ndarray, scale: float) -> "torch.Tensor":
+def _chw(array: np.ndarray, scale: float) -> torch.Tensor:
     if array.ndim == 2:
         array = array[:, :, None]
     t = torch.from_numpy(np.ascontiguousarray(array.transpose(2, 0, 1)))
     return t.to(torch.float32).mul_(scale) if scale != 1.0 else t.to(torch.float32)
+
+
+def _sources(images) -> tuple[list[Path] | None, int]:
+    """(source paths or None for samples on black, sample count) of ``images``."""
+    from lfw.dataset.plan import list_source_images
+
+    if isinstance(images, bool):
+        raise TypeError("images must be a folder, a list of paths or an int")
+    if isinstance(images, int):
+        if images <= 0:
+            raise ValueError(f"number of samples must be positive, got {images}")
+        return None, int(images)
+    if isinstance(images, (str, os.PathLike)) and Path(images).is_dir():
+        paths = list_source_images(Path(images))
+    elif isinstance(images, (str, os.PathLike)):
+        raise FileNotFoundError(f"{images}: not a folder (give a folder, a list of paths or an int)")
+    else:
+        paths = [Path(p) for p in images]
+    return paths, len(paths)
+
+
+def _size(size) -> tuple[int, int]:
+    """(H, W) from an int or a pair; ValueError unless positive."""
+    pair = (size, size) if isinstance(size, int) else size
+    out = (int(pair[0]), int(pair[1]))
+    if min(out) <= 0:
+        raise ValueError(f"size must be positive, got {size}")
+    return out
+
+
+def _layers(layers) -> tuple[str, ...]:
+    """The extra tensors asked for, each one of :data:`LAYERS`."""
+    names = (layers,) if isinstance(layers, str) else tuple(layers)
+    unknown = [name for name in names if name not in LAYERS]
+    if unknown:
+        raise ValueError(f"unknown layer {unknown[0]!r}; layers are {', '.join(LAYERS)}")
+    return names
 
 
 class FlareDataset(Dataset):
@@ -55,12 +93,11 @@ class FlareDataset(Dataset):
     size : (H, W) or int; sources are scaled to cover it and centre-cropped.
     seed : root seed; sample ``i`` uses ``sample_seed(seed, i)``, no global RNG, so any
         DataLoader worker count gives the same tensors.
-    lights : K or (min, max) flares per sample. mode : compositing mode (default linear).
-    origin : ``"random"`` (over the frame enlarged by ``outside_image`` percent), ``"auto"``
-        (the source's own lamps, random where there are none) or ``"centre"`` (near the
-        frame centre).
-    color : ``"spec"`` (the spec's global colour) or ``"auto"`` (with ``origin="auto"``, a
-        flare on a lamp takes the lamp's halo colour).
+    lights, origin, outside_image, color, mode : how flares are drawn and composited,
+        checked as everywhere (:meth:`lfw.options.FlareOptions.parse`): K or (min, max)
+        flares per sample; ``"random"``, ``"auto"`` (the source's own lamps), ``"center"``
+        (``"centre"``) or (x, y) px; percent; ``"spec"`` or ``"auto"`` (with ``origin="auto"``,
+        a flare on a lamp takes the lamp's halo colour); the compositing mode.
     layers : extra tensors per item, any of :data:`LAYERS`: ``light``, ``scatter``,
         ``reflect`` (the flare's source, scattering and reflective components, encoded as
         ``flare``; as ``lfw gen --components``) and ``flare_hdr`` (3, H, W, the flare in
@@ -74,51 +111,19 @@ class FlareDataset(Dataset):
     saturates), plus the ``layers`` asked for.
     """
 
-    def __init__(self, images, spec=None, size=256, seed: int = 0, lights=1, mode: str = "linear",
-                 origin: str = "random", outside_image: float = 20.0, color: str = "spec",
-                 layers=(), gt_light: bool = False):
-        from lfw.composite import MODES
-        from lfw.generate import list_source_images
-
-        if isinstance(images, bool):
-            raise TypeError("images must be a folder, a list of paths or an int")
-        if isinstance(images, int):
-            if images <= 0:
-                raise ValueError(f"number of samples must be positive, got {images}")
-            self.paths, self.count = None, int(images)
-        elif isinstance(images, (str, os.PathLike)) and Path(images).is_dir():
-            self.paths = list_source_images(Path(images))
-            self.count = len(self.paths)
-        elif isinstance(images, (str, os.PathLike)):
-            raise FileNotFoundError(f"{images}: not a folder (give a folder, a list of paths or an int)")
-        else:
-            self.paths = [Path(p) for p in images]
-            self.count = len(self.paths)
-        if isinstance(size, int):
-            size = (size, size)
-        self.size = (int(size[0]), int(size[1]))
-        if min(self.size) <= 0:
-            raise ValueError(f"size must be positive, got {size}")
-        if mode not in MODES:
-            raise ValueError(f"unknown compositing mode {mode!r}; expected one of {', '.join(MODES)}")
-        if origin not in ("random", "auto", "centre"):
-            raise ValueError(f"origin must be 'random', 'auto' or 'centre', got {origin!r}")
-        if color not in COLOR_MODES:
-            raise ValueError(f"color must be 'spec' or 'auto', got {color!r}")
-        if isinstance(layers, str):
-            layers = (layers,)
-        unknown = [name for name in layers if name not in LAYERS]
-        if unknown:
-            raise ValueError(f"unknown layer {unknown[0]!r}; layers are {', '.join(LAYERS)}")
-        self.layers = tuple(layers)
-        lo, hi = (lights, lights) if isinstance(lights, int) else lights
+    def __init__(self, images, spec=None, size=256, seed: int = 0, lights=FlareOptions.lights,
+                 mode: str = FlareOptions.mode, origin="random", outside_image: float = FlareOptions.outside_image,
+                 color: str = FlareOptions.color_mode, layers=(), gt_light: bool = False):
+        self.options = FlareOptions.parse(lights=lights, origin=origin, outside_image=outside_image, color=color,
+                                          mode=mode)
+        self.paths, self.count = _sources(images)
+        self.size = _size(size)
+        self.layers = _layers(layers)
         self.template = load_template(spec)
         self.seed = int(seed)
         self._cv2_set = False
-        self.mode, self.gt_light = mode, bool(gt_light)
+        self.gt_light = bool(gt_light)
         self.layered = any(LAYERS[name] for name in self.layers) or self.gt_light
-        self.options = SampleOptions(outside_image=outside_image, origin_mode=origin,
-                                     lights=(int(lo), int(hi)), color_mode=color)
 
     def __len__(self) -> int:
         return self.count
@@ -143,7 +148,7 @@ class FlareDataset(Dataset):
             clean = fit_to_size(read_rgb8(self.paths[index]), h, w)
         sample = draw_sample(self.template, sample_seed(self.seed, index), w, h, self.options, clean,
                              layered=self.layered)
-        rendered = render_sample(sample, clean, self.mode, gt_light=self.gt_light)
+        rendered = render_sample(sample, clean, RenderRequest(mode=self.options.mode, gt_light=self.gt_light))
         gt = rendered.gt if self.gt_light else clean
         item = {"flared": _chw(rendered.image, 1 / 255.0), "clean": _chw(gt, 1 / 255.0),
                 "flare": _chw(linear_to_srgb(rendered.flare), 1.0),

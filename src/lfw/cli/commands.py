@@ -57,7 +57,8 @@ def register(sub) -> None:
 def run_render(args) -> int:
     from lfw.imageio import read_rgb8, write_image
     from lfw.origins import parse_origin
-    from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
+    from lfw.options import FlareOptions
+    from lfw.pipeline import RenderRequest, draw_sample, render_sample, resolve_template
     from lfw.render.frame import Frame
 
     if args.quality is not None and not 1 <= args.quality <= 100:
@@ -71,8 +72,8 @@ def run_render(args) -> int:
     w, h = (background.shape[1], background.shape[0]) if background is not None else (args.res_x, args.res_y)
     _check_output_suffix(args.output)
     origin = parse_origin(args.origin) if args.origin else Frame(w, h).to_px(2.0, 2.0)
-    sample = draw_sample(template, args.seed, w, h, SampleOptions(origin_mode="fixed", origin=origin))
-    image = render_sample(sample, background, args.composite, keep_flare=False).image
+    sample = draw_sample(template, args.seed, w, h, FlareOptions(origin_mode="fixed", origin=origin))
+    image = render_sample(sample, background, RenderRequest(mode=args.composite, keep_flare=False)).image
     write_image(args.output, image, args.quality or 95)
     print(f"wrote {args.output} ({w}x{h}, light at {origin[0]:.1f},{origin[1]:.1f})")
     return 0
@@ -82,7 +83,7 @@ def _render_from_metadata(args) -> int:
     """Re-render sample ``--index`` of a metadata.jsonl: the same pixels as the logged file."""
     from lfw.dataset.metadata import find_record
     from lfw.imageio import read_rgb8, write_image
-    from lfw.pipeline import FlareSample, render_sample
+    from lfw.pipeline import FlareSample, RenderRequest, render_sample
 
     if args.index is None:
         raise UsageError("--from-metadata needs --index K (the sample's index in the log)")
@@ -103,7 +104,8 @@ def _render_from_metadata(args) -> int:
         if clean.shape[:2] != (h, w):
             raise UsageError(f"source {rec['source']} is now {clean.shape[1]}x{clean.shape[0]}, "
                              f"the log says {w}x{h}; it has changed since the run")
-    image = render_sample(sample, clean, rec.get("composite") or "linear", keep_flare=False).image
+    request = RenderRequest(mode=rec.get("composite") or "linear", keep_flare=False)
+    image = render_sample(sample, clean, request).image
     write_image(args.output, image, args.quality or int(rec.get("quality", 95)))
     n = len(sample.specs)
     print(f"wrote {args.output} (sample {args.index}: {rec['file_name']}, {w}x{h}, {n} light"

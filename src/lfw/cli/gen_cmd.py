@@ -7,9 +7,19 @@ import secrets
 import sys
 from pathlib import Path
 
-from lfw.cli.common import UsageError, add_size_options, add_spec_option, info, load_template, positive_int, warn
+from lfw.cli.common import (
+    UsageError,
+    add_size_options,
+    add_spec_option,
+    info,
+    load_template,
+    positive_int,
+    warn,
+)
 from lfw.composite import MODES
-from lfw.generate import LAYOUTS
+from lfw.dataset.layouts import LAYOUTS
+from lfw.dataset.plan import GenOptions
+from lfw.options import COLOR_MODES, FlareOptions, OptionError
 from lfw.presets import DEFAULT_PRESET
 
 HELP = """\
@@ -45,6 +55,11 @@ examples:
 """
 
 
+def _per_layout(value) -> str:
+    """``value(layout)`` for each layout, as help text: ``jpg (paper), png (pairs), ...``."""
+    return ", ".join(f"{value(layout)} ({name})" for name, layout in LAYOUTS.items())
+
+
 def register(sub) -> None:
     p = sub.add_parser("gen", help="flare a folder of images, or make N flare-only images",
                        description=HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -53,24 +68,29 @@ def register(sub) -> None:
                    help="folder of source images, or an integer N (N flare-only images on black)")
     p.add_argument("-o", "--output", required=True, help="output folder (created if missing)")
     add_size_options(p)
-    p.set_defaults(res_x=None, res_y=None)  # 1920 x 1080, or 1440 x 1440 for --layout flare7k
-    p.add_argument("-oi", "--outside_image", "--outside-image", dest="outside_image", type=float, default=20.0,
-                   help="how far the light may go outside the frame, percent of the image size (default 20)")
+    p.set_defaults(res_x=None, res_y=None)  # the layout's size
+    p.add_argument("-oi", "--outside_image", "--outside-image", dest="outside_image", type=float,
+                   default=FlareOptions.outside_image,
+                   help="how far the light may go outside the frame, percent of the image size "
+                        f"(default {FlareOptions.outside_image:g})")
     p.add_argument("--seed", type=int, default=None,
                    help="root seed; same seed and inputs -> identical outputs (default: random, or the "
                         "seed logged in OUTPUT when resuming)")
-    p.add_argument("--composite", choices=MODES, default="linear",
-                   help="compositing mode for folder runs (default linear: additive light in linear sRGB)")
+    p.add_argument("--composite", choices=MODES, default=FlareOptions.mode,
+                   help=f"compositing mode for folder runs (default {FlareOptions.mode}: additive light in "
+                        "linear sRGB)")
     p.add_argument("--format", choices=("jpg", "png"), default=None,
-                   help="format of the flared images (default jpg; png with --pairs and --layout flare7k)")
-    p.add_argument("--quality", type=int, default=95, help="JPEG quality 1-100 (default 95)")
+                   help=f"format of the flared images (default: {_per_layout(lambda lay: lay.formats[0])})")
+    p.add_argument("--quality", type=int, default=GenOptions.quality,
+                   help=f"JPEG quality 1-100 (default {GenOptions.quality})")
     p.add_argument("--pairs", action="store_true",
                    help="write input/, gt/, flare/ and mask/ with matching names (training pairs; "
                         "same as --layout pairs)")
-    p.add_argument("--layout", choices=LAYOUTS, default=None,
+    p.add_argument("--layout", choices=tuple(LAYOUTS), default=None,
                    help="paper (default: one flared image per source), pairs (as --pairs) or flare7k "
                         "(a Flare7K++ flare library on black: Scattering_Flare/Compound_Flare, "
-                        "Scattering_Flare/Light_Source, Reflective_Flare; 1440x1440 unless -rx/-ry)")
+                        "Scattering_Flare/Light_Source, Reflective_Flare). Default size: "
+                        + _per_layout(lambda lay: "x".join(map(str, lay.size))))
     p.add_argument("--hdr", action="store_true",
                    help="with --pairs: also flare_hdr/<stem>.exr, the flare in linear light, unclipped "
                         "(float32 RGB OpenEXR)")
@@ -83,14 +103,15 @@ def register(sub) -> None:
     p.add_argument("--png-level", "--png_level", dest="png_level", default=None, metavar="N",
                    help="PNG compression 0-9: 0 stores the pixels uncompressed (fastest, largest), "
                         "1-9 zlib levels (1: ~10x the time of 0, a third to two thirds of the size; "
-                        "higher: slower, a little smaller). Default 0 with --pairs, 1 otherwise; "
-                        "mask/ is always compressed. Logged as png_level")
-    p.add_argument("--origin", default=None, metavar="random|auto|centre|X,Y",
+                        "higher: slower, a little smaller). Default "
+                        + _per_layout(lambda lay: lay.png_level) + "; mask/ is always compressed. Logged as "
+                        "png_level")
+    p.add_argument("--origin", default=None, metavar="random|auto|center|X,Y",
                    help="light position: random (default, the paper), auto (the image's own lamps: small, "
                         "clipped, glowing sources, not lit walls or glints; random where there are none), "
-                        "centre (within 10%% of the frame size of the centre; the default for --layout "
-                        "flare7k) or X,Y pixels (column,row)")
-    p.add_argument("--color", choices=("spec", "auto"), default="spec",
+                        "center (or centre: within 10%% of the frame size of the center) or X,Y pixels "
+                        "(column,row). Default: " + _per_layout(lambda lay: lay.origin))
+    p.add_argument("--color", choices=COLOR_MODES, default=FlareOptions.color_mode,
                    help="flare colour: spec (default, the spec's global colour) or auto (with --origin auto: "
                         "each flare on a lamp takes the colour of the lamp's halo)")
     p.add_argument("--lights", default="1", metavar="K|A-B",
@@ -103,59 +124,102 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def parse_lights(text: str) -> tuple[int, int]:
-    """``"K"`` or ``"A-B"`` -> (min, max) flares per image."""
-    parts = text.replace(" ", "").split("-")
+#: option (Python name) -> its flag, for :class:`lfw.options.OptionError` messages
+FLAGS = {"lights": "--lights", "origin": "--origin", "color": "--color", "mode": "--composite",
+         "outside_image": "--outside_image", "quality": "--quality", "png_level": "--png-level",
+         "layout": "--layout", "pairs": "--pairs", "hdr": "--hdr", "components": "--components",
+         "gt_light": "--gt-light", "fmt": "--format", "source": "-s"}
+
+
+def usage_error(exc: OptionError) -> UsageError:
+    """The options object's message with the CLI's flag names."""
+    return UsageError(exc.named(FLAGS))
+
+
+def run(args) -> int:
+    from lfw.dataset import run_generation
+
+    template = load_template(args.lf_params, args.strict)
+    source, output = Path(args.source), Path(args.output).absolute()
+    folder = source if source.is_dir() else None
+    count = None if folder is not None else parse_count(args.source)
+    options = parse_options(args, output, folder, seed=run_seed(args.seed, output))
+    if folder is not None:
+        samples, size = plan_sources(folder, output, options), None
+    else:
+        samples, size = plan_count(count, options), (options.res_x, options.res_y)
+    report = _run_reporting_errors(run_generation, template, samples, options, size, args)
+    return report_run(report, output, options.seed)
+
+
+def parse_count(text: str) -> int:
+    """``-s N``: a positive number of images on black."""
     try:
-        if len(parts) not in (1, 2):
-            raise ValueError
-        lo, hi = int(parts[0]), int(parts[-1])
+        count = int(text)
     except ValueError:
-        raise UsageError(f"--lights must be K or A-B (e.g. 2 or 1-3), got {text!r}") from None
-    if not 1 <= lo <= hi <= 64:
-        raise UsageError(f"--lights must be between 1 and 64 with A <= B, got {text!r}")
-    return lo, hi
+        raise UsageError(f"--source {text!r} is neither a folder nor a number of images") from None
+    if count <= 0:
+        raise UsageError(f"--source must be a positive number of images, got {count}")
+    return count
 
 
-def parse_png_level(text: str | None) -> int | None:
-    """``--png-level``: an integer 0-9 (None when not given: the layout's default)."""
-    if text is None:
+def parse_options(args, output: Path, folder: Path | None, seed: int):
+    """The run's :class:`~lfw.dataset.plan.GenOptions` from the flags, checked once (UsageError)."""
+    from lfw.dataset.plan import gen_options
+    from lfw.imagelimits import max_pixels
+
+    try:
+        options = gen_options(output, layout=args.layout, pairs=args.pairs, size=run_size(args, folder),
+                              fmt=args.format, quality=args.quality, png_level=args.png_level, hdr=args.hdr,
+                              components=args.components, gt_light=args.gt_light, origin=args.origin,
+                              lights=args.lights, color=args.color, mode=args.composite,
+                              outside_image=args.outside_image, seed=seed, max_pixels=max_pixels(), source=folder)
+    except OptionError as exc:
+        raise usage_error(exc) from None
+    if folder is None and not args.ref_image:
+        _check_size(options.res_x, options.res_y)
+    return options
+
+
+def run_size(args, folder: Path | None) -> tuple[int | None, int | None] | None:
+    """(width, height) of images on black: -ri's size, else -rx/-ry (None: the layout's default)."""
+    if folder is not None:
         return None
-    try:
-        level = int(text.strip())
-    except ValueError:
-        level = None
-    if level is None or not 0 <= level <= 9:
-        raise UsageError(f"--png-level must be an integer from 0 (stored, fastest) to 9 (smallest), got {text!r}")
-    return level
+    if args.ref_image:
+        from lfw.imageio import read_rgb8
+        ref = read_rgb8(args.ref_image)
+        return ref.shape[1], ref.shape[0]
+    return args.res_x, args.res_y
 
 
-def resolve_layout(args) -> tuple[str, str]:
-    """-> (layout, format of the flared images) from --layout/--pairs/--format/--hdr/..."""
-    layout = args.layout or ("pairs" if args.pairs else "paper")
-    if args.pairs and layout != "pairs":
-        raise UsageError(f"--pairs is --layout pairs; it cannot be combined with --layout {layout}")
-    extras = [flag for flag, on in (("--hdr", args.hdr), ("--components", args.components),
-                                    ("--gt-light", args.gt_light)) if on]
-    if extras and layout != "pairs":
-        raise UsageError(f"{', '.join(extras)} add{'s' * (len(extras) == 1)} files to training pairs: "
-                         f"use {'it' if len(extras) == 1 else 'them'} with --pairs")
-    if layout == "flare7k":
-        if args.format == "jpg":
-            raise UsageError("--layout flare7k writes PNG files (as Flare7K++); drop --format jpg")
-        return layout, "png"
-    return layout, args.format or ("png" if layout == "pairs" else "jpg")
+def run_seed(seed: int | None, output: Path) -> int:
+    """--seed, else the seed logged in OUTPUT (resuming), else a random one."""
+    if seed is not None:
+        return seed
+    from lfw.dataset.resume import previous_root_seed
+    logged = previous_root_seed(output) if output.is_dir() else None
+    if logged is None:
+        return secrets.randbits(32)
+    info(f"lfw gen: resuming {output} with its logged seed {logged}")
+    return logged
 
 
-def parse_origin_option(text: str):
-    """``random`` | ``auto`` | ``centre`` | ``X,Y`` -> (mode, (x, y) or None)."""
-    from lfw.origins import parse_origin
-    if text in ("random", "auto", "centre", "center"):
-        return text.replace("center", "centre"), None
-    try:
-        return "fixed", parse_origin(text)
-    except ValueError as exc:
-        raise UsageError(f"--origin must be random, auto, centre or X,Y: {exc}") from None
+def plan_sources(folder: Path, output: Path, options) -> list:
+    """One sample per image of the --source folder (refusing an --output that is that folder)."""
+    from lfw.dataset.plan import list_source_images, plan_folder, same_folder
+
+    if same_folder(folder, output):
+        raise UsageError(f"--output {output} is the --source folder; choose another folder "
+                         "(source images are never overwritten)")
+    images = [p.absolute() for p in list_source_images(folder, regular_only=False)]
+    if not images:
+        raise UsageError(f"--source {folder} holds no .png/.jpg/.jpeg/.bmp images")
+    return plan_folder(images, options)
+
+
+def plan_count(count: int, options) -> list:
+    from lfw.dataset.plan import plan_black
+    return plan_black(count, options)
 
 
 def _check_size(width: int, height: int) -> None:
@@ -167,78 +231,20 @@ def _check_size(width: int, height: int) -> None:
         raise UsageError(str(exc)) from None
 
 
-def run(args) -> int:
-    from lfw.dataset import RunStopped, run_generation
-    from lfw.dataset.resume import previous_root_seed
+def progress_bar(total: int, initial: int):
+    from tqdm import tqdm
+    tqdm.monitor_interval = 0  # no monitor thread: workers can then be forked safely
+    return tqdm(total=total, initial=initial, unit="img", desc="lfw gen", file=sys.stderr,
+                disable=None, dynamic_ncols=True, smoothing=0.1)
+
+
+def _run_reporting_errors(run_generation, template, samples, options, size, args):
+    """Run; a stopped run, an unreachable scheduler or an unwritable output as one UsageError line."""
+    from lfw.dataset import RunStopped
     from lfw.dataset.runner import SchedulerError
-    from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
-    from lfw.imageio import read_rgb8
-    from lfw.imagelimits import max_pixels
-
-    if not 0 <= args.outside_image <= 1000:
-        raise UsageError(f"--outside_image must be a percentage between 0 and 1000, got {args.outside_image}")
-    if not 1 <= args.quality <= 100:
-        raise UsageError(f"--quality must be between 1 and 100, got {args.quality}")
-    lights = parse_lights(args.lights)
-    png_level = parse_png_level(args.png_level)
-    layout, fmt = resolve_layout(args)
-    template = load_template(args.lf_params, args.strict)
-    source, output = Path(args.source), Path(args.output).absolute()
-    if layout == "flare7k" and source.is_dir():
-        raise UsageError("--layout flare7k makes a flare library on black: give -s N (a number of "
-                         f"flares), not the folder {source}")
-    default_size = (1440, 1440) if layout == "flare7k" else (1920, 1080)
-    args.res_x = args.res_x or default_size[0]
-    args.res_y = args.res_y or default_size[1]
-    size = None
-    if source.is_dir():
-        if same_folder(source, output):
-            raise UsageError(f"--output {output} is the --source folder; choose another folder "
-                             "(source images are never overwritten)")
-        images = [p.absolute() for p in list_source_images(source, regular_only=False)]
-        if not images:
-            raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
-        samples = plan_folder(images, fmt, layout == "pairs")
-    else:
-        try:
-            count = int(args.source)
-        except ValueError:
-            raise UsageError(f"--source {args.source!r} is neither a folder nor a number of images") from None
-        if count <= 0:
-            raise UsageError(f"--source must be a positive number of images, got {count}")
-        samples = plan_black(count, fmt, layout == "pairs")
-        size = (args.res_x, args.res_y)
-        if args.ref_image:
-            ref = read_rgb8(args.ref_image)
-            size = (ref.shape[1], ref.shape[0])
-        else:
-            _check_size(args.res_x, args.res_y)
-    origin_mode, origin = parse_origin_option(args.origin or ("centre" if layout == "flare7k" else "random"))
-    if args.color == "auto" and origin_mode != "auto":
-        raise UsageError("--color auto takes each flare's colour from the lamp it sits on; "
-                         f"use it with --origin auto (got --origin {args.origin or origin_mode})")
-    seed = args.seed
-    if seed is None:
-        seed = previous_root_seed(output) if output.is_dir() else None
-        if seed is not None:
-            info(f"lfw gen: resuming {output} with its logged seed {seed}")
-        else:
-            seed = secrets.randbits(32)
-    res_x, res_y = size or (args.res_x, args.res_y)
-    options = GenOptions(output=output, res_x=res_x, res_y=res_y,
-                         outside_image=args.outside_image, seed=seed, mode=args.composite, fmt=fmt,
-                         quality=args.quality, origin=origin, origin_mode=origin_mode, lights=lights,
-                         layout=layout, hdr=args.hdr, components=args.components, gt_light=args.gt_light,
-                         color_mode=args.color, max_pixels=max_pixels(), png_level=png_level)
-
-    def progress(total, initial):
-        from tqdm import tqdm
-        tqdm.monitor_interval = 0  # no monitor thread: workers can then be forked safely
-        return tqdm(total=total, initial=initial, unit="img", desc="lfw gen", file=sys.stderr,
-                    disable=None, dynamic_ncols=True, smoothing=0.1)
 
     try:
-        report = run_generation(template, samples, options, size, args.workers, args.scheduler, progress)
+        return run_generation(template, samples, options, size, args.workers, args.scheduler, progress_bar)
     except SchedulerError as exc:
         raise UsageError(str(exc)) from None
     except RunStopped as exc:
@@ -247,8 +253,12 @@ def run(args) -> int:
                          f"({r.written + r.kept} of {r.total} present, all kept; run again to resume)") from None
     except OSError as exc:
         if getattr(exc, "filename", None) is not None or exc.strerror:
-            raise UsageError(f"cannot write to --output {output}: {exc.strerror or exc}") from None
+            raise UsageError(f"cannot write to --output {options.output}: {exc.strerror or exc}") from None
         raise
+
+
+def report_run(report, output: Path, seed: int) -> int:
+    """Print the skipped sources and the run's one-line summary; 1 when sources were skipped."""
     for message in report.skipped:
         warn(f"skipping {message}")
     kept = f", {report.kept} already present" if report.kept else ""

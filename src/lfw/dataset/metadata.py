@@ -82,7 +82,7 @@ class MetadataLog:
 
     def __init__(self, path: Path):
         self.path = Path(path)
-        self._f = open(self.path, "a", encoding="utf-8")
+        self._f = open(self.path, "a", encoding="utf-8")  # noqa: SIM115 - held open until close()
 
     def append(self, record: dict) -> None:
         self._f.write(dumps_record(record) + "\n")

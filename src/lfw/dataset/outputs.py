@@ -1,91 +1,27 @@
-"""Output layout: which files a sample writes, encoding them, writing them, checking they exist.
+"""Writing a sample's files and checking they exist; which files they are is its layout's
+(:mod:`lfw.dataset.layouts`: one module per ``--layout``, with its folders and encoders).
 
-Paper layout (default): one image per sample, ``<stem>_lf.<fmt>`` or
-``lf_0000.<fmt>``, in the output folder.
-
-Paired layout (``--pairs``), one file per folder with the same stem:
-
-* ``input/<stem>.<fmt>`` the flared image (8-bit sRGB; flare-only on black);
-  PNG unless ``--format jpg``;
-* ``gt/<stem>.jpg|.png`` the clean source exactly as decoded, at its own
-  size: the source file itself (a byte copy) where every decoder reads it
-  as those pixels (an 8-bit RGB JPEG or PNG without EXIF rotation:
-  :func:`lfw.imageio.exact_copy_suffix`), else a lossless PNG of the decoded
-  pixels; black on black (one compressed PNG, made once per size); with
-  ``--gt-light`` the source plus the light-source layer, composited as
-  ``input`` (PNG);
-* ``flare/<stem>.png``   the flare layer alone, **16-bit sRGB-encoded** PNG:
-  :func:`lfw.colorspace.encode_srgb16` of the layer (``rint(65535 *
-  linear_to_srgb(clip(flare, 0, 1)))`` in float32, exactly). For
-  ``--composite linear``,
-  ``input == encode_srgb8(decode_srgb8(gt) + srgb_to_linear(flare / 65535))``
-  up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
-* ``mask/<stem>.png``    8-bit single-channel light-core mask, 255 where the
-  flare alone saturates (linear luminance >= 1), else 0; always compressed
-  (its runs deflated, :mod:`lfw.pngruns`; zlib at :data:`MASK_PNG_LEVEL`
-  where it has too many);
-* ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
-  float32 RGB OpenEXR;
-* ``light/``, ``scatter/``, ``reflect/`` ``<stem>.png`` (``--components``)
-  the ``source``, ``scattering`` and ``reflective`` components, encoded as
-  ``flare/``; where none is clipped their linear sum is the flare.
-
-Flare7K++ layout (``--layout flare7k``), 8-bit sRGB PNGs on black:
-``Scattering_Flare/Compound_Flare/<name>`` (source + scattering),
-``Scattering_Flare/Light_Source/<name>`` (source alone) and
-``Reflective_Flare/<name>`` (reflective); compound + reflective, in linear
-light, is the whole flare.
-
-PNG files (but ``mask/``) are written at ``--png-level`` (``options.png_level``):
-0, the pairs default, stores them uncompressed (:mod:`lfw.pngstore`: at
-1920x1080 about 4 ms and 6.2 MB an 8-bit file, 12.4 MB the 16-bit flare,
-whose codes the compiled flare pass writes straight into the file); 1-9
-compress them with zlib (:func:`lfw.imageio.png_params`: ~55 ms and ~125 ms,
-about half and a third of the size).
-
-A sample's files are one set: (path, payload) pairs from
-:func:`sample_payloads`, written by :func:`write_sample`.
+A sample's files are one set: (path, payload) pairs from :func:`sample_payloads`,
+written by :func:`write_sample`, all or none.
 """
 from __future__ import annotations
 
-from functools import lru_cache
 from pathlib import Path
 
-import numpy as np
-
 from lfw.atomicio import write_file_set
-from lfw.colorspace import encode_srgb8, encode_srgb16
-from lfw.imageio import encode_bgr, encode_rgb
+from lfw.dataset.layouts import ALL_FOLDERS
 
-PAIR_FOLDERS = ("input", "gt", "flare", "mask")
-HDR_FOLDER = "flare_hdr"
-#: ``--components`` folder -> renderer component
-COMPONENT_FOLDERS = {"light": "source", "scatter": "scattering", "reflect": "reflective"}
-#: Flare7K++ flare-library role -> folder
-FLARE7K_FOLDERS = {"input": "Scattering_Flare/Compound_Flare", "light": "Scattering_Flare/Light_Source",
-                   "reflect": "Reflective_Flare"}
-#: every folder any layout writes (where killed writes may have left temp files)
-ALL_FOLDERS = PAIR_FOLDERS + (HDR_FOLDER,) + tuple(COMPONENT_FOLDERS) + tuple(FLARE7K_FOLDERS.values())
+__all__ = ["ALL_FOLDERS", "files_present", "make_folders", "record_files", "sample_files", "sample_payloads",
+           "write_sample"]
 
 
 def sample_files(sample, options, gt_suffix: str = ".png") -> dict[str, str]:
     """Role -> path relative to the output folder (always has ``input``, the flared image).
 
     ``gt_suffix``: ``.jpg`` where gt/ is a copy of a JPEG source
-    (:attr:`lfw.generate.Rendered.gt_file`), else ``.png``.
+    (:attr:`lfw.dataset.sample.Rendered.gt_file`), else ``.png``.
     """
-    if options.layout == "flare7k":
-        return {role: f"{folder}/{sample.out_name}" for role, folder in FLARE7K_FOLDERS.items()}
-    if options.layout != "pairs":
-        return {"input": sample.out_name}
-    stem = Path(sample.out_name).stem
-    files = {"input": f"input/{sample.out_name}", "gt": f"gt/{stem}{gt_suffix}",
-             "flare": f"flare/{stem}.png", "mask": f"mask/{stem}.png"}
-    if options.hdr:
-        files["flare_hdr"] = f"{HDR_FOLDER}/{stem}.exr"
-    if options.components:
-        files.update({folder: f"{folder}/{stem}.png" for folder in COMPONENT_FOLDERS})
-    return files
+    return options.output_layout.files(sample.out_name, options, gt_suffix)
 
 
 def make_folders(output: Path, files: dict[str, str]) -> None:
@@ -99,91 +35,11 @@ def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> l
     """(path, payload) for every file of a sample (every role of ``files``), ``input`` last.
 
     A payload is the file's bytes (gt/ copied from the source) or a function
-    returning them: each layer is encoded once, when its file is written. A
-    new layer joins the set by adding its role to :func:`sample_files` and
-    its encoder to :func:`_encoders`.
+    returning them: each layer is encoded once, when its file is written.
     """
-    encoders = _encoders(rendered, options)
+    payloads = options.output_layout.payloads(rendered, options, files)
     roles = [r for r in files if r != "input"] + ["input"]
-    return [(output / files[role], encoders[role](Path(files[role]).suffix)) for role in roles]
-
-
-#: Mask files are compressed whatever ``--png-level`` (mostly zeros): this zlib level where they are not run-shaped.
-MASK_PNG_LEVEL = 1
-
-
-def _encoders(rendered, options) -> dict:
-    """Role -> (suffix -> payload: the file's bytes, or a function returning them)."""
-    from lfw.exr import encode_exr
-
-    level = options.png_level
-
-    def image(get_rgb, quality=95, png_level=level):
-        return lambda suffix: (lambda: encode_rgb(get_rgb(), suffix, quality, png_level))
-
-    layers = rendered.layers
-    if options.layout == "flare7k":  # 8-bit sRGB on black; compound + reflective = the flare
-        return {"input": image(lambda: encode_srgb8(layers["source"] + layers["scattering"])),
-                "light": image(lambda: encode_srgb8(layers["source"])),
-                "reflect": image(lambda: encode_srgb8(layers["reflective"]))}
-
-    flare_files = []  # flare/ and mask/ files, made in one pass when the first is written
-
-    def flare_file(index):
-        def encode():
-            if not flare_files:
-                flare_files.extend(_flare_and_mask_files(rendered, level))
-            return flare_files[index]
-        return lambda suffix: encode
-
-    encoders = {"input": image(lambda: rendered.image, options.quality),
-                "gt": _gt_encoder(rendered, level),
-                "flare": flare_file(0),
-                "mask": flare_file(1),
-                HDR_FOLDER: lambda suffix: (lambda: encode_exr(rendered.flare))}
-    for folder, component in COMPONENT_FOLDERS.items():
-        encoders[folder] = image(lambda c=component: encode_srgb16(layers[c]))
-    return encoders
-
-
-def _flare_and_mask_files(rendered, level: int) -> tuple:
-    """(flare/ file, mask/ file): the 16-bit sRGB PNG at ``level`` (0: the
-    stored file the render wrote the codes into) and the 8-bit mask PNG, from
-    ``rendered.flare16`` (made with the composite), else from the float layer."""
-    if rendered.flare16 is not None:
-        codes_or_file, mask = rendered.flare16
-    else:
-        from lfw.pipeline import flare16_of
-        codes_or_file, mask = flare16_of(rendered.flare, "stored" if level == 0 else "array")
-    flare_file = (encode_bgr(codes_or_file, ".png", png_level=level) if isinstance(codes_or_file, np.ndarray)
-                  else codes_or_file)
-    return flare_file, _mask_file(mask)
-
-
-def _mask_file(mask: np.ndarray):
-    """mask/: its runs deflated (:mod:`lfw.pngruns`: ~1.5 ms and ~15 kB at
-    1080p, against ~5 ms and ~5 kB for zlib), zlib where it is not run-shaped."""
-    from lfw.pngruns import encode_runs_png
-    data = encode_runs_png(mask)
-    return data if data is not None else encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
-
-
-def _gt_encoder(rendered, level: int):
-    """gt/: the source file's own bytes where they stand for its pixels; the
-    target encoded as PNG at ``level`` otherwise; black (no source) compressed
-    once per size and reused: the same few kB for every sample."""
-    if rendered.gt_file is not None:
-        data = rendered.gt_file[1]
-        return lambda suffix: data
-    if rendered.gt is not None:
-        return lambda suffix: (lambda: encode_rgb(rendered.gt, suffix, png_level=level))
-    h, w = rendered.image.shape[:2]
-    return lambda suffix: (lambda: _black_png(w, h))
-
-
-@lru_cache(maxsize=4)
-def _black_png(width: int, height: int) -> bytes:
-    return encode_bgr(np.zeros((height, width, 3), np.uint8), ".png", png_level=MASK_PNG_LEVEL).tobytes()
+    return [(output / files[role], payloads[role]) for role in roles]
 
 
 def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:

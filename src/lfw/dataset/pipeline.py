@@ -16,7 +16,7 @@ from lfw.dataset.runner import run_samples
 class RunStopped(OSError):
     """Writing an output failed (disk full, unwritable): the run stopped; ``report`` says what was kept."""
 
-    def __init__(self, message: str, report: "GenReport"):
+    def __init__(self, message: str, report: GenReport):
         super().__init__(message)
         self.report = report
 
@@ -65,7 +65,8 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
     else:
         output.mkdir(parents=True, exist_ok=True)
     fingerprint = run_fingerprint(template, options, size)
-    todo, kept = prepare_resume(output, samples, options, fingerprint)
+    options = dataclasses.replace(options, run=fingerprint)  # logged by the workers with every sample
+    todo, _ = prepare_resume(output, samples, options, fingerprint)
     report = GenReport(output=output, seed=options.seed, total=len(samples),
                        kept=len(samples) - len(todo))
     bar = progress(len(samples), report.kept) if progress else None
@@ -77,7 +78,6 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
             try:
                 for result in results:
                     if result.ok:
-                        result.record["run"] = fingerprint
                         try:
                             log.append(result.record)
                         except OSError as exc:

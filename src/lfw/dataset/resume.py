@@ -7,39 +7,17 @@ files but no log line counts as missing and is rendered again.
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import os
 from pathlib import Path
 
 from lfw.dataset.metadata import LOG_NAME, read_log, write_log
 from lfw.dataset.outputs import ALL_FOLDERS, files_present, sample_files
+from lfw.dataset.record import RunSettings
 
 
 def run_fingerprint(template, options, size) -> str:
-    """Short hash of every setting that changes a sample's pixels or files."""
-    from lfw.generate import default_png_level
-    from lfw.spec import template_to_json
-
-    settings = {"spec": template_to_json(template), "seed": int(options.seed), "size": list(size or ()),
-                "mode": options.mode, "fmt": options.fmt, "quality": int(options.quality),
-                "outside": float(options.outside_image), "origin_mode": options.origin_mode,
-                "origin": list(options.origin) if options.origin is not None else None,
-                "lights": list(options.lights), "pairs": bool(options.pairs)}
-    # settings added later count only when used, so earlier runs keep their fingerprint
-    if getattr(options, "color_mode", "spec") != "spec":
-        settings["color_mode"] = options.color_mode
-    if options.pairs:  # gt/ was JPEG, then PNG; now the source file itself where it can be
-        settings["gt_format"] = "source"
-    writes_png = options.layout != "paper" or options.fmt == "png"
-    if writes_png and options.png_level != default_png_level(options.layout):
-        settings["png_level"] = options.png_level
-    for name, default in (("layout", "pairs" if options.pairs else "paper"), ("hdr", False),
-                          ("components", False), ("gt_light", False)):
-        if getattr(options, name) != default:
-            settings[name] = getattr(options, name)
-    text = json.dumps(settings, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+    """Short hash of every setting that changes a sample's pixels or files (:class:`RunSettings`)."""
+    return RunSettings.of(template, options, size).fingerprint()
 
 
 def clean_temp_files(output: Path) -> int:

@@ -1,19 +1,20 @@
 """One ``lfw gen`` sample in a worker: render it (through :mod:`lfw.pipeline`) and write its files."""
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from lfw.dataset.outputs import sample_files, write_sample
-from lfw.generate import GenOptions, Sample, render_sample
+from lfw.dataset.plan import GenOptions, Sample
+from lfw.dataset.record import SampleRecord
+from lfw.dataset.sample import render_planned
 from lfw.imageio import ImageReadError
 from lfw.spec import FlareTemplate
 
 
 @dataclass
 class SampleResult:
-    """What a worker sends back: ``ok`` with the log record, or an ``error``.
+    """What a worker sends back: ``ok`` with the log record (:meth:`SampleRecord.to_json`), or an ``error``.
 
     ``error`` is ``"unreadable"`` (source skipped) or ``"write"`` (OSError
     writing an output: the run must stop).
@@ -32,12 +33,11 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     Unreadable sources give ``error="unreadable"``; an OSError while writing
     gives ``error="write"`` (files already in place are whole: writes are atomic).
     """
-    from lfw import __version__
     from lfw.imagelimits import pixel_limit
 
     try:
         with pixel_limit(options.max_pixels):
-            rendered = render_sample(template, sample, options, size)
+            rendered = render_planned(template, sample, options, size)
     except ImageReadError as exc:
         return SampleResult(sample, False, str(exc), error="unreadable")
     files = sample_files(sample, options, rendered.gt_file[0] if rendered.gt_file else ".png")
@@ -46,21 +46,4 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     except OSError as exc:  # FileWriteError names the file that failed
         where = getattr(exc, "filename", None) or Path(options.output) / files["input"]
         return SampleResult(sample, False, f"cannot write {where}: {exc.strerror or exc}", error="write")
-    record = {"file_name": files["input"]}
-    for role, rel in files.items():
-        if role != "input":
-            record[f"{role}_file_name"] = rel
-    record.update({"index": sample.index,
-                   "source": os.path.abspath(sample.source) if sample.source is not None else None})
-    record.update(rendered.record)
-    record.update({"root_seed": int(options.seed), "format": options.fmt, "quality": int(options.quality),
-                   "lfw_version": __version__})
-    if options.pairs:
-        record["flare_encoding"] = "srgb16"
-    if any(rel.endswith(".png") for rel in files.values()):
-        record["png_level"] = options.png_level
-    if options.layout != "paper":
-        record["layout"] = options.layout
-    if options.gt_light:
-        record["gt_light"] = True
-    return SampleResult(sample, True, record=record)
+    return SampleResult(sample, True, record=SampleRecord.of(sample, files, rendered, options).to_json())

@@ -13,7 +13,8 @@ import numpy as np
 
 from lfw.colorspace import encode_srgb8
 from lfw.imageio import encode_image
-from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
+from lfw.options import FlareOptions
+from lfw.pipeline import RenderRequest, draw_sample, render_sample, resolve_template
 from lfw.preview import label_tile, tile_sheet
 from lfw.spec import FlareTemplate, SpecError
 
@@ -65,13 +66,13 @@ class RenderService:
         w, h = self.size_for(max_width)
         f = w / self.width
         sample = draw_sample(resolve_template(template), seed, w, h,
-                             SampleOptions(origin_mode="fixed", origin=(light_px[0] * f, light_px[1] * f)))
+                             FlareOptions(origin_mode="fixed", origin=(light_px[0] * f, light_px[1] * f)))
         if not self._lock.acquire(timeout=self.wait_s):
             raise RenderBusy(f"the renderer is busy with another preview (waited {self.wait_s:g} s); "
                              "try again")
         try:
-            return render_sample(sample, None if flare_only else self.background_at(w, h), mode,
-                                 keep_flare=False).image
+            return render_sample(sample, None if flare_only else self.background_at(w, h),
+                                 RenderRequest(mode=mode, keep_flare=False)).image
         except NotImplementedError as exc:
             raise SpecError([_no_renderer_problem(template, str(exc))]) from None
         finally:

@@ -1,0 +1,119 @@
+"""The output-layout protocol (:class:`Layout`) and the encoders layouts share."""
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import ClassVar
+
+from lfw.imageio import encode_rgb
+from lfw.options import OptionError
+from lfw.pipeline import RenderRequest
+
+#: a file's contents: its bytes, or a function returning them (called when the file is written)
+Payload = "bytes | memoryview | Callable[[], bytes | memoryview]"
+
+#: options that add files to a layout that takes them (``--hdr``, ``--components``, ``--gt-light``)
+EXTRAS = ("hdr", "components", "gt_light")
+
+
+class Layout:
+    """What one output layout writes for a sample, declared in one module.
+
+    A layout module defines a subclass and ``LAYOUT = <Subclass>()``; the
+    table :data:`lfw.dataset.layouts.LAYOUTS` lists them. To add a layout:
+    write ``lfw/dataset/layouts/<name>.py`` (set ``name`` and whatever
+    defaults differ; implement :meth:`files` and :meth:`payloads`, and
+    :meth:`request`, :meth:`check`, :meth:`log_fields` or
+    :meth:`fingerprint` where the defaults do not fit) and add one line to
+    ``LAYOUTS``. The CLI's ``--layout`` choices, the library's ``layout=``,
+    planning, the workers, resume and temp-file cleanup all read it from there.
+
+    ``options`` below is the run's :class:`lfw.dataset.plan.GenOptions`
+    (``options.flare`` the :class:`lfw.options.FlareOptions`); ``rendered`` a
+    :class:`lfw.dataset.sample.Rendered`.
+
+    Declarations (class attributes):
+
+    * ``name``: the ``--layout`` value;
+    * ``size``: default (width, height) px of samples on black;
+    * ``origin``: default origin (an :func:`lfw.options.parse_origin` value);
+    * ``formats``: formats of the flared image, the first the default;
+    * ``png_level``: default PNG compression (0 stored ... 9);
+    * ``from_folder``: whether it can flare a folder of sources (else only N on black);
+    * ``extras``: which of :data:`EXTRAS` it takes;
+    * ``folders``: every folder it may write files in (cleaned of killed writes on resume);
+    * ``unnamed``: its records and fingerprint name no layout (``paper``: they predate the setting).
+    """
+
+    name: ClassVar[str]
+    size: ClassVar[tuple[int, int]] = (1920, 1080)
+    origin: ClassVar[str] = "random"
+    formats: ClassVar[tuple[str, ...]] = ("jpg", "png")
+    png_level: ClassVar[int] = 1
+    from_folder: ClassVar[bool] = True
+    extras: ClassVar[tuple[str, ...]] = ()
+    folders: ClassVar[tuple[str, ...]] = ()
+    unnamed: ClassVar[bool] = False
+
+    def check(self, options, from_folder: bool, source: object = None) -> None:
+        """:class:`~lfw.options.OptionError` when ``options`` do not fit this layout
+        (``from_folder``: the run flares the folder ``source``)."""
+        refused = [name for name in EXTRAS if getattr(options, name) and name not in self.extras]
+        if refused:
+            one = len(refused) == 1
+            raise OptionError(tuple(refused), f"add{'s' * one} files to training pairs: use "
+                                              f"{'it' if one else 'them'} with {{pairs}}")
+        if options.fmt not in self.formats:
+            raise OptionError("layout", f"{self.name} writes {' or '.join(f.upper() for f in self.formats)} "
+                                        f"files; drop {{fmt}} {options.fmt}")
+        if from_folder and not self.from_folder:
+            raise OptionError("layout", f"{self.name} makes images on black: give {{source}} N (a number "
+                                        f"of images), not the folder {source}")
+
+    def layered(self, options) -> bool:
+        """True when a sample needs its flare split by component (one layered render)."""
+        return False
+
+    def request(self, options) -> RenderRequest:
+        """What the render must produce for :meth:`payloads`."""
+        return RenderRequest(mode=options.flare.mode, layers=self.layered(options), keep_flare=False)
+
+    def out_name(self, stem: str, fmt: str) -> str:
+        """The flared image's file name for the source ``<stem>.*``."""
+        return f"{stem}_lf.{fmt}"
+
+    def files(self, out_name: str, options, gt_suffix: str = ".png") -> dict[str, str]:
+        """Role -> path relative to the output folder; always has ``input`` (the log's ``file_name``).
+
+        ``gt_suffix``: the suffix of a gt/ file copied from the source (:meth:`gt_file`).
+        """
+        raise NotImplementedError
+
+    def gt_file(self, options, source_file: bytes | None) -> tuple[str, bytes] | None:
+        """(suffix, bytes) of a source file that stands as a file of the sample, or None."""
+        return None
+
+    def payloads(self, rendered, options, files: dict[str, str]) -> dict[str, object]:
+        """Role -> payload (:data:`Payload`) for every role of ``files``."""
+        raise NotImplementedError
+
+    def writes_png(self, options) -> bool:
+        """True when some file of a sample is a PNG (the log then records ``png_level``)."""
+        return options.fmt == "png"
+
+    def log_fields(self, options) -> dict:
+        """Fields this layout adds to each log record (after the run's format and quality)."""
+        return {}
+
+    def fingerprint(self, options) -> dict:
+        """Settings this layout adds to the run fingerprint (:mod:`lfw.dataset.record`);
+        by default its name (unless ``unnamed``)."""
+        return {} if self.unnamed else {"layout": self.name}
+
+
+def image_payload(get_rgb: Callable, suffix: str, quality: int = 95, png_level: int = 1):
+    """A payload encoding the uint8 RGB image ``get_rgb()`` as ``suffix`` (.png/.jpg), when written."""
+    return lambda: encode_rgb(get_rgb(), suffix, quality, png_level)
+
+
+def suffix_of(path: str) -> str:
+    return path[path.rindex("."):]

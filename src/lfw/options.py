@@ -19,7 +19,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from lfw.composite import MODES
+from lfw.color.composite import MODES
 from lfw.origins import parse_origin as _parse_xy
 
 #: origins drawn per sample (a fixed X,Y origin is ``origin_mode="fixed"``)
@@ -125,7 +125,7 @@ class FlareOptions:
     ``lights``: (min, max) per sample, inclusive. ``outside_image``: percent.
     ``color_mode``: ``spec`` or ``auto`` (a light on a lamp takes the lamp's
     halo colour as its global colour; needs ``origin_mode="auto"`` where the
-    options are parsed). ``mode``: the compositing mode (:data:`lfw.composite.MODES`).
+    options are parsed). ``mode``: the compositing mode (:data:`lfw.color.composite.MODES`).
     Build it from user input with :meth:`parse`; the fields are already parsed values.
     """
 

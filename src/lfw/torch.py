@@ -16,7 +16,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from lfw.colorspace import linear_to_srgb
+from lfw.color.srgb import linear_to_srgb
 from lfw.options import FlareOptions
 from lfw.pipeline import RenderRequest, draw_sample, load_template, render_sample
 
@@ -129,7 +129,7 @@ class FlareDataset(Dataset):
         return self.count
 
     def __getitem__(self, index: int) -> dict:
-        from lfw.imageio import read_rgb8
+        from lfw.io.images import read_rgb8
         from lfw.lights import light_mask
         from lfw.spec import sample_seed
 

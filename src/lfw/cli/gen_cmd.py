@@ -16,7 +16,7 @@ from lfw.cli.common import (
     positive_int,
     warn,
 )
-from lfw.composite import MODES
+from lfw.color.composite import MODES
 from lfw.dataset.layouts import LAYOUTS
 from lfw.dataset.plan import GenOptions
 from lfw.options import COLOR_MODES, FlareOptions, OptionError
@@ -36,9 +36,9 @@ what is missing.
 8-bit RGB JPEG or PNG source, else PNG), flare/ (flare layer, 16-bit sRGB
 PNG: read it with cv2.IMREAD_UNCHANGED) and mask/ (light core, 8-bit PNG)
 with matching names. Their PNGs are stored uncompressed by default
-(--png-level 0: at 1920x1080 about 4 ms and 6.2 MB an 8-bit file, 12.4 MB
-the 16-bit flare/, ~20 MB a pair); --png-level 1 compresses them (~55 ms and
-1.3-4 MB an 8-bit file, ~125 ms and 2.5-4 MB flare/: ~9 MB a pair). --hdr
+(--png-level 0: fastest, and 3 or 6 bytes a pixel for an 8- or 16-bit file);
+--png-level 1 compresses them with zlib (fewer bytes for several times the
+CPU time; docs/performance.md has figures). --hdr
 adds flare_hdr/ (OpenEXR, linear, unclipped), --components adds light/,
 scatter/ and reflect/, and --gt-light keeps the light source in gt/. --layout flare7k writes a Flare7K++
 flare library (Scattering_Flare/Compound_Flare, Scattering_Flare/Light_Source,
@@ -102,8 +102,8 @@ def register(sub) -> None:
                         "Flare7K++ convention")
     p.add_argument("--png-level", "--png_level", dest="png_level", default=None, metavar="N",
                    help="PNG compression 0-9: 0 stores the pixels uncompressed (fastest, largest), "
-                        "1-9 zlib levels (1: ~10x the time of 0, a third to two thirds of the size; "
-                        "higher: slower, a little smaller). Default "
+                        "1-9 zlib levels (smaller files for more CPU time; higher: slower, a little "
+                        "smaller). Default "
                         + _per_layout(lambda lay: lay.png_level) + "; mask/ is always compressed. Logged as "
                         "png_level")
     p.add_argument("--origin", default=None, metavar="random|auto|center|X,Y",
@@ -166,7 +166,7 @@ def parse_count(text: str) -> int:
 def parse_options(args, output: Path, folder: Path | None, seed: int):
     """The run's :class:`~lfw.dataset.plan.GenOptions` from the flags, checked once (UsageError)."""
     from lfw.dataset.plan import gen_options
-    from lfw.imagelimits import max_pixels
+    from lfw.io.limits import max_pixels
 
     try:
         options = gen_options(output, layout=args.layout, pairs=args.pairs, size=run_size(args, folder),
@@ -186,7 +186,7 @@ def run_size(args, folder: Path | None) -> tuple[int | None, int | None] | None:
     if folder is not None:
         return None
     if args.ref_image:
-        from lfw.imageio import read_rgb8
+        from lfw.io.images import read_rgb8
         ref = read_rgb8(args.ref_image)
         return ref.shape[1], ref.shape[0]
     return args.res_x, args.res_y
@@ -214,7 +214,19 @@ def plan_sources(folder: Path, output: Path, options) -> list:
     images = [p.absolute() for p in list_source_images(folder, regular_only=False)]
     if not images:
         raise UsageError(f"--source {folder} holds no .png/.jpg/.jpeg/.bmp images")
-    return plan_folder(images, options)
+    samples = plan_folder(images, options)
+    _warn_renamed(images, samples)
+    return samples
+
+
+def _warn_renamed(images, samples) -> None:
+    """One warning listing the sources whose outputs do not carry their own stem."""
+    renamed = [f"{p.name} -> {s.out_name}" for p, s in zip(images, samples)
+               if Path(s.out_name).stem not in (p.stem, f"{p.stem}_lf")]
+    if renamed:
+        shown = ", ".join(renamed[:20]) + (f", ... ({len(renamed)} in all)" if len(renamed) > 20 else "")
+        warn(f"{len(renamed)} source{'s' * (len(renamed) != 1)} renamed so that every source gets its own "
+             f"files (names shared by another source, or hidden): {shown}")
 
 
 def plan_count(count: int, options) -> list:
@@ -224,7 +236,7 @@ def plan_count(count: int, options) -> list:
 
 def _check_size(width: int, height: int) -> None:
     """UsageError when -rx x -ry is over the pixel limit (before anything is written)."""
-    from lfw.imagelimits import OutputTooLarge, check_output_size
+    from lfw.io.limits import OutputTooLarge, check_output_size
     try:
         check_output_size(width, height, "the image size (-rx x -ry)")
     except OutputTooLarge as exc:
@@ -241,11 +253,12 @@ def progress_bar(total: int, initial: int):
 def _run_reporting_errors(run_generation, template, samples, options, size, args):
     """Run; a stopped run, an unreachable scheduler or an unwritable output as one UsageError line."""
     from lfw.dataset import RunStopped
+    from lfw.dataset.lock import OutputLocked
     from lfw.dataset.runner import SchedulerError
 
     try:
         return run_generation(template, samples, options, size, args.workers, args.scheduler, progress_bar)
-    except SchedulerError as exc:
+    except (SchedulerError, OutputLocked) as exc:
         raise UsageError(str(exc)) from None
     except RunStopped as exc:
         r = exc.report
@@ -259,6 +272,9 @@ def _run_reporting_errors(run_generation, template, samples, options, size, args
 
 def report_run(report, output: Path, seed: int) -> int:
     """Print the skipped sources and the run's one-line summary; 1 when sources were skipped."""
+    if report.stale_lock:
+        info(f"lfw gen: took over {output} from a run that was stopped "
+             f"(PID {report.stale_lock.get('pid', '?')}, started {report.stale_lock.get('started', '?')})")
     for message in report.skipped:
         warn(f"skipping {message}")
     kept = f", {report.kept} already present" if report.kept else ""

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lfw.atomicio import write_file_set
+from lfw.io.atomic import write_file_set
 from lfw.dataset.layouts import ALL_FOLDERS
 
 __all__ = ["ALL_FOLDERS", "files_present", "make_folders", "record_files", "sample_files", "sample_payloads",
@@ -45,7 +45,7 @@ def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> l
 def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:
     """Write a sample's files as one atomic set: all present, or none.
 
-    Raises :class:`~lfw.atomicio.FileWriteError` (an OSError) naming the
+    Raises :class:`~lfw.io.atomic.FileWriteError` (an OSError) naming the
     file whose write failed; nothing of the sample is left behind.
     """
     write_file_set(sample_payloads(Path(output), files, rendered, options))

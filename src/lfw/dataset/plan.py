@@ -14,11 +14,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lfw.dataset.layouts import LAYOUTS, Layout, get_layout
-from lfw.imageio import IMAGE_SUFFIXES, PNG_LEVELS
+from lfw.io.images import IMAGE_SUFFIXES, PNG_LEVELS
 from lfw.options import FlareOptions, OptionError
 
 __all__ = ["GenOptions", "Sample", "gen_options", "list_source_images", "parse_png_level", "plan_black",
-           "plan_folder", "same_folder"]
+           "plan_folder", "same_folder", "unique_stems"]
 
 
 @dataclass(frozen=True)
@@ -30,9 +30,9 @@ class GenOptions:
     ``hdr``, ``components``, ``gt_light`` add files to it where it takes them.
     ``fmt``/``quality``: the flared image's format and JPEG quality.
     ``png_level``: the PNG files' compression, 0 (stored: fastest, largest)
-    to 9 (zlib; see :func:`lfw.imageio.png_params`).
+    to 9 (zlib; see :func:`lfw.io.images.png_params`).
     ``max_pixels``: the image-size limit in the workers (None: their own
-    default, see :mod:`lfw.imagelimits`). Build it with :func:`gen_options`.
+    default, see :mod:`lfw.io.limits`). Build it with :func:`gen_options`.
     """
 
     output: Path | None = None
@@ -123,25 +123,47 @@ def list_source_images(folder: Path, regular_only: bool = True) -> list[Path]:
     ``regular_only=False`` also lists entries with an image suffix that are
     not regular files (a folder ``x.jpg``, a FIFO, a link to a device), so
     that ``lfw gen`` can report them as skipped instead of ignoring them;
-    reading one fails with :class:`~lfw.imageio.ImageReadError` (it never blocks).
+    reading one fails with :class:`~lfw.io.images.ImageReadError` (it never blocks).
     """
     entries = (p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
     return sorted(p for p in entries if not regular_only or p.is_file())
 
 
 def plan_folder(images: list[Path], options: GenOptions) -> list[Sample]:
-    """One sample per source, named by the layout (``<stem>_lf.<fmt>``, or ``<stem>.<fmt>`` for pairs).
-
-    Sources sharing a stem (a.png, a.jpg) keep their suffix in the name.
-    """
-    stems = [p.stem for p in images]
-    clash = {s for s in stems if stems.count(s) > 1}
+    """One sample per source, named by the layout (``<stem>_lf.<fmt>``, or ``<stem>.<fmt>`` for
+    pairs), with the stems of :func:`unique_stems`: every source its own files."""
     layout = options.output_layout
-    out = []
+    return [Sample(i, p.name, p, layout.out_name(stem, options.fmt))
+            for i, (p, stem) in enumerate(zip(images, unique_stems(images)))]
+
+
+def unique_stems(images: list[Path]) -> list[str]:
+    """An output stem per source, different for every source (compared ignoring
+    letter case, for case-insensitive filesystems), the same for the same names.
+
+    A source keeps its stem where no other source shares it; sources sharing
+    a stem (a.png, a.jpg) add their suffix (``a_png``, ``a_jpg``); a name
+    still taken (by a source called ``a_jpg.png``, or by b.JPG next to b.jpg)
+    gets ``_2``, ``_3``... in name order. Hidden sources (``.x.jpg``) lose
+    the leading dots, so their outputs are not hidden (``x_lf.jpg``).
+    """
+    bases = [p.stem.lstrip(".") or "image" for p in images]
+    counts: dict[str, int] = {}
+    for b in bases:
+        counts[b.casefold()] = counts.get(b.casefold(), 0) + 1
+    stems: list[str | None] = [b if counts[b.casefold()] == 1 else None for b in bases]
+    taken = {s.casefold() for s in stems if s is not None}
     for i, p in enumerate(images):
-        stem = f"{p.stem}_{p.suffix.lstrip('.').lower()}" if p.stem in clash else p.stem
-        out.append(Sample(i, p.name, p, layout.out_name(stem, options.fmt)))
-    return out
+        if stems[i] is not None:
+            continue
+        want = f"{bases[i]}_{p.suffix.lstrip('.').lower()}"
+        stem, n = want, 1
+        while stem.casefold() in taken:
+            n += 1
+            stem = f"{want}_{n}"
+        taken.add(stem.casefold())
+        stems[i] = stem
+    return [s for s in stems if s is not None]
 
 
 def plan_black(count: int, options: GenOptions) -> list[Sample]:

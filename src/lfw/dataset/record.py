@@ -99,7 +99,7 @@ class SampleRecord:
     @classmethod
     def of(cls, sample, files: dict, rendered, options) -> SampleRecord:
         """The record of planned ``sample`` written as ``files`` (the one place records are made)."""
-        from lfw import __version__
+        from lfw.version import __version__
 
         layout = options.output_layout
         return cls(files=files, index=sample.index,

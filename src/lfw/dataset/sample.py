@@ -6,7 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lfw.dataset.plan import GenOptions, Sample
-from lfw.imageio import read_rgb8_and_bytes
+from lfw.io.images import read_rgb8_and_bytes
 from lfw.pipeline import FlareSample, RenderedSample, draw_sample, render_sample
 from lfw.spec import FlareTemplate, sample_seed
 

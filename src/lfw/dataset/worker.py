@@ -8,7 +8,7 @@ from lfw.dataset.outputs import sample_files, write_sample
 from lfw.dataset.plan import GenOptions, Sample
 from lfw.dataset.record import SampleRecord
 from lfw.dataset.sample import render_planned
-from lfw.imageio import ImageReadError
+from lfw.io.images import ImageReadError
 from lfw.spec import FlareTemplate
 
 
@@ -33,7 +33,7 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     Unreadable sources give ``error="unreadable"``; an OSError while writing
     gives ``error="write"`` (files already in place are whole: writes are atomic).
     """
-    from lfw.imagelimits import pixel_limit
+    from lfw.io.limits import pixel_limit
 
     try:
         with pixel_limit(options.max_pixels):

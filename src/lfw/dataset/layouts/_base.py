@@ -4,7 +4,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import ClassVar
 
-from lfw.imageio import encode_rgb
+from lfw.io.images import encode_rgb
 from lfw.options import OptionError
 from lfw.pipeline import RenderRequest
 

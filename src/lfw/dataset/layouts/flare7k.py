@@ -8,7 +8,7 @@ default, as the Flare7K++ loader expects (it crops around the light).
 """
 from __future__ import annotations
 
-from lfw.colorspace import encode_srgb8
+from lfw.color.encode import encode_srgb8
 from lfw.dataset.layouts._base import Layout, image_payload
 from lfw.pipeline import RenderRequest
 

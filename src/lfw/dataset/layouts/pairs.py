@@ -5,19 +5,19 @@
 * ``gt/<stem>.jpg|.png`` the clean source exactly as decoded, at its own
   size: the source file itself (a byte copy) where every decoder reads it
   as those pixels (an 8-bit RGB JPEG or PNG without EXIF rotation:
-  :func:`lfw.imageio.exact_copy_suffix`), else a lossless PNG of the decoded
+  :func:`lfw.io.images.exact_copy_suffix`), else a lossless PNG of the decoded
   pixels; black on black (one compressed PNG, made once per size); with
   ``--gt-light`` the source plus the light-source layer, composited as
   ``input`` (PNG);
 * ``flare/<stem>.png`` the flare layer alone, **16-bit sRGB-encoded** PNG:
-  :func:`lfw.colorspace.encode_srgb16` of the layer (``rint(65535 *
+  :func:`lfw.color.encode.encode_srgb16` of the layer (``rint(65535 *
   linear_to_srgb(clip(flare, 0, 1)))`` in float32, exactly). For
   ``--composite linear``,
   ``input == encode_srgb8(decode_srgb8(gt) + srgb_to_linear(flare / 65535))``
   up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
 * ``mask/<stem>.png`` 8-bit single-channel light-core mask, 255 where the
   flare alone saturates (linear luminance >= 1), else 0; always compressed
-  (its runs deflated, :mod:`lfw.pngruns`; zlib at :data:`MASK_PNG_LEVEL`
+  (its runs deflated, :mod:`lfw.io.pngruns`; zlib at :data:`MASK_PNG_LEVEL`
   where it has too many);
 * ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
   float32 RGB OpenEXR;
@@ -26,9 +26,9 @@
   ``flare/``; where none is clipped their linear sum is the flare.
 
 PNG files (but ``mask/``) are written at ``--png-level``, by default 0:
-stored uncompressed (:mod:`lfw.pngstore`), the flare pass writing the
+stored uncompressed (:mod:`lfw.io.pngstore`), the flare pass writing the
 16-bit codes straight into the file; 1-9 compress them with zlib
-(:func:`lfw.imageio.png_params`: slower, a half to a third of the size).
+(:func:`lfw.io.images.png_params`: slower, a half to a third of the size).
 """
 from __future__ import annotations
 
@@ -36,9 +36,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from lfw.colorspace import encode_srgb16
+from lfw.color.encode import encode_srgb16
 from lfw.dataset.layouts._base import EXTRAS, Layout, image_payload, suffix_of
-from lfw.imageio import encode_bgr, exact_copy_suffix
+from lfw.io.images import encode_bgr, exact_copy_suffix
 from lfw.pipeline import RenderRequest
 
 PAIR_FOLDERS = ("input", "gt", "flare", "mask")
@@ -83,7 +83,7 @@ class Pairs(Layout):
         return (suffix, source_file) if suffix else None
 
     def payloads(self, rendered, options, files):
-        from lfw.exr import encode_exr
+        from lfw.io.exr import encode_exr
 
         out, level = rendered.out, options.png_level
         flare_files: list = []  # flare/ and mask/ files, made in one pass when the first is written
@@ -132,8 +132,8 @@ def _flare_and_mask_files(out, level: int) -> tuple:
 
 
 def _mask_file(mask: np.ndarray):
-    """mask/: its runs deflated (:mod:`lfw.pngruns`), zlib where it is not run-shaped."""
-    from lfw.pngruns import encode_runs_png
+    """mask/: its runs deflated (:mod:`lfw.io.pngruns`), zlib where it is not run-shaped."""
+    from lfw.io.pngruns import encode_runs_png
     data = encode_runs_png(mask)
     return data if data is not None else encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
 

@@ -81,26 +81,11 @@ def _run_locked(template, samples, options, size, workers, scheduler, progress, 
                        kept=len(samples) - len(todo))
     bar = progress(len(samples), report.kept) if progress else None
     start = time.perf_counter()
-    stop = None
     try:
         with MetadataLog(output / LOG_NAME) as log:
             results = run_samples(template, todo, options, size, workers, scheduler)
             try:
-                for result in results:
-                    if result.ok:
-                        try:
-                            log.append(result.record)
-                        except OSError as exc:
-                            stop = f"cannot write {log.path}: {exc.strerror or exc}"
-                            break
-                        report.written += 1
-                    elif result.error == "unreadable":
-                        report.skipped.append(result.message)
-                    else:
-                        stop = result.message
-                        break
-                    if bar is not None:
-                        bar.update(1)
+                stop = _log_results(results, log, report, bar)
             except BrokenProcessPool:
                 stop = ("a worker process died (out of memory? in a script, call lfw from under "
                         "`if __name__ == \"__main__\":`)")
@@ -114,6 +99,24 @@ def _run_locked(template, samples, options, size, workers, scheduler, progress, 
         raise RunStopped(stop, report)
     _sort_log(output / LOG_NAME)
     return report
+
+
+def _log_results(results, log: MetadataLog, report: GenReport, bar) -> str | None:
+    """Log each written sample and count it in ``report``; -> why the run must stop, or None."""
+    for result in results:
+        if result.ok:
+            try:
+                log.append(result.record)
+            except OSError as exc:
+                return f"cannot write {log.path}: {exc.strerror or exc}"
+            report.written += 1
+        elif result.error == "unreadable":
+            report.skipped.append(result.message)
+        else:
+            return result.message
+        if bar is not None:
+            bar.update(1)
+    return None
 
 
 def _sort_log(path: Path) -> None:

@@ -13,7 +13,7 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from lfw.dataset.layouts import LAYOUTS, Layout, get_layout
+from lfw.dataset.layouts import DEFAULT_LAYOUT, LAYOUTS, Layout, get_layout
 from lfw.io.images import IMAGE_SUFFIXES, PNG_LEVELS
 from lfw.options import FlareOptions, OptionError
 
@@ -40,7 +40,7 @@ class GenOptions:
     res_y: int = 1080
     seed: int = 0
     flare: FlareOptions = field(default_factory=FlareOptions)
-    layout: str = "paper"
+    layout: str = DEFAULT_LAYOUT
     fmt: str = "jpg"
     quality: int = 95
     hdr: bool = False
@@ -76,7 +76,7 @@ def parse_png_level(value) -> int | None:
 
 def resolve_layout(layout: str | None, pairs: bool) -> Layout:
     """The layout from ``layout`` and the ``pairs`` shorthand (``pairs=True`` is ``layout="pairs"``)."""
-    name = layout or ("pairs" if pairs else next(iter(LAYOUTS)))
+    name = layout or ("pairs" if pairs else DEFAULT_LAYOUT)
     if pairs and name != "pairs":
         raise OptionError("pairs", f"is {{layout}} pairs; it cannot be combined with {{layout}} {name}")
     return get_layout(name)

@@ -8,7 +8,7 @@ from lfw.dataset.layouts import flare7k, pairs, paper
 from lfw.dataset.layouts._base import EXTRAS, Layout, Payload, image_payload
 from lfw.options import parse_choice
 
-__all__ = ["ALL_FOLDERS", "EXTRAS", "LAYOUTS", "Layout", "Payload", "get_layout", "image_payload"]
+__all__ = ["ALL_FOLDERS", "DEFAULT_LAYOUT", "EXTRAS", "LAYOUTS", "Layout", "Payload", "get_layout", "image_payload"]
 
 #: ``--layout`` name -> layout, the first the default
 LAYOUTS: dict[str, Layout] = {
@@ -17,6 +17,7 @@ LAYOUTS: dict[str, Layout] = {
     "flare7k": flare7k.LAYOUT,
 }
 assert all(name == layout.name for name, layout in LAYOUTS.items()), LAYOUTS
+DEFAULT_LAYOUT = next(iter(LAYOUTS))
 
 #: every folder any layout writes (where killed writes may have left temp files)
 ALL_FOLDERS = tuple(dict.fromkeys(f for layout in LAYOUTS.values() for f in layout.folders))

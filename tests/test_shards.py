@@ -136,3 +136,13 @@ def test_the_docs_webdataset_loader_reads_every_sample(tmp_path, monkeypatch):
             assert raw.dtype == np.uint16
             assert torch.equal(flare, torch.from_numpy(raw[:, :, ::-1].transpose(2, 0, 1).copy()).float() / 65535.0)
             assert mask.shape == (1, 32, 48)
+
+
+def test_the_library_writes_the_same_shards_as_the_cli(tmp_path):
+    from lfw.dataset import generate
+    assert gen("-s", 3, "-o", tmp_path / "cli", "--layout", "webdataset", "--shard-size", 2, *ARGS) == 0
+    report = generate(3, tmp_path / "lib", "default", seed=5, size=(48, 32), layout="webdataset", shard_size=2,
+                      workers=1)
+    assert report.written == 3
+    for name in ("shard-000000.tar", "shard-000001.tar"):
+        assert (tmp_path / "lib" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()

@@ -17,7 +17,7 @@ from lfw.dataset.runner import run_samples
 class RunStopped(OSError):
     """Writing an output failed (disk full, unwritable): the run stopped; ``report`` says what was kept."""
 
-    def __init__(self, message: str, report: "GenReport"):
+    def __init__(self, message: str, report: GenReport):
         super().__init__(message)
         self.report = report
 
@@ -74,40 +74,22 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
 
 
 def _run_locked(template, samples, options, size, workers, scheduler, progress, output) -> GenReport:
-    if options.layout == "webdataset":
-        return _run_webdataset(template, samples, options, size, workers, scheduler, progress)
+    if options.output_layout.sharded:
+        return _run_sharded(template, samples, options, size, workers, scheduler, progress)
     if samples:
         make_folders(output, sample_files(samples[0], options))
     fingerprint = run_fingerprint(template, options, size)
-    todo, kept = prepare_resume(output, samples, options, fingerprint)
+    options = dataclasses.replace(options, run=fingerprint)  # logged by the workers with every sample
+    todo, _ = prepare_resume(output, samples, options, fingerprint)
     report = GenReport(output=output, seed=options.seed, total=len(samples),
                        kept=len(samples) - len(todo))
     bar = progress(len(samples), report.kept) if progress else None
     start = time.perf_counter()
-    stop = None
     try:
         with MetadataLog(output / LOG_NAME) as log:
             results = run_samples(template, todo, options, size, workers, scheduler)
             try:
-                for result in results:
-                    if result.ok:
-                        result.record["run"] = fingerprint
-                        try:
-                            log.append(result.record)
-                        except OSError as exc:
-                            stop = f"cannot write {log.path}: {exc.strerror or exc}"
-                            break
-                        report.written += 1
-                        fades = result.record.get("fades")
-                        if fades and not any(fades):
-                            report.faded += 1
-                    elif result.error == "unreadable":
-                        report.skipped.append(result.message)
-                    else:
-                        stop = result.message
-                        break
-                    if bar is not None:
-                        bar.update(1)
+                stop = _log_results(results, log, report, bar)
             except BrokenProcessPool:
                 stop = ("a worker process died (out of memory? in a script, call lfw from under "
                         "`if __name__ == \"__main__\":`)")
@@ -123,10 +105,36 @@ def _run_locked(template, samples, options, size, workers, scheduler, progress, 
     return report
 
 
-def _run_webdataset(template, samples, options, size, workers, scheduler, progress) -> GenReport:
-    """:func:`run_generation` for ``--layout webdataset`` (:mod:`lfw.dataset.shards`)."""
+def _log_results(results, log: MetadataLog, report: GenReport, bar) -> str | None:
+    """Log each written sample and count it in ``report``; -> why the run must stop, or None."""
+    for result in results:
+        if result.ok:
+            try:
+                log.append(result.record)
+            except OSError as exc:
+                return f"cannot write {log.path}: {exc.strerror or exc}"
+            report.written += 1
+            report.faded += faded(result.record)
+        elif result.error == "unreadable":
+            report.skipped.append(result.message)
+        else:
+            return result.message
+        if bar is not None:
+            bar.update(1)
+    return None
+
+
+def faded(record: dict) -> bool:
+    """True when every light of a logged sample was put out by the border fade (no flare)."""
+    fades = record.get("fades")
+    return bool(fades) and not any(fades)
+
+
+def _run_sharded(template, samples, options, size, workers, scheduler, progress) -> GenReport:
+    """:func:`run_generation` for a layout of tar shards (:mod:`lfw.dataset.shards`)."""
     from lfw.dataset.shards import run_shard_generation
     fingerprint = run_fingerprint(template, options, size)
+    options = dataclasses.replace(options, run=fingerprint)
     report = GenReport(output=Path(options.output), seed=options.seed, total=len(samples))
     stop = run_shard_generation(template, samples, options, size, workers, scheduler, fingerprint, report,
                                 progress)

@@ -69,11 +69,6 @@ def plan_shards(samples: list, shard_size: int) -> list[Shard]:
             for k, start in enumerate(range(0, len(samples), shard_size))]
 
 
-def pairs_options(options):
-    """The run's options as the pairs layout renders them (same files, same bytes)."""
-    return dataclasses.replace(options, layout="pairs", pairs=True)
-
-
 def member_names(files: dict[str, str]) -> dict[str, str]:
     """Pairs role -> tar member (``<key>.<role><suffix>``) of one sample's files."""
     key = Path(files["input"]).stem
@@ -90,13 +85,12 @@ def _add(tar: tarfile.TarFile, name: str, data: bytes) -> None:
 def write_shard(template, shard: Shard, options, size=None) -> ShardResult:
     """Render ``shard``'s samples and write its tar atomically; never raises for bad
     input or a full disk (``error`` says what stopped it; nothing of it is left)."""
+    from lfw.dataset.record import SampleRecord
+    from lfw.dataset.sample import render_planned
     from lfw.io.atomic import Streamed, atomic_write_bytes
-    from lfw.dataset.worker import sample_record
-    from lfw.generate import render_sample
     from lfw.io.images import ImageReadError
     from lfw.io.limits import pixel_limit
 
-    pairs = pairs_options(options)
     result = ShardResult(shard)
 
     def write(f) -> None:
@@ -104,16 +98,16 @@ def write_shard(template, shard: Shard, options, size=None) -> ShardResult:
             for sample in shard.samples:
                 try:
                     with pixel_limit(options.max_pixels):
-                        rendered = render_sample(template, sample, pairs, size)
+                        rendered = render_planned(template, sample, options, size)
                 except ImageReadError as exc:
                     result.skipped.append(str(exc))
                     continue
-                files = sample_files(sample, pairs, rendered.gt_file[0] if rendered.gt_file else ".png")
+                files = sample_files(sample, options, rendered.gt_file[0] if rendered.gt_file else ".png")
                 members = member_names(files)
-                record = sample_record(sample, {r: f"{shard.name}/{m}" for r, m in members.items()}, rendered, options)
+                named = {r: f"{shard.name}/{m}" for r, m in members.items()}
+                record = SampleRecord.of(sample, named, rendered, dataclasses.replace(options, run=None)).to_json()
                 record["shard"], record["key"] = shard.name, Path(members["input"]).name.split(".")[0]
-                record["flare_encoding"] = "srgb16"
-                for (path, payload), role in zip(sample_payloads(Path("."), files, rendered, pairs),
+                for (path, payload), role in zip(sample_payloads(Path("."), files, rendered, options),
                                                  [r for r in files if r != "input"] + ["input"]):
                     data = payload() if callable(payload) else payload
                     _add(tar, members[role], bytes(data))
@@ -208,9 +202,11 @@ def run_shard_generation(template, samples: list, options, size, workers, schedu
     output = Path(options.output)
     output.mkdir(parents=True, exist_ok=True)
     clean_temp_files(output)
-    shards = plan_shards(samples, options.shard_size)
+    from lfw.dataset.layouts.webdataset import SHARD_SIZE
+    shard_size = options.shard_size or SHARD_SIZE
+    shards = plan_shards(samples, shard_size)
     names = hashlib.sha256("\n".join(s.out_name for s in samples).encode("utf-8")).hexdigest()[:16]
-    check_manifest(output, {"fingerprint": fingerprint, "shard_size": options.shard_size,
+    check_manifest(output, {"fingerprint": fingerprint, "shard_size": shard_size,
                             "samples": len(samples), "names": names})
     todo = [s for s in shards if not (output / s.name).is_file()]
     report.kept = sum(len(s.samples) for s in shards if s not in todo)

@@ -147,3 +147,29 @@ def test_presets_list_show_and_convert(tmp_path, capsys):
     legacy = tmp_path / "legacy.json"
     assert main(["convert", "-lf", str(out), "-o", str(legacy), "--legacy"]) == 0
     assert isinstance(json.loads(legacy.read_text()), list)
+
+
+def test_convert_writes_the_shortest_decimal_of_each_float32_value(tmp_path):
+    import re
+
+    import numpy as np
+    from lfw.spec import load_spec, template_to_json
+    out = tmp_path / "delta.json"
+    assert main(["convert", "-lf", "lf_delta", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert "0.4000000059604645" not in text and '"scale_y": 0.4,' in text
+    assert not re.search(r"\d\.\d{10,}", text), "float32 noise left in the file"  # float32: <= 9 digits
+
+    def floats(data):
+        if isinstance(data, float):
+            yield data
+        elif isinstance(data, list):
+            for v in data:
+                yield from floats(v)
+        elif isinstance(data, dict):
+            for v in data.values():
+                yield from floats(v)
+    before = list(floats(template_to_json(load_spec("lf_delta"))))
+    after = list(floats(json.loads(text)))
+    assert len(before) == len(after)
+    assert all(np.float32(a) == np.float32(b) for a, b in zip(before, after))  # the add-on's float32 values

@@ -27,6 +27,7 @@ from tests.conftest import lfw_env, write_json
     (["render", "-lf", "default", "-o", "x.png", "--composite", "lineer"],
      "lfw render: error: argument --composite: invalid choice 'lineer'; did you mean linear?"),
     (["gen", "-s", "8", "-o", "x", "--format=jepg"], "invalid choice 'jepg'; did you mean jpg? (choose from jpg, png)"),
+    (["presets", "shw", "default"], "lfw presets: error: unknown action 'shw'; did you mean show? (choose from list, show)"),
 ])
 def test_misspelt_options_and_commands_name_the_closest_spelling(args, message, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -50,6 +51,9 @@ def test_typo_through_the_real_entry_point_is_one_line_without_traceback(tmp_pat
     ["render", "-lf", "default", "-o", "x.png", "--origin=-5,3"],
     ["composite", "a.png", "b.png", "-o", "c.png", "--", "--not-an-option"],
     ["render", "-lf", "default", "-o", "x.png", "--seed", "-3"],
+    ["presets", "show", "default"],
+    ["presets"],
+    ["composite", "a.png", "b.png", "-o", "c.png", "--mode", "max"],
 ])
 def test_valid_spellings_are_not_typos(args):
     assert find_typo(build_parser(), args) is None
@@ -124,3 +128,22 @@ def test_validate_strict_counts_unknown_keys_as_errors_without_saying_ignored(tm
     captured = capsys.readouterr()
     assert "unknown properties ignored: elements[0] (GLOW).intensty" in captured.err
     assert "OK (1 element: GLOW" in captured.out
+
+
+def test_every_command_help_opens_with_its_one_line_description(capsys):
+    from lfw.cli.typos import subcommands
+    parser = build_parser()
+    listed = {a.dest: a.help for a in parser._subparsers._group_actions[0]._choices_actions}
+    for name in subcommands(parser):
+        with pytest.raises(SystemExit):
+            main([name, "--help"])
+        out = capsys.readouterr().out
+        first = listed.get(name, listed.get("setup"))  # `editor` is setup's alias
+        assert first.split(" (")[0] in " ".join(out.split()), name
+
+
+def test_lfw_editor_is_lfw_setup(capsys):
+    with pytest.raises(SystemExit) as done:
+        main(["editor", "--help"])
+    assert done.value.code == 0
+    assert "compose a flare in the browser editor" in capsys.readouterr().out

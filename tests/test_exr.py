@@ -49,3 +49,12 @@ def test_bad_arrays_are_refused():
         encode_exr(np.zeros((4, 4), np.float32))
     with pytest.raises(ExrError, match="not an OpenEXR file"):
         decode_exr(b"\x89PNG\r\n\x1a\n")
+
+
+def test_decode_exr_reads_a_file_path_as_its_bytes(tmp_path):
+    img = np.random.default_rng(3).random((5, 7, 3), dtype=np.float32)
+    path = tmp_path / "f.exr"
+    path.write_bytes(encode_exr(img))
+    assert np.array_equal(decode_exr(path), img) and np.array_equal(decode_exr(str(path)), img)
+    with pytest.raises(OSError):
+        decode_exr(tmp_path / "missing.exr")

@@ -28,6 +28,11 @@ _LOADED: dict = {}  # loader -> its compiled module, or False when it failed
 _KERNELS: list = []  # (module name, function name, python function, inline) in definition order
 _WARMUPS: list = []  # functions that run each kernel once (register_warmup)
 _UNCACHED = False  # set by rebuild(): kernels defined from now on are compiled afresh, not from the disk cache
+_ANNOUNCED = False  # the first-run compile message has been printed in this process
+
+#: printed (once per process, on stderr) when compiled kernels are loaded with an empty cache
+COMPILE_MESSAGE = ("lfw: compiling the image kernels for this machine (once; later runs load them "
+                   "from the cache)")
 
 
 def off() -> bool:
@@ -42,12 +47,40 @@ def load(loader: Callable):
         return None
     module = _LOADED.get(loader)
     if module is None:
+        if loader is not _numba and _numba_importable():
+            _announce_compile()  # before the import: a compiled half may compile kernels as it loads
         try:
             module = loader()
         except Exception:  # noqa: BLE001 - ImportError, or Numba broken on this platform
             module = False
         _LOADED[loader] = module
     return module or None
+
+
+def _announce_compile() -> None:
+    """Print :data:`COMPILE_MESSAGE` once when Numba's disk cache holds no kernel of lfw yet."""
+    global _ANNOUNCED
+    if _ANNOUNCED or _UNCACHED:
+        return
+    _ANNOUNCED = True
+    if not _cached():
+        print(COMPILE_MESSAGE, file=sys.stderr, flush=True)
+
+
+def _cached() -> bool:
+    """True when Numba's disk cache holds an index of some lfw kernel."""
+    import glob
+    import numba
+    root = numba.config.CACHE_DIR
+    if root:
+        pattern = os.path.join(glob.escape(root), "**", "*.nbi")
+    else:
+        pattern = os.path.join(glob.escape(os.path.dirname(os.path.abspath(__file__))), "**", "__pycache__", "*.nbi")
+    return next(glob.iglob(pattern, recursive=True), None) is not None
+
+
+def _numba_importable() -> bool:
+    return load(_numba) is not None
 
 
 def available() -> bool:

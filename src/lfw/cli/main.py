@@ -33,6 +33,10 @@ def build_parser() -> argparse.ArgumentParser:
     commands.register(sub)
     preview_cmd.register(sub)
     setup_cmd.register(sub)
+    for action in sub._choices_actions:  # `lfw CMD --help` opens with the one line `lfw --help` lists
+        command = sub.choices[action.dest]
+        if not (command.description or "").startswith(action.help):
+            command.description = action.help + (f"\n\n{command.description}" if command.description else "")
     return parser
 
 

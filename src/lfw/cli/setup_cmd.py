@@ -11,7 +11,8 @@ from lfw.cli.common import UsageError, add_size_options, add_spec_option, info, 
 
 
 def register(sub) -> None:
-    p = sub.add_parser("setup", help="compose a flare in the browser editor with live preview")
+    p = sub.add_parser("setup", aliases=["editor"], help="compose a flare in the browser editor with live preview "
+                                                        "(also: lfw editor)")
     add_spec_option(p, default=None)
     add_size_options(p)
     p.add_argument("--save", metavar="PATH",

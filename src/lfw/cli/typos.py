@@ -57,13 +57,25 @@ def _bad_choice(action, value: str) -> str | None:
             f"(choose from {', '.join(choices)})")
 
 
+def _positional(parser: argparse.ArgumentParser, index: int):
+    """The ``index``-th positional argument of ``parser`` (single-valued ones only), or None."""
+    actions = [a for a in parser._actions if not a.option_strings and not isinstance(a, argparse._SubParsersAction)]
+    if index < len(actions) and actions[index].nargs in (None, "?"):
+        return actions[index]
+    return None
+
+
 def find_typo(parser: argparse.ArgumentParser, argv: list[str]) -> tuple[str | None, str] | None:
     """``(command, message)`` for the first unknown sub-command, option or choice in ``argv``, else None."""
     commands = subcommands(parser)
     current, command = parser, None
+    positional, skip = 0, False
     for i, word in enumerate(argv):
         if word == "--":
             break
+        if skip:  # the value of the option before
+            skip = False
+            continue
         if word.startswith("-") and len(word) > 1 and not _VALUE_LIKE.search(word):
             name, eq, glued = word.partition("=")
             options = _options(current)
@@ -77,6 +89,14 @@ def find_typo(parser: argparse.ArgumentParser, argv: list[str]) -> tuple[str | N
                 message = _bad_choice(action, value)
                 if message:
                     return command, message
+            skip = not eq and action is not None and action.nargs != 0
+        elif command is not None:
+            action = _positional(current, positional)
+            positional += 1
+            if action is not None and action.choices and word not in [str(c) for c in action.choices]:
+                choices = [str(c) for c in action.choices]
+                hint = did_you_mean(word, choices, ignore_case=False)
+                return command, f"unknown {action.dest} {word!r}{hint} (choose from {', '.join(choices)})"
         elif command is None and commands:
             if word not in commands:
                 hint = did_you_mean(word, commands, ignore_case=False)

@@ -12,6 +12,7 @@ reader opens them (checked against the OpenEXR 3.5 library).
 """
 from __future__ import annotations
 
+import os
 import struct
 import zlib
 
@@ -134,11 +135,16 @@ def _channels(chlist: bytes) -> list[tuple[str, int]]:
     return out
 
 
-def decode_exr(data: bytes) -> np.ndarray:
-    """OpenEXR bytes -> float32 (H, W, 3) RGB (channels R, G, B; missing ones are 0).
+def decode_exr(data) -> np.ndarray:
+    """OpenEXR bytes, or a file's path -> float32 (H, W, 3) RGB (channels R, G, B;
+    missing ones are 0).
 
-    Raises :class:`ExrError` (a ValueError) for anything it cannot read.
+    Raises :class:`ExrError` (a ValueError) for anything it cannot read, OSError
+    for a file that cannot be opened.
     """
+    if isinstance(data, (str, os.PathLike)):
+        with open(data, "rb") as f:
+            data = f.read()
     try:
         return _decode(bytes(data))
     except ExrError:

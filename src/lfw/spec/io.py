@@ -132,7 +132,28 @@ def _legacy_value(value, key, path):
 
 
 def dumps_spec(template: FlareTemplate, *, legacy: bool = False) -> str:
-    return json.dumps(template_to_json(template, legacy=legacy), indent=2) + "\n"
+    """The spec file's text; numbers stored as float32 (the add-on's files) in their
+    shortest spelling: ``0.4``, not ``0.4000000059604645`` (:func:`short_floats`)."""
+    return json.dumps(short_floats(template_to_json(template, legacy=legacy)), indent=2) + "\n"
+
+
+def short_floats(data):
+    """``data`` (JSON values) with each float that is a float32 number written as the
+    shortest decimal that gives that float32 back (the add-on stores float32);
+    other numbers as they are."""
+    if isinstance(data, float):
+        import numpy as np
+        single = np.float32(data)
+        if np.isfinite(single) and float(single) == data:
+            short = float(str(single))  # NumPy prints the shortest round-trip of a float32
+            if np.float32(short) == single and len(repr(short)) < len(repr(data)):
+                return short
+        return data
+    if isinstance(data, list):
+        return [short_floats(v) for v in data]
+    if isinstance(data, dict):
+        return {k: short_floats(v) for k, v in data.items()}
+    return data
 
 
 def save_spec(template: FlareTemplate, path: str | os.PathLike, *, legacy: bool = False) -> None:

@@ -41,10 +41,16 @@ def help_examples() -> dict[str, list[str]]:
 
 
 def readme_tour() -> list[str]:
+    """The tour's commands in order: ``lfw ...`` and ``cd DIR`` (a line may chain them with ``&&``)."""
     text = README.read_text(encoding="utf-8")
-    block = re.search(r"^## A short tour\s*```bash\n(.*?)```", text, re.M | re.S)
+    block = re.search(r"^## A short tour.*?```bash\n(.*?)```", text, re.M | re.S)
     assert block, "README.md has no '## A short tour' bash block"
-    return [line.split(" #")[0].strip() for line in block.group(1).splitlines() if line.startswith("lfw ")]
+    lines = [line.split(" #")[0].strip() for line in block.group(1).splitlines() if line.startswith("lfw ")]
+    return [part.strip() for line in lines for part in line.split("&&")]
+
+
+#: the Blender (Flares Wizard) reference render the tour compares with, in a clone
+REFERENCE = Path(__file__).resolve().parent / "data" / "lf_basic_512_light_358_154.jpg"
 
 
 def readme_indented_examples() -> list[str]:
@@ -70,6 +76,8 @@ def make_fixtures(folder: Path) -> None:
                                                  {"type": "STREAKS", "streaks_count": 4}]}
     for name in ("my_flare.json", "my_spec.json"):
         write_json(folder / name, spec)
+    (folder / "tests" / "data").mkdir(parents=True)  # a clone's tests/data, for the tour's `cd tour/` lines
+    (folder / "tests" / "data" / REFERENCE.name).write_bytes(REFERENCE.read_bytes())
 
 
 def shrink(argv: list[str], scheduler: str | None) -> list[str]:
@@ -123,6 +131,9 @@ def test_every_example_runs(title, tmp_path, monkeypatch, capsys):
     make_fixtures(tmp_path)
     parser = build_parser()
     for line in BLOCKS[title]:
+        if line.startswith("cd "):
+            monkeypatch.chdir(line[3:].strip())
+            continue
         argv = shlex.split(line)[1:]
         assert find_typo(parser, argv) is None, f"{title}: {line}: {find_typo(parser, argv)}"
         if argv[0] == "setup":  # a server that runs until stopped (the browser test runs it): its inputs load
@@ -148,4 +159,23 @@ def test_every_example_runs(title, tmp_path, monkeypatch, capsys):
         assert code == 0, f"{title}: `{line}` (run as `lfw {' '.join(small)}`) exited {code}: {err}"
         out = output_of(small)
         if out:
-            assert (tmp_path / out).exists(), f"{title}: `{line}` did not write {out}"
+            assert Path(out).exists(), f"{title}: `{line}` did not write {out}"
+
+
+@pytest.mark.slow
+def test_the_tour_runs_as_written_on_a_fresh_clone(tmp_path, monkeypatch, capsys):
+    """Only a clone's tests/data and the files `lfw demo` makes: every line as the README has it."""
+    (tmp_path / "tests" / "data").mkdir(parents=True)
+    (tmp_path / "tests" / "data" / REFERENCE.name).write_bytes(REFERENCE.read_bytes())
+    monkeypatch.chdir(tmp_path)
+    for line in readme_tour():
+        if line.startswith("cd "):
+            monkeypatch.chdir(line[3:].strip())
+            continue
+        code = main(shlex.split(line)[1:])
+        out = capsys.readouterr()
+        assert code == 0, f"`{line}` exited {code}: {out.err}"
+        if line.startswith("lfw compare"):
+            gray_ssim = float(re.search(r"([01]\.\d+)", out.out).group(1))
+            assert gray_ssim > 0.8, out.out  # lfw's render of lf_basic against the add-on's
+    assert len(list(Path("out").glob("*_lf.jpg"))) == 3 and len(list(Path("flares").glob("lf_*.jpg"))) == 100

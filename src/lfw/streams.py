@@ -33,6 +33,7 @@ STREAMS: dict[str, int | None] = {
     "augment.crop": 0xA6A3,         # its background's crop window (key: sample seed)
     "augment.flip": 0xA6A4,         # its background's flips (key: sample seed)
     "epoch.order": 0xE90C,          # EpochSampler's order of an epoch (keys: seed, epoch)
+    "demo.photo": 0xDE30,           # lfw demo's synthetic photos (key: photo number)
     "sensor.scene": 0x5E5C,         # sensor noise field of the scene, gt/ and input/ alike (key: sample seed)
     "sensor.flare": 0x5E5F,         # sensor noise field of the flare's own shot noise (key: sample seed)
 }

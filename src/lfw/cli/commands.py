@@ -1,4 +1,4 @@
-"""Smaller sub-commands: render, composite, compare, presets, convert, validate."""
+"""Smaller sub-commands: render, composite, compare, presets, convert, validate, demo."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -52,6 +52,15 @@ def register(sub) -> None:
     p = sub.add_parser("validate", help="check a spec and report its problems")
     add_spec_option(p, required=True)
     p.set_defaults(func=run_validate)
+
+    p = sub.add_parser("demo", help="write the README tour's files (photos/, photo.jpg, flare_on_black.jpg, "
+                                    "my_flare.json) into a folder",
+                       description="write the README tour's files into FOLDER: photos/ (small synthetic night "
+                                   "streets with lamps), photo.jpg, flare_on_black.jpg (lf_spark on black) and "
+                                   "my_flare.json (the smartphone_night preset); files already there are kept. "
+                                   "All are made by lfw (no download, no other licence).")
+    p.add_argument("folder", nargs="?", default=".", help="where to write them (default: here)")
+    p.set_defaults(func=run_demo)
 
 
 def run_render(args) -> int:
@@ -167,6 +176,14 @@ def run_convert(args) -> int:
     template = load_template(args.lf_params, args.strict)
     save_spec(template, args.output, legacy=args.legacy)
     print(f"wrote {args.output} ({'legacy list' if args.legacy else 'object'} form)")
+    return 0
+
+
+def run_demo(args) -> int:
+    from lfw.demo import write_demo
+    written = write_demo(Path(args.folder))
+    print(f"wrote {len(written)} file{'s' * (len(written) != 1)} to {args.folder}"
+          + (": " + ", ".join(str(p.relative_to(args.folder)) for p in written) if written else " (all there already)"))
     return 0
 
 

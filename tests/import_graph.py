@@ -91,7 +91,7 @@ LAYERS = (
     ("lfw.render",),
     ("lfw.spec", "lfw.sensor"),
     ("lfw.lamps", "lfw.lights", "lfw.pairs_pass", "lfw._pairs_pass_nb"),
-    ("lfw.pipeline", "lfw.options", "lfw.generate", "lfw.preview", "lfw.compare", "lfw.dataset", "lfw.augment"),
+    ("lfw.pipeline", "lfw.options", "lfw.generate", "lfw.preview", "lfw.compare", "lfw.dataset", "lfw.augment", "lfw.demo"),
     ("lfw.torch", "lfw.albumentations", "lfw.editor", "lfw.cli"),
 )
 

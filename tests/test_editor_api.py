@@ -286,3 +286,16 @@ def test_lens_paths_from_the_browser_are_refused_and_builtin_lenses_render(env):
     ok = {"elements": [{"type": "LENS_GHOSTS", "lens": "double-gauss", "f_number": 2.8, "aperture_blades": 6}]}
     r = client.post("/api/preview", json={"spec": ok, "width": 320})
     assert r.status_code == 200 and r.content[:2] == b"\xff\xd8"
+
+
+def test_the_editor_script_parses(tmp_path):
+    """app.js is valid JavaScript (node --check), where node is installed."""
+    import shutil
+    import subprocess
+    from pathlib import Path
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("node is not installed")
+    script = Path(__file__).resolve().parents[1] / "src" / "lfw" / "editor" / "static" / "app.js"
+    run = subprocess.run([node, "--check", str(script)], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr

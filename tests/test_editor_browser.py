@@ -231,3 +231,33 @@ def test_properties_an_element_ignores_are_kept_and_named_not_shown(tmp_path):
         saved = json.loads(save.read_text())
         element = (saved if isinstance(saved, list) else saved["elements"])[0]
         assert element["position"] == 0.5 and element["light_falloff"] == 3
+
+
+def test_a_set_of_choices_is_edited_as_a_list(tmp_path):
+    """{"choice": [...]} of a number shows one row per value (not JSON text): add, edit, remove, save."""
+    sync_api = pytest.importorskip("playwright.sync_api")
+    spec = tmp_path / "choices.json"
+    spec.write_text(json.dumps({"elements": [{"type": "STREAKS", "streaks_count": {"choice": [4, 6, 8]}}]}))
+    for url, save in _serve(tmp_path, str(spec)):
+        with sync_api.sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+            page = browser.new_page(viewport={"width": 1400, "height": 900})
+            errors = []
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.goto(url)
+            page.wait_for_selector("#preview[data-seq]")
+            row = '[data-key="e0.streaks_count"]'
+            assert page.locator(row + " textarea").count() == 0
+            assert page.locator(row + " .choice-row").count() == 3
+            page.click(row + " .add-choice")
+            assert page.locator(row + " .choice-row").count() == 4
+            page.locator(row + " .choice-row input.num").nth(3).fill("12")
+            page.locator(row + " .choice-row button").nth(0).click()
+            assert page.evaluate("() => window.lfwEditor.S.spec.elements[0].streaks_count") == {"choice": [6, 8, 12]}
+            page.wait_for_function(IDLE)
+            page.click("#save-btn")
+            page.wait_for_selector("#status.ok")
+            browser.close()
+        assert not errors, errors
+        saved = json.loads(save.read_text())
+        assert saved["elements"][0]["streaks_count"] == {"choice": [6, 8, 12]}

@@ -270,8 +270,33 @@ function lensSelect(prop, raw, set) {
   return sel;
 }
 
+/* a set of choices {choice: [...]}: one row per value (number or enum), removable, and "+ value" */
+function choicesOf(v) {
+  return v && typeof v === "object" && !Array.isArray(v) && Array.isArray(v.choice) && v.choice.length &&
+    v.choice.every(isNum) ? v.choice.slice() : null;
+}
+
+function choiceControl(prop, options, set) {
+  const cur = options.slice();
+  const put = () => set({ choice: cur.slice() });
+  const rows = cur.map((v, i) => {
+    const edit = prop.kind === "enum" ? enumSelect(prop, v, (x) => { cur[i] = x; put(); })
+      : sliderNum(prop, v, (x) => { cur[i] = prop.kind === "int" ? Math.round(x) : x; put(); }, "choice");
+    const drop = el("button", { class: "mini", text: "✕", title: "remove this value", "aria-label": "remove " + fmt(v),
+      onclick: () => { cur.splice(i, 1); put(); rebuildProps(); } });
+    if (cur.length < 2) drop.disabled = true;
+    return el("div", { class: "choice-row" }, edit, drop);
+  });
+  const add = el("button", { class: "mini add-choice", text: "+ value", title: "add a value to choose from",
+    onclick: () => { cur.push(cur[cur.length - 1]); put(); rebuildProps(); } });
+  return el("div", { class: "choices", "aria-label": prop.name + ": one of" },
+    el("span", { class: "tag", text: "one of" }), ...rows, add);
+}
+
 function numericControl(prop, raw, set) {
   const value = raw === undefined ? prop.default : raw;
+  const options = choicesOf(value);
+  if (options) return choiceControl(prop, options, set);
   const range = rangeOf(value);
   const rangeKey = prop.kind === "float" ? "uniform" : "randint";
   if (range) {
@@ -297,6 +322,8 @@ function numericControl(prop, raw, set) {
 
 function toggleNumericRange(prop, raw) {
   const value = raw === undefined ? prop.default : raw;
+  const options = choicesOf(value);
+  if (options) return options[0];
   const range = rangeOf(value);
   if (range) return prop.kind === "float" ? (range[0] + range[1]) / 2 : range[0];
   if (prop.kind === "bool") return { randint: [0, 1] };
@@ -455,7 +482,7 @@ function isRanged(prop, raw) {
   const value = raw === undefined ? prop.default : raw;
   if (prop.kind === "color") { const c = colorParts(value); return !!(c && c.range); }
   if (prop.kind === "texture") { const n = textureNames(value); return !!(value && value.choice) || (!!n && n.length > 1); }
-  return !!rangeOf(value);
+  return !!rangeOf(value) || !!choicesOf(value);
 }
 
 function toggleRange(prop, raw) {

@@ -73,6 +73,7 @@ sys.exit(main(sys.argv[1:]))
 """
 
 
+@pytest.mark.slow
 def test_a_killed_run_resumes_to_the_same_bytes(tmp_path):
     common = ["gen", "-s", "8", "--layout", "webdataset", "--shard-size", "2", "--workers", "1", *ARGS]
     assert main([*common[:2], *common[2:], "-o", str(tmp_path / "whole")]) == 0

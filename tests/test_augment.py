@@ -40,7 +40,7 @@ def test_gamma_items_decode_to_a_linear_sum_and_carry_their_gamma():
     gammas = []
     for i in range(3):
         item = ds[i]
-        assert set(item) == {"lq", "gt", "flare", "mask", "gamma"}
+        assert set(item) == {"lq", "gt", "flare", "gamma"}  # as the official loader with mask_type: ~
         g = item["gamma"]
         gammas.append(g)
         assert 1.8 <= g <= 2.2

@@ -118,7 +118,8 @@ class FlareDataset(Dataset):
     augment : an :class:`lfw.augment.Augment` (gamma, gain, noise, crop, flips, mask
         type); :meth:`lfw.augment.Augment.flare7k` has the official loader's values.
     keys : ``"lfw"`` (``flared``, ``clean``, ``flare``, ``mask``) or ``"flare7k"`` (the
-        official loader's ``lq``, ``gt``, ``flare``, ``mask``, ``gamma``; needs a gamma).
+        official loader's ``lq``, ``gt``, ``flare``, ``gamma``, and ``mask`` with an official
+        mask type; needs a gamma).
     light_info : add ``light_xy`` (L, 2: each light's centre, px, x right, y down) and
         ``light_radius`` (L: its saturated core's radius, px, 0 where none), L the most
         lights per sample, rows past the sample's lights NaN.
@@ -274,8 +275,10 @@ class FlareDataset(Dataset):
         if gamma is not None:
             item["gamma"] = gamma
         self._add_layers(item, rendered, gamma)
-        if self.keys == "flare7k":
+        if self.keys == "flare7k":  # as the official loader: a mask only for a mask type
             item["lq"], item["gt"] = item.pop("flared"), item.pop("clean")
+            if aug.mask == "core":
+                del item["mask"]
         item["_source"] = light
         return item
 

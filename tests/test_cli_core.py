@@ -135,6 +135,16 @@ def test_composite_and_compare_commands(tmp_path, capsys):
     assert "sizes must match" in capsys.readouterr().err
 
 
+def test_compare_without_scikit_image_says_which_extra_to_install(tmp_path, monkeypatch, capsys):
+    image = write_photo(tmp_path / "a.png", 16, 12)
+    monkeypatch.setitem(sys.modules, "skimage", None)  # as if scikit-image were not installed
+    monkeypatch.setitem(sys.modules, "skimage.metrics", None)
+    monkeypatch.delitem(sys.modules, "lfw.compare", raising=False)
+    assert main(["compare", str(image), str(image)]) == 2
+    err = capsys.readouterr().err
+    assert "lfw compare: error:" in err and "pip install 'lfw[compare]'" in err and "Traceback" not in err
+
+
 def test_presets_list_show_and_convert(tmp_path, capsys):
     assert main(["presets"]) == 0
     lines = capsys.readouterr().out.splitlines()

@@ -76,7 +76,7 @@ def test_layout_is_a_frozen_dataclass_of_plain_numbers(etype):
 
 @pytest.mark.parametrize("etype", TYPES)
 def test_draw_reads_only_the_layout_and_is_pure(etype):
-    el = element(etype)
+    el = dict(element(etype))  # a plain, clearable copy of the sampled (frozen) parameters
     ctx = context()
     layout = ELEMENT_MODULES[etype].layout(el, ctx)
     kept = {f.name: np.copy(v) if isinstance(v := getattr(layout, f.name), np.ndarray) else v

@@ -14,9 +14,10 @@ from lfw import SpecError, load_spec, render_flare, sample_spec
 from lfw.cli.main import main
 from lfw.optics.lens import LensError, load_lens_file
 from lfw.render.elements import streaks
+from lfw.render.backend import CPU
 from lfw.render.elements.image import feathered_texture
 from lfw.spec import FlareSpec, loads_spec, parse_spec
-from lfw.spec.files import MAX_SPEC_BYTES
+from lfw.io.textfiles import MAX_SPEC_BYTES
 from lfw.spec.properties import MAX_ELEMENTS, POSITION_LIMIT, SEED_MAX
 from lfw.textures import TextureError
 from lfw.textures.library import load_texture
@@ -227,7 +228,7 @@ def test_the_element_count_is_capped_and_problems_listed_are_capped():
 
 def test_a_wide_feather_blurs_a_reduced_texture_with_the_same_result():
     tex = load_texture("Glow.jpg")
-    fast, growth = feathered_texture("Glow.jpg", 0, 20.0)
+    fast, growth = feathered_texture(CPU, "Glow.jpg", 0, 20.0)
     assert max(fast.shape) < max(tex.shape)  # the wide blur ran on a smaller copy
     sigma = 0.2 * tex.shape[1]  # the reference: the full texture blurred directly
     pad = int(math.ceil(3 * sigma))

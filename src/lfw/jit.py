@@ -18,6 +18,8 @@ import tempfile
 from contextlib import contextmanager
 from typing import Callable
 
+import numpy as np
+
 #: Samples per worker from which a run loads the compiled kernels: loading
 #: Numba costs a fraction of a second a process, the kernels save tens of ms a
 #: 1080p image. Both paths give the same bytes.
@@ -122,3 +124,12 @@ def warm() -> bool:
     for fn in list(_WARMUPS):
         fn()
     return True
+
+
+def plane(x, shape, dtype=None) -> np.ndarray:
+    """``x`` as a writable C-contiguous array of ``shape`` (broadcast and copied only
+    when needed): one array type a kernel argument, so one compiled signature."""
+    x = np.asarray(x, dtype)
+    if x.shape == tuple(shape) and x.flags.writeable:
+        return np.ascontiguousarray(x)
+    return np.array(np.broadcast_to(x, shape), order="C")

@@ -132,7 +132,11 @@ def run_composite(args) -> int:
 
 
 def run_compare(args) -> int:
-    from lfw.compare import color_ssim, gray_ssim, psnr
+    try:
+        from lfw.compare import color_ssim, gray_ssim, psnr
+    except ImportError as exc:
+        raise UsageError(f"`lfw compare` needs the 'compare' extras ({exc.name} is missing): "
+                         "pip install 'lfw[compare]'") from None
     from lfw.io.images import read_rgb8
     a, b = read_rgb8(args.a), read_rgb8(args.b)
     if a.shape != b.shape:

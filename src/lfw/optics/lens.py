@@ -24,8 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
-from lfw.spec.files import read_text_file
-from lfw.spec.model import SpecError
+from lfw.errors import SpecError
+from lfw.io.textfiles import read_text_file
 
 D_LINE_NM = 587.6
 F_LINE_NM = 486.1

@@ -11,32 +11,22 @@ from __future__ import annotations
 
 import math
 
-import cv2
 import numpy as np
 
 from lfw.bufferpool import scratch
-from lfw.render.canvas_pass import canvas_pass
+from lfw.render.backend import CPU
 from lfw.render.frame import Frame
-
-LEVELS = (1, 2, 4, 8)
-
-
-class Region:
-    """A window of one buffer level: ``pixels`` (a view to add into) and the
-    full-resolution pixel coordinates of its sample centres (``xs`` columns,
-    ``ys`` rows, 1-D)."""
-
-    def __init__(self, pixels: np.ndarray, xs: np.ndarray, ys: np.ndarray, factor: int):
-        self.pixels, self.xs, self.ys, self.factor = pixels, xs, ys, factor
-
-    @property
-    def empty(self) -> bool:
-        return self.pixels.size == 0
+from lfw.render.levels import LEVELS, Region
+from lfw.render.protocol import Backend
 
 
 class Canvas:
-    def __init__(self, frame: Frame):
+    """The buffers of one render, and the backend (:class:`lfw.render.protocol.Backend`)
+    every pixel operation on them goes through."""
+
+    def __init__(self, frame: Frame, backend: Backend = CPU):
         self.frame = frame
+        self.backend = backend
         self._buffers: dict[int, np.ndarray] = {}
         self._patches: list[tuple[int, int, np.ndarray]] = []  # full-resolution (row, col, pixels)
         self._boxes: dict[int, list[int]] = {}  # level -> [i0, i1, j0, j1] touched (level pixels)
@@ -76,10 +66,10 @@ class Canvas:
         xs = (np.arange(j0, j1, dtype=np.float32) + 0.5) * factor
         ys = (np.arange(i0, i1, dtype=np.float32) + 0.5) * factor
         if j1 == j0 or i1 == i0:  # off the frame: no level is made, so the others' pixels stay as they are
-            return Region(np.zeros((i1 - i0, j1 - j0, 3), np.float32), xs, ys, factor)
+            return Region(np.zeros((i1 - i0, j1 - j0, 3), np.float32), xs, ys, factor, self.backend)
         box = self._boxes.setdefault(factor, [i0, i1, j0, j1])
         box[:] = min(box[0], i0), max(box[1], i1), min(box[2], j0), max(box[3], j1)
-        return Region(self._buffer(factor)[i0:i1, j0:j1], xs, ys, factor)
+        return Region(self._buffer(factor)[i0:i1, j0:j1], xs, ys, factor, self.backend)
 
     def _patch(self, x0, y0, x1, y1) -> Region:
         W, H = self.frame.width, self.frame.height
@@ -91,7 +81,7 @@ class Canvas:
             self._patches.append((i0, j0, pixels))
         xs = np.arange(j0, j1, dtype=np.float32) + 0.5
         ys = np.arange(i0, i1, dtype=np.float32) + 0.5
-        return Region(pixels, xs, ys, 1)
+        return Region(pixels, xs, ys, 1, self.backend)
 
     def whole(self, factor: int) -> Region:
         return self.region(factor, 0, 0, self.frame.width, self.frame.height)
@@ -132,7 +122,8 @@ class Canvas:
 
     def _final_pass(self, mode: str, target: np.ndarray | None = None) -> np.ndarray:
         coarse, factor, box, patches = self.pass_inputs()
-        return canvas_pass(coarse, factor, box, patches, self.frame.width, self.frame.height, mode, target)
+        return self.backend.canvas_pass(coarse, factor, box, patches, self.frame.width, self.frame.height, mode,
+                                        target)
 
     def _coarse_sum(self) -> tuple[np.ndarray | None, int]:
         """All coarse levels added into the finest one present, and its factor
@@ -142,7 +133,7 @@ class Canvas:
             buf = self._buffers[factor]
             if acc is not None:
                 up = self._upsample(acc, acc_factor, factor)
-                acc = cv2.add(up, buf, dst=scratch(f"sum{factor}", buf.shape, np.float32))
+                acc = self.backend.add(up, buf, dst=scratch(f"sum{factor}", buf.shape, np.float32))
             else:
                 acc = buf
             acc_factor = factor
@@ -166,5 +157,5 @@ class Canvas:
         w = math.ceil(self.frame.width / dst)
         r = src // dst
         up = scratch(f"up{dst}", (acc.shape[0] * r, acc.shape[1] * r, 3), np.float32)
-        cv2.resize(acc, (acc.shape[1] * r, acc.shape[0] * r), dst=up, interpolation=cv2.INTER_LINEAR)
+        self.backend.resize(acc, acc.shape[1] * r, acc.shape[0] * r, dst=up)
         return up if up.shape[:2] == (h, w) else up[:h, :w]

@@ -39,15 +39,6 @@ def add_rgb(pixels: np.ndarray, value, rgb) -> None:
             pixels[..., ch] += value * gains[ch]
 
 
-def plane(x, shape, dtype=None) -> np.ndarray:
-    """``x`` as a writable C-contiguous array of ``shape`` (broadcast and copied only
-    when needed): one array type a kernel argument, so one compiled signature."""
-    x = np.asarray(x, dtype)
-    if x.shape == tuple(shape) and x.flags.writeable:
-        return np.ascontiguousarray(x)
-    return np.array(np.broadcast_to(x, shape), order="C")
-
-
 def table_product_sum(index_a: np.ndarray, index_b: np.ndarray, tables_a, tables_b) -> np.ndarray:
     """``sum_t tables_a[t][index_a] * tables_b[t][index_b]``, float32, summed in order
     from 0 (a sum of separable terms, each two 1-D table look-ups per value):
@@ -61,7 +52,7 @@ def table_product_sum(index_a: np.ndarray, index_b: np.ndarray, tables_a, tables
         ta = np.ascontiguousarray(np.stack([np.asarray(t, np.float32) for t in tables_a]))
         tb = np.ascontiguousarray(np.stack([np.asarray(t, np.float32) for t in tables_b]))
         out = np.empty(shape, np.float32)
-        k.table_product_sum(plane(index_a, shape).reshape(-1), plane(index_b, shape).reshape(-1), ta, tb,
+        k.table_product_sum(jit.plane(index_a, shape).reshape(-1), jit.plane(index_b, shape).reshape(-1), ta, tb,
                             out.reshape(-1))
         return out
     total = np.zeros(shape, np.float32)

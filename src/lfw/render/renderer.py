@@ -2,19 +2,21 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Sequence
 
 import numpy as np
 
+from lfw.errors import SpecError
 from lfw.io.limits import check_output_size
 from lfw.render.canvas import Canvas
 from lfw.render.context import FlareContext, border_fade
 from lfw.render.elements import COMPONENTS, ELEMENT_COMPONENTS, ELEMENT_RENDERERS
 from lfw.render.frame import Frame
-from lfw.spec.model import FlareSpec, SpecError
+from lfw.render.protocol import ConcreteSpec
 
 
-def render_flare(spec: FlareSpec, width: int, height: int, light_px: tuple[float, float]) -> np.ndarray:
+def render_flare(spec: ConcreteSpec, width: int, height: int, light_px: tuple[float, float]) -> np.ndarray:
     """Render one flare.
 
     Parameters
@@ -31,7 +33,7 @@ def render_flare(spec: FlareSpec, width: int, height: int, light_px: tuple[float
     return render_flares([(spec, light_px)], width, height)
 
 
-def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int, height: int) -> np.ndarray:
+def render_flares(flares: Sequence[tuple[ConcreteSpec, tuple[float, float]]], width: int, height: int) -> np.ndarray:
     """Several flares (each a concrete spec and its light position) added together."""
     out = render_canvas(flares, width, height).result()
     if not np.isfinite(out).all():  # finite levels can still overflow when added
@@ -39,7 +41,7 @@ def render_flares(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width
     return out
 
 
-def render_canvas(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int, height: int) -> Canvas:
+def render_canvas(flares: Sequence[tuple[ConcreteSpec, tuple[float, float]]], width: int, height: int) -> Canvas:
     """The flares drawn into a :class:`Canvas`, before the last pass: then
     ``result()`` (float32 layer), ``composite_onto(image)`` or ``encode_srgb8()``.
     SpecError (naming the element) when any level holds NaN or infinity."""
@@ -62,7 +64,7 @@ def _non_finite_culprit(flares, frame: Frame) -> str:
     for k, (spec, light_px) in enumerate(flares):
         for i, element in enumerate(spec.elements):
             canvas = Canvas(frame)
-            _render_into(canvas, FlareSpec(globals=spec.globals, elements=[element]), frame, light_px)
+            _render_into(canvas, replace(spec, elements=[element]), frame, light_px)
             if not np.isfinite(canvas.result()).all():
                 where = f"light {k}: " if len(flares) > 1 else ""
                 return (f"{where}elements[{i}] ({element['type']}): the renderer produced NaN or infinite "
@@ -70,13 +72,13 @@ def _non_finite_culprit(flares, frame: Frame) -> str:
     return "the renderer produced NaN or infinite values (the sum overflowed); lower the intensities"
 
 
-def _context(spec: FlareSpec, frame: Frame, light_px) -> FlareContext:
+def _context(spec: ConcreteSpec, frame: Frame, light_px) -> FlareContext:
     g = spec.globals
     return FlareContext(frame=frame, light_px=(float(light_px[0]), float(light_px[1])),
                         color=tuple(g["color"][:3]), scale=g["scale"], intensity=g["intensity"])
 
 
-def light_fade(spec: FlareSpec, width: int, height: int, light_px: tuple[float, float]) -> float:
+def light_fade(spec: ConcreteSpec, width: int, height: int, light_px: tuple[float, float]) -> float:
     """Brightness factor of a flare from its light's place: 1 inside the frame, falling
     to 0 ``border_distance`` units outside it (the add-on's border fade, ``detect_borders``)."""
     g = spec.globals
@@ -84,7 +86,7 @@ def light_fade(spec: FlareSpec, width: int, height: int, light_px: tuple[float, 
     return border_fade(ctx, bool(g["detect_borders"]), g["border_distance"])
 
 
-def render_flare_layers(spec: FlareSpec, width: int, height: int,
+def render_flare_layers(spec: ConcreteSpec, width: int, height: int,
                         light_px: tuple[float, float]) -> dict[str, np.ndarray]:
     """One flare split by component: ``{"source", "scattering", "reflective"}`` ->
     float32 (height, width, 3) linear-light HDR layers, >= 0, whose sum is
@@ -92,7 +94,7 @@ def render_flare_layers(spec: FlareSpec, width: int, height: int,
     return render_flares_layers([(spec, light_px)], width, height)
 
 
-def render_flares_layers(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width: int,
+def render_flares_layers(flares: Sequence[tuple[ConcreteSpec, tuple[float, float]]], width: int,
                          height: int) -> dict[str, np.ndarray]:
     """Several flares added together, split by component (see :func:`render_flare_layers`).
 
@@ -130,7 +132,7 @@ def sum_layers(layers: dict[str, np.ndarray]) -> np.ndarray:
     return total
 
 
-def _render_into(canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
+def _render_into(canvas, spec: ConcreteSpec, frame: Frame, light_px) -> None:
     """Add one flare's elements into ``canvas`` (one Canvas, or a dict component -> Canvas)."""
     g = spec.globals
     ctx = _context(spec, frame, light_px)

@@ -4,12 +4,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 
-from lfw.textures import load_texture, texture_mip
-from lfw.textures.library import poly_parts, ghost_texture, ghost_texture_mip
-from lfw.textures.procedural import SOFTNESS
+from lfw.render.levels import Region
+from lfw.render.protocol import Surface
+from lfw.textures.procedural import SOFTNESS, poly_parts
 
 
 def _edge_softness(name: str) -> float:
@@ -19,7 +18,7 @@ def _edge_softness(name: str) -> float:
     return SOFTNESS.get(parts[1], 0.5)
 
 
-def warp_texture(tex: np.ndarray, region, center_px, rx_px: float, ry_px: float, rotation: float) -> np.ndarray:
+def warp_texture(tex: np.ndarray, region: Region, center_px, rx_px: float, ry_px: float, rotation: float) -> np.ndarray:
     """Texture mapped onto an ellipse (radii px, rotation radians) sampled on a region's grid.
 
     The texture's square covers [-r, r] in both axes around ``center_px``
@@ -40,7 +39,7 @@ def warp_texture(tex: np.ndarray, region, center_px, rx_px: float, ry_px: float,
     t_idx = a_l @ np.array([0.5, 0.5]) + t_l
     m = np.hstack([a_l, t_idx[:, None]]).astype(np.float64)
     h, w = region.pixels.shape[:2]
-    return cv2.warpAffine(tex, m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    return region.backend.warp(tex, m, w, h)
 
 
 SAMPLES = 3  # canvas samples across the sprite's softest edge
@@ -85,13 +84,13 @@ def sprite_layout(texture: str, center_px, radii_px, rotation: float, rgb: np.nd
                         softness=softness, rim=rim)
 
 
-def draw_sprite(sprite: SpriteLayout, canvas) -> None:
+def draw_sprite(sprite: SpriteLayout, canvas: Surface) -> None:
     """Add ``texture * rgb`` on the sprite's ellipse into the canvas."""
     texture, (rx, ry), rotation = sprite.texture, sprite.radii_px, sprite.rotation
     softness, rim = sprite.softness, sprite.rim
     soft = _edge_softness(texture)
     if softness > 0 or rim > 0:
-        base, extent = ghost_texture(texture, softness, rim)
+        base, extent = canvas.backend.ghost_texture(texture, softness, rim)
         rx, ry = rx * extent, ry * extent
         soft = max(soft, softness / extent)
     else:
@@ -107,10 +106,12 @@ def draw_sprite(sprite: SpriteLayout, canvas) -> None:
         return
     target = 2 * max(rx, ry) / factor
     level = 0
-    shape = (base if base is not None else load_texture(texture)).shape
+    shape = (base if base is not None else canvas.backend.texture(texture)).shape
     while shape[0] / 2 ** (level + 1) >= 2 * target and level < 6:
         level += 1
-    tex = texture_mip(texture, level) if base is None else ghost_texture_mip(texture, softness, rim, level)
+    backend = canvas.backend
+    tex = (backend.texture_mip(texture, level) if base is None
+           else backend.ghost_texture_mip(texture, softness, rim, level))
     warped = warp_texture(tex, region, sprite.center, rx, ry, rotation)
     rgb = sprite.rgb.astype(np.float32)
     if warped.ndim == 2:

@@ -3,34 +3,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
-
-MAX_PROBLEMS_SHOWN = 20
-
-
-class SpecError(ValueError):
-    """A spec is invalid. ``problems`` lists every ``path: message`` found.
-
-    ``problems`` may also be one message (a string). The text lists at most
-    :data:`MAX_PROBLEMS_SHOWN` problems (a hostile file can hold millions).
-    """
-
-    def __init__(self, problems: list[str] | str, source: str | None = None, *, warnings=()):
-        self.problems = [problems] if isinstance(problems, str) else list(problems)
-        self.source = source
-        self.warnings = list(warnings)  # what would only have been a warning, shown with the errors
-        where = f"{source}: " if source else ""
-        if len(self.problems) == 1:
-            text = where + self.problems[0]
-        else:
-            shown = self.problems[:MAX_PROBLEMS_SHOWN]
-            more = len(self.problems) - len(shown)
-            text = where + f"{len(self.problems)} problems:\n  " + "\n  ".join(shown)
-            if more:
-                text += f"\n  ... and {more} more"
-        text += "".join(f"\n  warning: {w}" for w in self.warnings[:MAX_PROBLEMS_SHOWN])
-        super().__init__(text)
+from lfw.errors import MAX_PROBLEMS_SHOWN, SpecError  # noqa: F401 - the spec's error, re-exported
 
 
 @dataclass
@@ -72,12 +47,14 @@ class FlareSpec:
     """A concrete flare: every property of every element has one value.
 
     ``globals``: color (linear RGB tuple), scale, intensity, detect_borders,
-    border_distance. ``elements``: full property dicts including ``type``.
+    border_distance. ``elements``: every property of each, with ``type``:
+    :class:`lfw.spec.params.ElementParams` (frozen, typed, a read-only mapping) from
+    :func:`lfw.spec.sample_spec`, or plain dicts.
     Colours are linear RGB 3-tuples; textures are names or absolute paths.
     """
 
     globals: dict[str, Any]
-    elements: list[dict[str, Any]]
+    elements: list[Mapping[str, Any]]
 
     def to_json(self) -> dict:
         def conv(v):

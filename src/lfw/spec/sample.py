@@ -11,6 +11,7 @@ import zlib
 import numpy as np
 
 from lfw.spec.model import FlareSpec, FlareTemplate
+from lfw.spec.params import element_params
 from lfw.spec.parse import resolve_texture_path
 from lfw.spec.properties import GLOBAL, element_props
 from lfw.spec.values import HSV, RGB, Choice, is_random, sample_value
@@ -67,7 +68,7 @@ def sample_spec(template: FlareTemplate, seed: int) -> FlareSpec:
             if prop.kind == "float":
                 v = float(v)
             out[name] = v
-        elements.append(out)
+        elements.append(element_params(out))
     return FlareSpec(globals=g, elements=elements)
 
 

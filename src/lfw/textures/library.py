@@ -1,17 +1,16 @@
 """Texture lookup by name: built-in procedural textures or user image files."""
 from __future__ import annotations
 
-import re
 from functools import lru_cache
 from pathlib import Path
 
 import cv2
 import numpy as np
 
-from lfw.spec.model import SpecError
+from lfw.errors import SpecError
 from lfw.textures import dirt, procedural
+from lfw.textures.procedural import poly_parts
 
-_POLY = re.compile(r"^poly_([a-z]+)_smt(\d)\.png$", re.IGNORECASE)
 
 BUILTIN_TEXTURES = tuple(
     [f"Poly_{shape}_smt{k}.png" for shape in procedural.POLYGON_SIDES for k in range(3)]
@@ -21,14 +20,6 @@ BUILTIN_TEXTURES = tuple(
 
 class TextureError(SpecError):
     """A texture could not be found or read (a spec problem: the spec names it)."""
-
-
-def poly_parts(name: str):
-    """(sides, smoothness) of a built-in polygon texture name (``Poly_hexagon_smt1.png``), or None."""
-    m = _POLY.match(name)
-    if m and m.group(1).lower() in procedural.POLYGON_SIDES and int(m.group(2)) in procedural.SOFTNESS:
-        return procedural.POLYGON_SIDES[m.group(1).lower()], int(m.group(2))
-    return None
 
 
 def is_builtin_texture(name: str) -> bool:

@@ -4,6 +4,8 @@ Shapes are signed distances evaluated on a pixel grid and anti-aliased once.
 """
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 POLYGON_SIDES = {
@@ -13,6 +15,17 @@ POLYGON_SIDES = {
 
 # Edge softness per smt level: width of the edge ramp as a fraction of the radius.
 SOFTNESS = {0: 0.0, 1: 0.18, 2: 0.5, 3: 0.8}
+
+
+_POLY = re.compile(r"^poly_([a-z]+)_smt(\d)\.png$", re.IGNORECASE)
+
+
+def poly_parts(name: str):
+    """(sides, smoothness) of a built-in polygon texture name (``Poly_hexagon_smt1.png``), or None."""
+    m = _POLY.match(name)
+    if m and m.group(1).lower() in POLYGON_SIDES and int(m.group(2)) in SOFTNESS:
+        return POLYGON_SIDES[m.group(1).lower()], int(m.group(2))
+    return None
 
 
 def unit_grid(size: int) -> tuple[np.ndarray, np.ndarray]:

@@ -19,16 +19,20 @@ Each module declares its type completely:
   (per-type changes to a shared property's declaration: doc, ``needs``, ``ui``).
 
 :mod:`lfw.spec.properties` builds the property table from these. Adding a
-type is one new module and one line in :data:`ELEMENT_MODULES`.
+type is one new module and one line in :data:`ELEMENT_MODULES`; the protocol
+they follow is :class:`lfw.render.protocol.ElementType` (mypy checks each module
+against it), and ``layout`` receives the element's parameters
+(:class:`lfw.spec.params.ElementParams`: a read-only mapping).
 """
 from lfw.render.elements import (
     caustic, diffraction, ghosts, glow, hoop, image, iris, lens_dirt, lens_ghosts, light_source, ring, scatter_streak,
     shimmer, streaks, veiling_glare,
 )
+from lfw.render.protocol import ElementType
 
 COMPONENTS = ("source", "scattering", "reflective")
 
-ELEMENT_MODULES = {
+ELEMENT_MODULES: dict[str, ElementType] = {
     "GLOW": glow,
     "STREAKS": streaks,
     "GHOSTS": ghosts,
@@ -49,6 +53,7 @@ ELEMENT_MODULES = {
 }
 
 
-ELEMENT_RENDERERS = dict(ELEMENT_MODULES)  # the types that render (editor, benchmarks): type -> module
+#: The types that render (editor, benchmarks): type -> module.
+ELEMENT_RENDERERS: dict[str, ElementType] = dict(ELEMENT_MODULES)
 ELEMENT_COMPONENTS = {name: module.COMPONENT for name, module in ELEMENT_MODULES.items()}
 assert set(ELEMENT_COMPONENTS.values()) <= set(COMPONENTS), ELEMENT_COMPONENTS

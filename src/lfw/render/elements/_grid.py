@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lfw.render import pixel_kernels
-from lfw.render.canvas import Canvas, Region
 from lfw.render.elements._declare import number
+from lfw.render.levels import Region
+from lfw.render.protocol import Surface
 
 COMPLETION = {  # read by arc_mask's callers
     "circular_completion": number(0.0, 0.0, 1.0, "fraction of the circle cut away"),
@@ -46,12 +46,12 @@ def offsets_px(region: Region, center_px: tuple[float, float]):
     return (region.xs - center_px[0])[None, :], (center_px[1] - region.ys)[:, None]
 
 
-def box_region(canvas: Canvas, factor: int, center_px, half_w_px: float, half_h_px: float) -> Region:
+def box_region(canvas: Surface, factor: int, center_px, half_w_px: float, half_h_px: float) -> Region:
     cx, cy = center_px
     return canvas.region(factor, cx - half_w_px, cy - half_h_px, cx + half_w_px, cy + half_h_px)
 
 
-def placed_region(canvas: Canvas, lay: Placed, samples: int) -> Region:
+def placed_region(canvas: Surface, lay: Placed, samples: int) -> Region:
     """The canvas window of ``lay``'s box, at the level that gives ``samples``
     samples across its finest detail (``region.factor`` is that level)."""
     return box_region(canvas, canvas.level_for(lay.feature_px, samples), lay.center, *lay.half_extent)
@@ -64,10 +64,10 @@ def rotate(dx, dy, angle: float):
 
 
 def add_rgb(region: Region, value: np.ndarray, rgb: np.ndarray) -> None:
-    """region += value[..., None] * rgb (in place, float32; see :func:`lfw.render.pixel_kernels.add_rgb`)."""
+    """region += value[..., None] * rgb (in place, float32; the backend's ``add_rgb``)."""
     if region.empty:
         return
-    pixel_kernels.add_rgb(region.pixels, value, rgb)
+    region.backend.add_rgb(region.pixels, value, rgb)
 
 
 def arc_mask(theta: np.ndarray, completion: float, feather: float, gap_angle: float) -> np.ndarray | float:

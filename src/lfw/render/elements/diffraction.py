@@ -20,13 +20,13 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
-import cv2
 import numpy as np
 
 from lfw.color.srgb import luminance
 from lfw.render.context import placement, element_color, element_rotation
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._lamp import LAMP, LAMPS
+from lfw.render.protocol import Backend, Surface
 
 PSF_SIZE = 256
 
@@ -84,12 +84,12 @@ def disc_kernel(radius: float) -> np.ndarray:
 
 
 @lru_cache(maxsize=32)
-def source_psf(key: tuple, radius: float) -> np.ndarray:
+def source_psf(backend: Backend, key: tuple, radius: float) -> np.ndarray:
     """``cached_psf(*key)`` convolved with a disc of ``radius`` PSF samples (the light's size)."""
     psf = cached_psf(*key)
     if radius < 0.5:
         return psf
-    out = cv2.filter2D(psf, -1, disc_kernel(radius), borderType=cv2.BORDER_CONSTANT)
+    out = backend.convolve(psf, disc_kernel(radius))
     np.maximum(out, 0.0, out=out)  # filter2D filters large kernels by DFT: rounding leaves values of -1e-16
     out.setflags(write=False)
     return out
@@ -146,9 +146,9 @@ def layout(el: dict, ctx) -> DiffractionLayout | None:
                              rgb=(element_color(el, ctx) * gain).astype(np.float32))
 
 
-def draw(lay: DiffractionLayout, canvas) -> None:
+def draw(lay: DiffractionLayout, canvas: Surface) -> None:
     rx, ry = lay.half_grid_px
-    psf = source_psf(lay.psf_key, lay.source_radius)
+    psf = source_psf(canvas.backend, lay.psf_key, lay.source_radius)
     cx, cy = lay.center
     factor = canvas.level_for(lay.feature_px, SAMPLES)
     r = max(rx, ry)
@@ -165,5 +165,5 @@ def draw(lay: DiffractionLayout, canvas) -> None:
     t = (np.array([cx, cy]) + rot @ scale @ np.full(2, 0.5 - PSF_SIZE / 2)) / f - 0.5 - origin
     m = np.hstack([a, t[:, None]])
     h, w = region.pixels.shape[:2]
-    warped = cv2.warpAffine(psf, m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    warped = canvas.backend.warp(psf, m, w, h)
     region.pixels += warped * lay.rgb

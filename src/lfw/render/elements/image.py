@@ -17,14 +17,13 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
-import cv2
 import numpy as np
 
 from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
 from lfw.render.elements._grid import offsets_px
+from lfw.render.protocol import Backend, Surface
 from lfw.render.sprite import Textured, warp_texture
-from lfw.textures import load_texture, texture_mip
 
 MAX_BLUR_SIGMA = 8.0  # px: blurs wider than this run on a texture shrunk to match (same look, bounded cost)
 
@@ -41,25 +40,25 @@ NOTES = {"rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL}}
 
 
 @lru_cache(maxsize=64)
-def feathered_texture(name: str, level: int, feather: float) -> tuple[np.ndarray, float]:
+def feathered_texture(backend: Backend, name: str, level: int, feather: float) -> tuple[np.ndarray, float]:
     """Mip ``level`` of a texture blurred by ``feather`` percent of its width.
 
     Returns the padded, blurred texture and its growth factor (padded width /
     original width).
     """
-    tex = texture_mip(name, level)
+    tex = backend.texture_mip(name, level)
     sigma = feather / 100.0 * tex.shape[1]
     if sigma < 0.3:
         return tex, 1.0
     if sigma > MAX_BLUR_SIGMA:  # a wide blur is smooth: blur a smaller copy (bounded cost), the warp upsamples
         k = MAX_BLUR_SIGMA / sigma
         h, w = tex.shape[:2]
-        small = cv2.resize(tex, (max(1, round(w * k)), max(1, round(h * k))), interpolation=cv2.INTER_AREA)
+        small = backend.resize(tex, max(1, round(w * k)), max(1, round(h * k)), area=True)
         sigma *= small.shape[1] / w
         tex = small
     pad = int(math.ceil(3 * sigma))
-    padded = cv2.copyMakeBorder(tex, pad, pad, pad, pad, cv2.BORDER_CONSTANT, value=0)
-    blurred = cv2.GaussianBlur(padded, (0, 0), sigma)
+    padded = backend.pad(tex, pad, pad, pad, pad)
+    blurred = backend.blur(padded, sigma)
     return blurred, padded.shape[1] / tex.shape[1]
 
 
@@ -109,7 +108,7 @@ def layout(el: dict, ctx) -> ImageLayout | None:
                        fade_direction=direction, rgb=rgb)
 
 
-def draw(lay: ImageLayout, canvas) -> None:
+def draw(lay: ImageLayout, canvas: Surface) -> None:
     factor = canvas.level_for(lay.feature_px, SAMPLES)
     cx, cy = lay.center
     ext_x, ext_y = lay.half_extent
@@ -119,10 +118,10 @@ def draw(lay: ImageLayout, canvas) -> None:
     rx, ry = lay.radii_px
     target = 2 * max(rx, ry) / factor
     level = 0
-    base = load_texture(lay.texture)
+    base = canvas.backend.texture(lay.texture)
     while base.shape[0] / 2 ** (level + 1) >= 2 * target and level < 6:
         level += 1
-    tex, growth = feathered_texture(lay.texture, level, lay.feather)
+    tex, growth = feathered_texture(canvas.backend, lay.texture, level, lay.feather)
     warped = warp_texture(tex, region, lay.center, rx * growth, ry * growth, lay.rotation)
     if lay.fade_distance > 0:
         fade = axis_fade(lay, *offsets_px(region, lay.center))

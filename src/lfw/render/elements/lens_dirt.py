@@ -15,16 +15,15 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
-import cv2
 import numpy as np
 
-from lfw.render.canvas import LEVELS
 from lfw.render.context import (
     element_center, element_color, element_gain, element_rotation, element_scale, shape_curve,
 )
 from lfw.render.elements._grid import rotate
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
-from lfw.textures import load_texture
+from lfw.render.levels import LEVELS, Region
+from lfw.render.protocol import Backend, Surface
 
 _OVAL = {"scale_y": 0.5}  # a round mask does not show its rotation
 PROPERTIES = {
@@ -40,19 +39,18 @@ NOTES = {"scale_x": {"doc": "stretch of the mask in x"}, "scale_y": {"doc": "str
 
 
 @lru_cache(maxsize=8)
-def frame_texture(name: str, width: int, height: int) -> np.ndarray:
+def frame_texture(backend: Backend, name: str, width: int, height: int) -> np.ndarray:
     """Texture ``name`` covering a ``width`` x ``height`` grid (aspect kept, centred crop), float32."""
-    tex = load_texture(name)
+    tex = backend.texture(name)
     th, tw = tex.shape[:2]
     k = max(width / tw, height / th)
     w, h = max(width, int(math.ceil(tw * k))), max(height, int(math.ceil(th * k)))
-    interp = cv2.INTER_AREA if k < 1 else cv2.INTER_LINEAR
-    big = cv2.resize(tex, (w, h), interpolation=interp)
+    big = backend.resize(tex, w, h, area=k < 1)
     x0, y0 = (w - width) // 2, (h - height) // 2
     return np.ascontiguousarray(big[y0:y0 + height, x0:x0 + width], dtype=np.float32)
 
 
-def dirt_level(canvas, tex_width: int) -> int:
+def dirt_level(canvas: Surface, tex_width: int) -> int:
     """Coarsest canvas level that still has about one sample per texel."""
     best = 1
     for f in LEVELS:
@@ -101,15 +99,15 @@ def layout(el: dict, ctx) -> LensDirtLayout | None:
                           interpolation=el["interpolation"], rgb=rgb)
 
 
-def draw(lay: LensDirtLayout, canvas) -> None:
-    factor = dirt_level(canvas, load_texture(lay.texture).shape[1])
+def draw(lay: LensDirtLayout, canvas: Surface) -> None:
+    factor = dirt_level(canvas, canvas.backend.texture(lay.texture).shape[1])
     cx, cy = lay.center
     reach = lay.reach_px
     region = canvas.region(factor, cx - reach, cy - reach, cx + reach, cy + reach)
     if region.empty:
         return
     frame = canvas.frame
-    tex = frame_texture(lay.texture, math.ceil(frame.width / factor), math.ceil(frame.height / factor))
+    tex = frame_texture(canvas.backend, lay.texture, math.ceil(frame.width / factor), math.ceil(frame.height / factor))
     j0 = int(round(region.xs[0] / factor - 0.5))
     i0 = int(round(region.ys[0] / factor - 0.5))
     h, w = region.pixels.shape[:2]
@@ -125,7 +123,7 @@ def draw(lay: LensDirtLayout, canvas) -> None:
         region.pixels += patch * (mask[..., None] * rgb)
 
 
-def mask_on(lay: LensDirtLayout, region) -> np.ndarray:
+def mask_on(lay: LensDirtLayout, region: Region) -> np.ndarray:
     """The soft mask on a region's grid; evaluated 4x coarser when it is smooth, then upsampled."""
     unit = lay.unit
     sx, sy = lay.stretch
@@ -140,5 +138,5 @@ def mask_on(lay: LensDirtLayout, region) -> np.ndarray:
     r = np.sqrt((u / np.float32(sx)) ** 2 + (v / np.float32(sy)) ** 2)
     m = mask_profile(r, lay.size, lay.feather, lay.interpolation)
     if sub > 1:
-        m = cv2.resize(m, (m.shape[1] * sub, m.shape[0] * sub), interpolation=cv2.INTER_LINEAR)[:h, :w]
+        m = region.backend.resize(m, m.shape[1] * sub, m.shape[0] * sub)[:h, :w]
     return np.ascontiguousarray(m, dtype=np.float32)

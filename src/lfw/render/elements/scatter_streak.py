@@ -28,13 +28,13 @@ COMPONENT = "scattering"  # light scattered around the source
 import math
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 
 from lfw.noise import cell_noise
 from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._lamp import LAMP, lamp_rgb
+from lfw.render.protocol import Surface
 
 PROPERTIES = {
     **LAMP,
@@ -183,7 +183,7 @@ def layout(el: dict, ctx) -> ScatterStreakLayout | None:
         balance=float(el["streak_balance"]), rgb=(element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)))
 
 
-def draw(lay: ScatterStreakLayout, canvas) -> None:
+def draw(lay: ScatterStreakLayout, canvas: Surface) -> None:
     factor = canvas.level_for(lay.width_px, SAMPLES)
     cx, cy = lay.center
     reach, frame = lay.length_px, canvas.frame
@@ -209,6 +209,5 @@ def draw(lay: ScatterStreakLayout, canvas) -> None:
             v_row = np.array([-s * f, -c * f, -px * s - py * c])
             m = np.vstack([(a_row + np.array([0, 0, half_u])) * (nu / (2 * half_u)) - np.array([0, 0, 0.5]),
                            (v_row + np.array([0, 0, half_v])) * (nv / (2 * half_v)) - np.array([0, 0, 0.5])])
-            warped = cv2.warpAffine(image, m, (w, h), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
-                                    borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+            warped = canvas.backend.warp(image, m, w, h, inverse=True)
             region.pixels += warped * rgb

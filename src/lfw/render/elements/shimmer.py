@@ -22,7 +22,6 @@ from lfw.render.context import (
 )
 from lfw.render.elements._declare import COLOURED, CURVES, GAIN, PLACED, PROFILE, TURNED, choice, integer, number, seed
 from lfw.render.elements._grid import COMPLETION, add_rgb, arc_mask, box_region, offsets_px
-from lfw.render.pixel_kernels import plane
 
 PROPERTIES = {
     "shimmer_complexity": integer(16, 3, 1000, "rays per layer", ui=(3.0, 200.0)),
@@ -144,8 +143,9 @@ def ray_layers(theta: np.ndarray, d: np.ndarray, layers, radial_table: np.ndarra
     if k is None or not layers:
         return False
     shape = total.shape
-    k.ray_layers(plane(theta, shape, np.float32), plane(d, shape, np.float32),
-                 np.array([o for o, _, _ in layers], np.float32), np.stack([r for _, r, _ in layers]).astype(np.float32),
+    offsets = np.array([o for o, _, _ in layers], np.float32)
+    inv_reach = np.stack([r for _, r, _ in layers]).astype(np.float32)
+    k.ray_layers(jit.plane(theta, shape, np.float32), jit.plane(d, shape, np.float32), offsets, inv_reach,
                  np.array([g for _, _, g in layers], np.float32), np.ascontiguousarray(radial_table, np.float32),
                  np.ascontiguousarray(across_table, np.float32), np.float32(inv_step), np.float32(last), total)
     return True

@@ -25,7 +25,7 @@ from lfw.render.context import (
 )
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._grid import add_rgb, box_region, offsets_px
-from lfw.render.pixel_kernels import table_product_sum
+from lfw.render.protocol import Backend
 
 PROPERTIES = {
     "streaks_count": integer(1, 1, 30, "bars through the light (2 rays each)"),
@@ -93,7 +93,7 @@ def layout(el: dict, ctx) -> StreaksLayout | None:
                          interpolation=el["interpolation"], rgb=element_color(el, ctx) * gain)
 
 
-def profile(lay: StreaksLayout, dx: np.ndarray, dy: np.ndarray, spacing_px: float = 1.0) -> np.ndarray:
+def profile(lay: StreaksLayout, dx: np.ndarray, dy: np.ndarray, spacing_px: float, backend: Backend) -> np.ndarray:
     """Brightness at pixel offsets ``dx``, ``dy`` from the centre (x right, y up), sampled
     every ``spacing_px`` pixels (the core is capped within half a sample)."""
     unit = lay.unit
@@ -114,7 +114,7 @@ def profile(lay: StreaksLayout, dx: np.ndarray, dy: np.ndarray, spacing_px: floa
     d_index, d_grid = _log_distance_index(d, eps, float(d.max()))
     a_tables = [angular_table(np.array([angle]), w, ANGLE_BINS) for angle in angles]
     r_tables = [_radial(d_grid, sx * length, p, lay.interpolation).astype(np.float32) for length in lengths]
-    return table_product_sum(a_index, d_index, a_tables, r_tables)  # compiled: one pass
+    return backend.table_product_sum(a_index, d_index, a_tables, r_tables)  # compiled: one pass
 
 
 def draw(lay: StreaksLayout, canvas) -> None:
@@ -122,7 +122,7 @@ def draw(lay: StreaksLayout, canvas) -> None:
     region = box_region(canvas, factor, lay.center, lay.reach_px, lay.reach_px)
     if region.empty or not len(lay.lengths):
         return
-    add_rgb(region, profile(lay, *offsets_px(region, lay.center), factor), lay.rgb)
+    add_rgb(region, profile(lay, *offsets_px(region, lay.center), factor, region.backend), lay.rgb)
 def _angle_index(theta: np.ndarray, bins: int) -> np.ndarray:
     """Table bin of each angle (radians, -pi..pi); -pi and +pi share a bin."""
     index = ((theta + np.float32(math.pi)) * np.float32(bins / (2 * math.pi)) + np.float32(0.5)).astype(np.int32)

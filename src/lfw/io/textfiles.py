@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 import stat
 
-from lfw.spec.model import SpecError
+from lfw.errors import SpecError
 
 MAX_SPEC_BYTES = 16 * 1024 * 1024  # spec and lens JSON files (the largest preset is a few KB)
 

@@ -389,7 +389,7 @@ def _crafted_pngs(photo):
 
 
 def test_a_png_is_copied_only_when_every_chunk_is_whole_and_plain():
-    from lfw.imageio import exact_copy_suffix
+    from lfw.io.images import exact_copy_suffix
     photo = np.random.default_rng(8).integers(0, 256, (24, 32, 3), dtype=np.uint8)
     for name, (data, expected) in _crafted_pngs(photo).items():
         assert exact_copy_suffix(data) == expected, name
@@ -400,7 +400,7 @@ def test_a_png_is_copied_only_when_every_chunk_is_whole_and_plain():
 
 
 def test_crafted_png_sources_get_a_gt_that_pillow_and_opencv_read_as_the_composited_pixels(tmp_path):
-    from lfw.imageio import read_rgb8
+    from lfw.io.images import read_rgb8
     src = tmp_path / "src"
     src.mkdir()
     photo = np.random.default_rng(9).integers(0, 256, (24, 32, 3), dtype=np.uint8)

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from lfw.cli.common import UsageError, add_size_options, add_spec_option, info, load_template, positive_int, warn
-from lfw.composite import MODES
+from lfw.color.composite import MODES
 from lfw.generate import LAYOUTS
 from lfw.presets import DEFAULT_PRESET
 
@@ -160,20 +160,31 @@ def parse_origin_option(text: str):
 
 def _check_size(width: int, height: int) -> None:
     """UsageError when -rx x -ry is over the pixel limit (before anything is written)."""
-    from lfw.imagelimits import OutputTooLarge, check_output_size
+    from lfw.io.limits import OutputTooLarge, check_output_size
     try:
         check_output_size(width, height, "the image size (-rx x -ry)")
     except OutputTooLarge as exc:
         raise UsageError(str(exc)) from None
 
 
+def _warn_renamed(images, samples) -> None:
+    """One warning listing the sources whose outputs do not carry their own stem."""
+    renamed = [f"{p.name} -> {s.out_name}" for p, s in zip(images, samples)
+               if Path(s.out_name).stem not in (p.stem, f"{p.stem}_lf")]
+    if renamed:
+        shown = ", ".join(renamed[:20]) + (f", ... ({len(renamed)} in all)" if len(renamed) > 20 else "")
+        warn(f"{len(renamed)} source{'s' * (len(renamed) != 1)} renamed so that every source gets its own "
+             f"files (names shared by another source, or hidden): {shown}")
+
+
 def run(args) -> int:
     from lfw.dataset import RunStopped, run_generation
+    from lfw.dataset.lock import OutputLocked
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
-    from lfw.imageio import read_rgb8
-    from lfw.imagelimits import max_pixels
+    from lfw.io.images import read_rgb8
+    from lfw.io.limits import max_pixels
 
     if not 0 <= args.outside_image <= 1000:
         raise UsageError(f"--outside_image must be a percentage between 0 and 1000, got {args.outside_image}")
@@ -199,6 +210,7 @@ def run(args) -> int:
         if not images:
             raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
         samples = plan_folder(images, fmt, layout == "pairs")
+        _warn_renamed(images, samples)
     else:
         try:
             count = int(args.source)
@@ -239,7 +251,7 @@ def run(args) -> int:
 
     try:
         report = run_generation(template, samples, options, size, args.workers, args.scheduler, progress)
-    except SchedulerError as exc:
+    except (SchedulerError, OutputLocked) as exc:
         raise UsageError(str(exc)) from None
     except RunStopped as exc:
         r = exc.report
@@ -249,6 +261,9 @@ def run(args) -> int:
         if getattr(exc, "filename", None) is not None or exc.strerror:
             raise UsageError(f"cannot write to --output {output}: {exc.strerror or exc}") from None
         raise
+    if report.stale_lock:
+        info(f"lfw gen: took over {output} from a run that was stopped "
+             f"(PID {report.stale_lock.get('pid', '?')}, started {report.stale_lock.get('started', '?')})")
     for message in report.skipped:
         warn(f"skipping {message}")
     kept = f", {report.kept} already present" if report.kept else ""

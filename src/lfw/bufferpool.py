@@ -1,8 +1,7 @@
 """Large work arrays reused once nothing refers to them any more.
 
 A fresh 1080p array costs a page fault every 4 kB the first time it is
-written (~3,000 faults, several ms of system time, for a 12 MB ``--pairs``
-flare file). :func:`empty` hands out an array from this thread's pool when
+written (3,000 faults for a 12 MB ``--pairs`` flare file). :func:`empty` hands out an array from this thread's pool when
 one of the same size is free, i.e. when no array, view or buffer made from
 it is alive (CPython's reference count says so), else a new one, which it
 keeps for later. So a caller that holds on to a result (a library user

@@ -7,11 +7,11 @@ Single-threaded (``parallel=False``: safe to fork), cached on disk. Every
 kernel has a NumPy twin doing the same float32 arithmetic in the same order;
 the encode is the exact look-up of :func:`lfw.color.codes.srgb8_bucket_tables`.
 
-Speed notes (1080p, measured): the tables are module constants (frozen into
-the machine code: the compiler then knows no output aliases them and
-vectorises the look-ups), and loops run on unsigned indices (a signed index
-makes Numba wrap negative ones around, which stops vectorisation): both
-together make the composite 2-3x faster. The look-up tables baked into a
+Speed notes (figures in docs/performance.md): the tables are module
+constants (frozen into the machine code: the compiler then knows no output
+aliases them and vectorises the look-ups), and loops run on unsigned indices
+(a signed index makes Numba wrap negative ones around, which stops
+vectorisation). The look-up tables baked into a
 cached kernel are checked against the live ones at import
 (:func:`_check_baked_tables`), since Numba's cache does not see a change in
 ``lfw.color.codes``.
@@ -27,7 +27,7 @@ from lfw.jit import njit, rebuild
 #: float64 linear value of each 8-bit code; exact-encode tables (float64 and float32)
 DECODE = srgb8_reference_decode()
 T64, C64, T32, C32 = srgb8_bucket_tables()
-C64, C32 = C64.astype(np.int64), C32.astype(np.int64)  # 64-bit entries gather faster (~20 %)
+C64, C32 = C64.astype(np.int64), C32.astype(np.int64)  # 64-bit entries gather faster than 8-bit ones
 _BUCKETS64 = float(CODE_BUCKETS)
 _BUCKETS32 = np.float32(CODE_BUCKETS)
 

@@ -175,7 +175,7 @@ def srgb16_code_tables() -> tuple[np.ndarray, np.ndarray, int] | None:
 
     ``thresholds[k]`` (float32, k = 1..65535) is the smallest float32 that
     :func:`srgb16_formula` encodes to code k or above (found by bisection on
-    the bit patterns, ~30 ms once), ``thresholds[0] = -inf`` and
+    the bit patterns, once a process), ``thresholds[0] = -inf`` and
     ``thresholds[65536] = nan``; ``table`` (uint16) holds the code at the start
     of each bucket from ``base`` (the bucket of threshold 1) to 1.0:
     ``i = clip((bits(x) >> CODE16_SHIFT) - base, 0, len(table) - 1)``,

@@ -10,7 +10,7 @@ from lfw.jit import njit
 def adler_bytes(buf, start, n, a, b):
     """(a, b) of zlib's Adler-32 carried over ``buf[start:start + n]`` (uint8;
     a, b < 65521): sums over chunks of at most 5,552 bytes (zlib's NMAX: no
-    overflow of the 32-bit sums), in a loop the compiler vectorises (~6 GB/s)."""
+    overflow of the 32-bit sums), in a loop the compiler vectorises."""
     i = np.int64(start)
     end = np.int64(start + n)
     while i < end:

@@ -75,7 +75,8 @@ def encode_exr(rgb: np.ndarray, compression: int = NO_COMPRESSION) -> bytes:
     """(H, W, 3) RGB array -> OpenEXR bytes: FLOAT channels, unclipped, any sign.
 
     No compression by default: a flare's float mantissas hardly compress (ZIP
-    saves ~17 % at 1920x1080 and takes ~20x longer); ``ZIP_COMPRESSION`` is there.
+    saves little for many times the time: docs/performance.md); ``ZIP_COMPRESSION``
+    is there.
     """
     rgb = np.asarray(rgb, dtype=np.float32)
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.shape[0] == 0 or rgb.shape[1] == 0:

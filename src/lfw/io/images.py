@@ -36,8 +36,8 @@ def read_image(path: str | os.PathLike, flags: int = cv2.IMREAD_COLOR, what: str
     return decode_image(read_image_bytes(path, what), what, flags)
 
 
-#: OpenCV >= 4.10 decodes straight to RGB (the same bytes as BGR then a swap, ~0.6 ms
-#: less at 1080p); older versions swap after decoding.
+#: OpenCV >= 4.10 decodes straight to RGB (the same bytes as BGR then a swap, one
+#: pass less); older versions swap after decoding.
 _IMREAD_RGB = getattr(cv2, "IMREAD_COLOR_RGB", None)
 
 
@@ -63,13 +63,12 @@ def png_params(dtype, level: int = 1) -> list[int]:
     """OpenCV PNG settings for ``level`` (0-9).
 
     0: stored deflate blocks and no row filter (a valid PNG every decoder
-    reads; at 1920x1080 about 7 ms and 6.2 MB for 8-bit RGB, 17 ms and 12.4 MB
-    for 16-bit, ``benchmarks/bench_encode.py``). 1-9: zlib at that level with
-    one fixed row filter, no adaptive filtering: 8-bit with the Sub filter and
-    the RLE strategy (level 1: 1.5-3x faster than with adaptive filters, and
-    no larger), 16-bit with the Up filter (on rendered flare layers 4-7 %
-    smaller and ~20 % faster than Paeth). OpenCV < 4.10 lacks the filter
-    options and gets plain zlib at ``level``.
+    reads; the fastest and largest: 3 bytes a pixel for 8-bit RGB, 6 for
+    16-bit). 1-9: zlib at that level with one fixed row filter, no adaptive
+    filtering: 8-bit with the Sub filter and the RLE strategy, 16-bit with
+    the Up filter (the choices measured fastest for their size by
+    ``benchmarks/bench_encode.py``; figures in docs/performance.md).
+    OpenCV < 4.10 lacks the filter options and gets plain zlib at ``level``.
     """
     level = int(level)
     if level not in PNG_LEVELS:

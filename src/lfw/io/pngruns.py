@@ -1,11 +1,11 @@
 """Grey 8-bit PNGs made of long runs (the ``--pairs`` light-core mask), fast.
 
 A mask is mostly 0 with a few discs of 255: zlib (even its RLE strategy)
-scans every byte at ~0.4 GB/s, 4-5 ms a 1080p frame. Here the image's
+scans every byte (docs/performance.md has the figures). Here the image's
 filtered stream (filter byte 0, the row) is cut into runs of one byte value
 and written as one fixed-Huffman deflate block: each run is a literal and
 then copies of the previous byte (length-258 matches at distance 1): a valid
-zlib stream any inflater reads (OpenCV, Pillow, browsers), ~50 bytes a run.
+zlib stream any inflater reads (OpenCV, Pillow, browsers), a few bytes a run.
 The Adler-32 is summed run by run. :func:`encode_runs_png` finds the runs
 with the compiled kernel (whole zero words at a time) or NumPy, and builds
 the same bytes either way; an image of more than :data:`MAX_RUNS` runs

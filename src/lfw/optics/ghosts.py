@@ -286,7 +286,7 @@ def layout_ghosts(lens: Lens, field_angle_xy, f_number: float | None = None,
     pixel_to_field_angle); f_number: defaults to the lens's; wavelengths in
     nm; coating "single" or "multi" with per-surface design wavelengths
     spread by coating_spread_nm (see surface_reflectances).  Per-lens work
-    is cached, so a call costs tens of microseconds.
+    is cached.
     """
     f_number = lens.f_number if f_number is None else float(f_number)
     if f_number <= 0:

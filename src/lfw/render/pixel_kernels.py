@@ -25,7 +25,7 @@ def add_rgb(pixels: np.ndarray, value, rgb) -> None:
     """``pixels[..., c] += value * float32(rgb[c])`` for each channel c whose
     rgb is not 0, in place: ``pixels`` float32 (h, w, 3), ``value``
     broadcastable to (h, w). A float32 ``value`` goes to the compiled kernel
-    (3-5x faster than NumPy's three strided passes; the same float32 product
+    (one pass instead of NumPy's three strided ones; the same float32 product
     and sum, so the same bytes); other dtypes keep NumPy's type promotion."""
     value = np.broadcast_to(value, pixels.shape[:2])
     gains = np.asarray(rgb, np.float32)[:3]

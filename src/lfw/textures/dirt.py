@@ -3,8 +3,8 @@
 Deterministic per variant. Out-of-focus dust on a front element shows as soft
 discs (bokeh orbs) of many sizes, most of them faint, a few with a brighter
 rim; grease leaves broad streaky smudges; fibres and scratches are thin
-lines. Every shape is drawn in its own small patch, so a texture takes tens
-of milliseconds.
+lines. Every shape is drawn in its own small patch, so a texture costs what
+its shapes cover, not the texture's size times their number.
 """
 from __future__ import annotations
 

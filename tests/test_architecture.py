@@ -5,7 +5,7 @@ function-level ones alike, relative ones resolved.
 """
 from pathlib import Path
 
-from tests.import_graph import LAYERS, cycles, imports, layer_of, modules, package_of, packages, upward
+from tests.import_graph import LAYERS, cycles, imports, modules, package_of, packages, upward
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 

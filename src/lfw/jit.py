@@ -16,7 +16,7 @@ import os
 import sys
 import tempfile
 from contextlib import contextmanager
-from typing import Callable
+from collections.abc import Callable
 
 #: Samples per worker from which a run loads the compiled kernels: loading
 #: Numba costs a fraction of a second a process, the kernels save tens of ms a

@@ -200,7 +200,7 @@ def _side_means(integral, cx, cy, inner, outer) -> np.ndarray:
     return np.stack(out)
 
 
-def _candidates(img, peak8, core, factor) -> "_Candidates | None":
+def _candidates(img, peak8, core, factor) -> _Candidates | None:
     """Blobs of the pooled core mask with their features and lamp score."""
     lut = srgb8_to_linear_lut()
     h, w = core.shape

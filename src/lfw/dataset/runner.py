@@ -15,7 +15,7 @@ import sys
 import threading
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from contextlib import contextmanager
-from typing import Iterator
+from collections.abc import Iterator
 
 from lfw import jit, pairs_pass, render  # noqa: F401 - imported: their kernels are registered for jit.warm()
 from lfw.dataset.orphans import guard_worker

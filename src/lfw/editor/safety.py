@@ -10,7 +10,8 @@ from __future__ import annotations
 import os
 import re
 from pathlib import Path
-from typing import Any, Iterator
+from collections.abc import Iterator
+from typing import Any
 
 from lfw.spec import FlareTemplate, SpecError, parse_spec
 from lfw.spec.properties import ELEMENT_TYPES, element_props

@@ -13,7 +13,7 @@ import hashlib
 import json
 import math
 from pathlib import Path
-from typing import Any, Literal, Optional
+from typing import Any, Literal
 
 import cv2
 import numpy as np
@@ -43,7 +43,7 @@ LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "[::1]")
 class ViewRequest(BaseModel):
     spec: Any
     seed: int = Field(0, ge=0, le=2**63 - 1)
-    light: Optional[tuple[float, float]] = None
+    light: tuple[float, float] | None = None
     mode: Literal[MODES] = "linear"  # type: ignore[valid-type]
     flare_only: bool = False
     width: int = Field(PREVIEW_MAX_WIDTH, ge=16, le=PREVIEW_MAX_WIDTH)

@@ -17,11 +17,11 @@ import errno
 import os
 import secrets
 import stat
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Callable, Iterable, Union
 
 #: What to write: the bytes themselves, or a function returning them (called once).
-Payload = Union[bytes, bytearray, memoryview, Callable[[], bytes]]
+Payload = bytes | bytearray | memoryview | Callable[[], bytes]
 
 
 class FileWriteError(OSError):

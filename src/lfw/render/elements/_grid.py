@@ -33,8 +33,8 @@ def box_fields(center, unit: float, radii, reach: float, feature_px: float, rota
     """:class:`Placed`'s fields for a shape of ``radii`` (units) at ``center`` (px),
     drawn out to ``reach`` radii (the box), finest detail ``feature_px``."""
     sx, sy = radii
-    return dict(center=center, half_extent=(sx * unit * reach, sy * unit * reach), feature_px=feature_px,
-                unit=unit, radii=(sx, sy), rotation=rotation)
+    return {"center": center, "half_extent": (sx * unit * reach, sy * unit * reach), "feature_px": feature_px,
+            "unit": unit, "radii": (sx, sy), "rotation": rotation}
 
 
 def offsets_px(region: Region, center_px: tuple[float, float]):

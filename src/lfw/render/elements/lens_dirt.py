@@ -4,8 +4,9 @@ The texture (``image``, default ``Lens_Dirt_1.png``) is scaled to cover the
 whole frame (aspect kept, centred). A soft mask around the element centre
 (the light at ``position`` 0) shows it: 1 within ``mask_size`` units, then
 falling to 0 over ``mask_feather`` more units as ``curve(t) ** 2``
-(``interpolation``; 0 means smooth step here, so the edge never shows). ``scale_x`` / ``scale_y`` stretch the mask (``rotation`` turns
-it), so the global flare scale grows the lit area.
+(``interpolation``; 0 means smooth step here, so the edge never shows).
+``scale_x`` / ``scale_y`` stretch the mask (``rotation`` turns it), so the
+global flare scale grows the lit area.
 """
 from __future__ import annotations
 

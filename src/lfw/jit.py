@@ -15,8 +15,8 @@ from __future__ import annotations
 import os
 import sys
 import tempfile
-from contextlib import contextmanager
 from collections.abc import Callable
+from contextlib import contextmanager
 
 #: Samples per worker from which a run loads the compiled kernels: loading
 #: Numba costs a fraction of a second a process, the kernels save tens of ms a

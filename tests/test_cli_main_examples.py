@@ -149,3 +149,21 @@ def test_every_example_runs(title, tmp_path, monkeypatch, capsys):
         out = output_of(small)
         if out:
             assert (tmp_path / out).exists(), f"{title}: `{line}` did not write {out}"
+
+
+def test_the_readmes_library_example_runs(tmp_path, monkeypatch):
+    """README.md's "Library use" block, as written, on a photo-sized array: the flare, the
+    composite and the whole sample have the frame's shape."""
+    import shutil
+
+    from lfw.presets import preset_path
+    blocks = [b for b in re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
+              if "render_flare(" in b]
+    assert len(blocks) == 1, "README shows one library example"
+    monkeypatch.chdir(tmp_path)
+    shutil.copy(preset_path("lf_delta"), tmp_path / "lf_delta.json")
+    scope = {"photo_rgb_uint8": np.full((1080, 1920, 3), 40, np.uint8)}
+    exec(compile(blocks[0], "README.md", "exec"), scope)
+    assert scope["flare"].shape == (1080, 1920, 3) and scope["flare"].dtype == np.float32
+    assert scope["flared"].shape == (1080, 1920, 3) and scope["flared"].dtype == np.uint8
+    assert (scope["flared"] >= 40).all() and scope["flared"].max() > 40  # light only adds

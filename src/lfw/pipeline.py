@@ -91,7 +91,7 @@ class FlareSample:
         return rec
 
     @classmethod
-    def from_record(cls, rec: dict) -> "FlareSample":
+    def from_record(cls, rec: dict) -> FlareSample:
         """A logged sample (:meth:`record`) back; KeyError/TypeError/ValueError if it is not one."""
         from lfw.spec import concrete_from_json
         specs = [concrete_from_json(s) for s in rec["specs"]]

@@ -9,7 +9,7 @@ ranges and its light position, uniform over the frame enlarged by
 from __future__ import annotations
 
 import math
-from typing import Iterable
+from collections.abc import Iterable
 
 import cv2
 import numpy as np

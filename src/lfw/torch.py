@@ -38,7 +38,7 @@ def fit_to_size(image: np.ndarray, height: int, width: int) -> np.ndarray:
     return np.ascontiguousarray(resized[y0:y0 + height, x0:x0 + width])
 
 
-def _chw(array: np.ndarray, scale: float) -> "torch.Tensor":
+def _chw(array: np.ndarray, scale: float) -> torch.Tensor:
     if array.ndim == 2:
         array = array[:, :, None]
     t = torch.from_numpy(np.ascontiguousarray(array.transpose(2, 0, 1)))

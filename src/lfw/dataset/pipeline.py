@@ -17,7 +17,7 @@ from lfw.dataset.runner import run_samples
 class RunStopped(OSError):
     """Writing an output failed (disk full, unwritable): the run stopped; ``report`` says what was kept."""
 
-    def __init__(self, message: str, report: "GenReport"):
+    def __init__(self, message: str, report: GenReport):
         super().__init__(message)
         self.report = report
 

@@ -16,6 +16,10 @@ spectrum so the colours blend), and ``ghosts_coating`` 1 / 2 replaces the
 ramp by the residual colour of a single MgF2 layer (violet, magenta, blue)
 or of a multi-layer coating (green, amber, violet, ...), drawn per ghost
 from ``ghosts_random_col_seed``, times the element's colour (the light's).
+``ghosts_center_x`` / ``ghosts_center_y`` move the optical centre off the
+frame centre (units): the chain then lies on the line through the light and
+that point (axis position 1 is the optical centre, 2 the light mirrored
+through it), as in a phone whose lens is not centred on the sensor.
 """
 from __future__ import annotations
 
@@ -56,6 +60,9 @@ PROPERTIES = {
     "ghosts_rim": number(0.0, 0.0, 2.0, "extra brightness of a band inside the edge (built-in shapes; 1 doubles it)"),
     "ghosts_chroma": number(0.0, 0.0, 0.5, "red / blue images shifted along the axis, fraction of the ghost's "
                                            "distance from the centre"),
+    "ghosts_center_x": offset(0.0, "optical centre's x offset from the frame centre: the ghosts lie on the line "
+                                   "through the light and it", ui=(-1.0, 1.0)),
+    "ghosts_center_y": offset(0.0, "optical centre's y offset from the frame centre", ui=(-1.0, 1.0)),
     "ghosts_coating": choice(0, ("colour ramp", "single layer", "multi layer"),
                              "ghost colours: the ramp, or the residual of an MgF2 single layer or a "
                              "multi-layer coating"),
@@ -82,6 +89,9 @@ def ghost_layout(el: dict, ctx) -> list[dict]:
     for i in range(n):
         pos = el["position"] + el["ghosts_distance"] * i - el["ghosts_random_distance"] * cell_noise(seed + i)
         cx, cy = axis_point(ctx, pos, el)
+        if el["ghosts_center_x"] or el["ghosts_center_y"]:  # the axis runs through the optical centre
+            cx += pos * (1 - el["lock_x"]) * el["ghosts_center_x"]
+            cy += pos * (1 - el["lock_y"]) * el["ghosts_center_y"]
         jitter = cell_noise(seed + 1 + i)
         cx += el["ghosts_random_x"] * jitter
         cy += el["ghosts_random_y"] * jitter
@@ -114,9 +124,11 @@ def coating_color(coating: int, seed: int) -> np.ndarray:
 
 
 def chroma_offsets(el: dict, ctx, center) -> list[tuple[int, float, float]]:
-    """(channel, dx, dy) in units of each spectral sub-image of a ghost at ``center`` (units)."""
+    """(channel, dx, dy) in units of each spectral sub-image of a ghost at ``center`` (units),
+    shifted along the line from the optical centre."""
     k = el["ghosts_chroma"]
-    return [(ch, center[0] * k * t, center[1] * k * t) for ch, ts in enumerate(CHROMA_SAMPLES) for t in ts]
+    x, y = center[0] - el["ghosts_center_x"], center[1] - el["ghosts_center_y"]
+    return [(ch, x * k * t, y * k * t) for ch, ts in enumerate(CHROMA_SAMPLES) for t in ts]
 
 
 @dataclass(frozen=True)

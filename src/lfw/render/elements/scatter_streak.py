@@ -8,8 +8,13 @@ Each streak runs through the element centre in both directions. Along it
 
 with p = ``light_falloff`` and ``taper`` a smooth fade over the last 30 % of
 the half length ``scale_x``; across it the profile is a Gaussian of half
-width ``scale_y`` x (1 + ``streak_widening`` x exp(-a / (0.25 length))), so
-the streak is slightly wider near the light. ``streak_haze`` adds a profile
+width ``scale_y`` x (1 + ``streak_widening`` x exp(-a / (0.25 length))) +
+``streak_wedge`` x a: ``streak_widening`` makes the streak wider near the
+light, ``streak_wedge`` (the tangent of a wedge's half angle, in Gaussian
+half widths) wider away from it, as a real smudge streak is (the peak keeps
+following A(a)).
+``streak_irregularity`` varies each streak's brightness (and, by half as
+much, its width) along its length with smooth noise from ``streak_seed``. ``streak_haze`` adds a profile
 HAZE_WIDTH times the far width with that fraction of the brightness (the
 soft glow around a real streak); ``spectral_spread`` shifts the red and blue
 images to either side (in streak widths); ``streak_balance`` b brightens the
@@ -48,6 +53,10 @@ PROPERTIES = {
     "streak_haze": number(0.0, 0.0, 10.0, "soft glow around the streak: brightness of a 5x wider profile "
                                           "(fraction)", ui=(0.0, 2.0)),
     "spectral_spread": number(0.0, 0.0, 2.0, "red and blue images shifted across the streak, in streak widths"),
+    "streak_wedge": number(0.0, 0.0, 1.0, "the half width grows by this much per unit of distance from the light "
+                                          "(a wedge)", ui=(0.0, 0.2)),
+    "streak_irregularity": number(0.0, 0.0, 1.0, "random brightness variation along each streak (fraction; the "
+                                                 "width varies half as much)"),
 }
 HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("light_falloff",)
 DEFAULTS = {"scale_x": 6.0, "scale_y": 0.015, "intensity": 1.0, "light_falloff": 1.0}
@@ -82,16 +91,30 @@ def along(a: np.ndarray, length: float, falloff: float, knee: float = 0.05) -> n
     return base * t * t * (3 - 2 * t)
 
 
+IRREGULAR_WAVES = (0.11, 0.23, 0.47)  # wavelengths of the irregularity, fractions of the half length
+
+
+def irregular(a: np.ndarray, length: float, seed: int) -> np.ndarray:
+    """Smooth noise in -1..1 along a streak at distances ``a`` (same unit as ``length``), from ``seed``."""
+    out = np.zeros_like(a)
+    for k, wave in enumerate(IRREGULAR_WAVES):
+        phase = math.pi * cell_noise((seed * 7 + k + 3) % 2 ** 32)
+        out += np.sin(a * np.float32(2 * math.pi / (wave * length)) + np.float32(phase)).astype(np.float32)
+    return out / np.float32(len(IRREGULAR_WAVES))
+
+
 def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,
           step_u: float, step_v: float, haze: float = 0.0, knee: float = 0.05,
-          balance: float = 0.0, max_half: float = math.inf) -> tuple[np.ndarray, float, float]:
+          balance: float = 0.0, max_half: float = math.inf, wedge: float = 0.0,
+          irregularity: float = 0.0, seed: int = 0) -> tuple[np.ndarray, float, float]:
     """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px).
 
     ``max_half`` (px) cuts both extents to what can reach the frame, so a huge streak costs
     no more than one that spans the frame.
     """
-    half_v = min(SIGMAS * width_px * max((1 + widening) * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0), max_half)
     half_u = min(length_px, max_half)
+    widest = max(1 + widening, 1 + wedge * half_u / width_px) * (1 + 0.5 * irregularity)  # in far widths
+    half_v = min(SIGMAS * width_px * max(widest * (1 + spread), HAZE_WIDTH if haze > 0 else 0.0), max_half)
     nv = min(max(2, int(math.ceil(2 * half_v / step_v))), MAX_STRIP_SAMPLES // 2)
     # along the streak every feature scales with its length: a long one is sampled more coarsely (bounded cost)
     nu = min(max(2, int(math.ceil(2 * half_u / step_u))), max(2, MAX_STRIP_SAMPLES // nv))
@@ -99,6 +122,11 @@ def strip(length_px: float, width_px: float, widening: float, falloff: float, sp
     v = (np.arange(nv, dtype=np.float32) + 0.5) * (2 * half_v / nv) - half_v
     width = width_px * (1 + widening * np.exp(-np.abs(a) / (NEAR * length_px)))
     amp = along(a, length_px, falloff, knee) * (1.0 + np.float32(balance) * np.sign(a))
+    if wedge > 0:
+        width = width + np.float32(wedge) * np.abs(a)
+    if irregularity > 0:
+        amp = amp * np.maximum(1.0 + np.float32(irregularity) * irregular(a, length_px, seed), 0.0)
+        width = width * (1.0 + np.float32(0.5 * irregularity) * irregular(a, length_px, seed + 1))
     out = np.empty((nv, nu, 3), np.float32)
     inv_width = (1.0 / width)[None, :]
     for ch, shift in enumerate((spread, 0.0, -spread)):
@@ -163,6 +191,9 @@ class ScatterStreakLayout:
     haze: float                  # brightness of the wide haze profile
     knee: float                  # the fade starts at this fraction of the half length
     balance: float               # one half x (1 + b), the other x (1 - b)
+    wedge: float                 # the half width grows by this many px per px from the light
+    irregularity: float          # brightness variation along each streak (fraction)
+    seed: int                    # seed of the irregularity (streak i uses seed + 2 i)
     rgb: np.ndarray              # linear gain x colour x lamp, float32 (3,)
 
 
@@ -180,7 +211,9 @@ def layout(el: dict, ctx) -> ScatterStreakLayout | None:
         max_half_px=_frame_reach(ctx.frame, cx, cy), angles=streak_angles(el, element_rotation(el, ctx)),
         widening=float(el["streak_widening"]), falloff=float(el["light_falloff"]),
         spread=float(el["spectral_spread"]), haze=float(el["streak_haze"]), knee=float(el["streak_knee"]),
-        balance=float(el["streak_balance"]), rgb=(element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)))
+        balance=float(el["streak_balance"]), wedge=float(el["streak_wedge"]),
+        irregularity=float(el["streak_irregularity"]), seed=int(el["streak_seed"]) % 2 ** 31,
+        rgb=(element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)))
 
 
 def draw(lay: ScatterStreakLayout, canvas) -> None:
@@ -192,11 +225,14 @@ def draw(lay: ScatterStreakLayout, canvas) -> None:
     rgb = lay.rgb.astype(np.float32)
     f = float(factor)
     step_v = min(f, lay.width_px / 3)
-    image, half_u, half_v = strip(lay.length_px, lay.width_px, lay.widening, lay.falloff, lay.spread,
-                                  step_u=f, step_v=step_v, haze=lay.haze, knee=lay.knee, balance=lay.balance,
-                                  max_half=lay.max_half_px)
-    nv, nu = image.shape[:2]
-    for angle in lay.angles:
+    image = None
+    for i, angle in enumerate(lay.angles):
+        if image is None or lay.irregularity > 0:  # an irregular streak is each its own
+            image, half_u, half_v = strip(lay.length_px, lay.width_px, lay.widening, lay.falloff, lay.spread,
+                                          step_u=f, step_v=step_v, haze=lay.haze, knee=lay.knee,
+                                          balance=lay.balance, max_half=lay.max_half_px, wedge=lay.wedge,
+                                          irregularity=lay.irregularity, seed=lay.seed + 2 * i)
+            nv, nu = image.shape[:2]
         c, s = math.cos(angle), math.sin(angle)
         for box in bands(cx, cy, angle, half_u, half_v, factor):
             region = canvas.region(factor, *box)

@@ -13,6 +13,7 @@ preset x photo (medians over the seeds). Columns:
 * ``core``: clipped-core area, px (connected pixels with every channel >= 250 at the lamp, or
   >= the lamp's peak - 4 where a photo's encoder stops short of 255);
 * ``L16 .. L128``: radial median luma (8-bit codes) on rings 16 / 32 / 64 / 128 px from the lamp;
+* ``corner``: median luma (codes) of the 9 x 9 px at the frame corner farthest from the lamp;
 * ``W40 .. W200``: streak width, px (FWHM across the streak, over its local floor) at that
   distance from the lamp, the narrower of the streak's two halves;
 * ``sHue``: the streak's hue minus the lamp halo's hue, degrees (linear RGB of the
@@ -23,7 +24,7 @@ preset x photo (medians over the seeds). Columns:
   ghost (the reflective layer adds >= 3 codes to >= 20 px), its position on the line
   light -> image centre (0 the light, 1 the centre, 2 the mirrored point) and its
   distance off that line (px), its hue minus the lamp's (degrees), and how many ghosts
-  of orange lamps are bluer than red (lfw only: a photo has no separate layer);
+  of orange lamps (halo hue 10-50 degrees, saturation >= 0.5) are bluer than red (lfw only: a photo has no separate layer);
 * ``flat%``: share of the glare annulus (24-200 px) lying on flat 8-bit plateaus (5x5
   windows of one code, code >= 3): what shows as contour rings after an 8x gain;
 * ``angles``: the streak's angle (degrees, 0-180) for a photo; for a preset, how many
@@ -60,7 +61,7 @@ WIDTH_AT = (40, 80, 120, 160, 200)
 CLIP = 250
 GHOST_CODES, GHOST_PIXELS = 3, 20
 COLUMNS = (["source", "core"] + [f"L{r}" for r in RADII] + [f"W{r}" for r in WIDTH_AT]
-           + ["sHue", "rays", "ghost%", "gT", "gOff", "gHue", "blue", "flat%", "angles"])
+           + ["corner", "sHue", "rays", "ghost%", "gT", "gOff", "gHue", "blue", "flat%", "angles"])
 
 
 # --- measurements on one 8-bit RGB image (lamp at (x, y) pixels) ---------------------------------
@@ -94,6 +95,13 @@ def core_area(img8: np.ndarray, lamp) -> int:
         return 0
     label = labels[near][np.argmin(d[near])]
     return int((labels == label).sum())
+
+
+def far_corner(lum: np.ndarray, lamp) -> float:
+    h, w = lum.shape
+    ys = slice(0, 9) if lamp[1] > h / 2 else slice(h - 9, h)
+    xs = slice(0, 9) if lamp[0] > w / 2 else slice(w - 9, w)
+    return float(np.median(lum[ys, xs]))
 
 
 def ring_medians(lum: np.ndarray, dist: np.ndarray) -> list[float]:
@@ -265,7 +273,7 @@ def ray_count(lum: np.ndarray, lamp, angle: float | None, core: int) -> int:
         if angle is not None and min(abs((i - angle + 90) % 180 - 90), 180) < 12:
             continue
         win = prof[np.arange(i - 12, i + 13) % 360]
-        if prof[i] == win.max() and prof[i] >= 1.06 * np.median(win) and prof[i] >= 1.04:
+        if prof[i] == win.max() and prof[i] >= 1.04 * np.median(win) and prof[i] >= 1.03:
             count += 1
     return count
 
@@ -290,6 +298,7 @@ def measure(img8: np.ndarray, lamp) -> dict:
     angle = streak_angle(lum, lamp)
     lamp_hue = hue_of(lamp_colour(lin, img8, dist, core))[0]
     return {"core": core, "L": ring_medians(lum, dist), "W": streak_widths(lum, lamp, angle),
+            "corner": far_corner(lum, lamp),
             "sHue": hue_diff(streak_hue(lin, lamp, angle), lamp_hue), "rays": ray_count(lum, lamp, angle, core),
             "flat": flat_share(img8, dist), "angle": angle, "lamp_rgb": lamp_colour(lin, img8, dist, core)}
 
@@ -313,7 +322,7 @@ def ghost(total: np.ndarray, reflective: np.ndarray, lamp, lamp_rgb) -> dict | N
     off = abs((px - lx) * ay - (py - ly) * ax) / math.sqrt(norm)
     rgb = reflective[seen].sum(axis=0)
     lh, ls = hue_of(lamp_rgb)
-    orange = not math.isnan(lh) and 10 <= lh <= 50 and ls >= 0.3
+    orange = not math.isnan(lh) and 10 <= lh <= 50 and ls >= 0.5  # sodium-like, not warm white
     return {"t": t, "off": off, "hue": hue_diff(hue_of(rgb)[0], lh), "bluer": orange and rgb[2] > rgb[0]}
 
 
@@ -352,7 +361,7 @@ def fmt(v, digits=0) -> str:
 
 def photo_row(name: str, m: dict) -> list[str]:
     return ([f"real {name}", fmt(m["core"])] + [fmt(v) for v in m["L"]] + [fmt(v, 1) for v in m["W"]]
-            + [fmt(m["sHue"]), fmt(m["rays"]), "-", "-", "-", "-", "-", fmt(100 * m["flat"], 1), fmt(m["angle"])])
+            + [fmt(m["corner"]), fmt(m["sHue"]), fmt(m["rays"]), "-", "-", "-", "-", "-", fmt(100 * m["flat"], 1), fmt(m["angle"])])
 
 
 def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]]:
@@ -374,7 +383,7 @@ def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]
         rows.append([f"{preset} @ {name}", fmt(_median(m["core"] for m in ms))]
                     + [fmt(_median(m["L"][i] for m in ms)) for i in range(len(RADII))]
                     + [fmt(_median(m["W"][i] for m in ms), 1) for i in range(len(WIDTH_AT))]
-                    + [fmt(_median(m["sHue"] for m in ms)), fmt(_median(m["rays"] for m in ms)),
+                    + [fmt(_median(m["corner"] for m in ms)), fmt(_median(m["sHue"] for m in ms)), fmt(_median(m["rays"] for m in ms)),
                        fmt(100 * len(seen) / len(ghosts)), fmt(_median(g["t"] for g in seen), 2),
                        fmt(_median(g["off"] for g in seen)), fmt(_median(g["hue"] for g in seen)),
                        str(sum(g["bluer"] for g in seen)), fmt(100 * _median(m["flat"] for m in ms), 1),

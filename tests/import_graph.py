@@ -88,7 +88,7 @@ LAYERS = (
     ("lfw.io", "lfw.atomicio", "lfw.imagelimits", "lfw.imageio", "lfw.pngstore", "lfw.pngruns", "lfw.exr"),
     ("lfw.color", "lfw.colorspace", "lfw.composite"),
     ("lfw.optics", "lfw.textures"),
-    ("lfw.render",),
+    ("lfw.render", "lfw.sensor"),
     ("lfw.spec",),
     ("lfw.lamps", "lfw.lights", "lfw.pairs_pass", "lfw._pairs_pass_nb"),
     ("lfw.pipeline", "lfw.generate", "lfw.preview", "lfw.compare", "lfw.dataset"),

@@ -1,13 +1,15 @@
 """Realism benchmark: lfw's presets measured side by side with real flare photos.
 
     python benchmarks/realism.py PHOTOS_DIR [--preset smartphone_night,dashcam_windshield_night]
-        [--seeds 8] [--angle-seeds 72] [--background black|scene] [--sheet /tmp/realism.png]
+        [--seeds 8] [--angle-seeds 72] [--background black|scene] [--sensor spec|on|off]
+        [--sheet /tmp/realism.png]
 
 ``PHOTOS_DIR`` holds photos and a ``lamps.json`` ``{"file.png": [x, y], ...}`` (lamp
 centres, pixels). Each preset is rendered at every photo's size with the light at
 its lamp, over ``--seeds`` seeds (``--angle-seeds`` for the angle histogram and
 the ghost rate), on black or composited onto a drawn dark street (``scene``,
-no photograph involved). One table is printed: a row per photo and per
+no photograph involved), through the preset's sensor model (``--sensor``: its
+noise, as ``lfw gen`` adds it to a sample's image). One table is printed: a row per photo and per
 preset x photo (medians over the seeds). Columns:
 
 * ``core``: clipped-core area, px (connected pixels with every channel >= 250 at the lamp, or
@@ -24,7 +26,7 @@ preset x photo (medians over the seeds). Columns:
   ghost (the reflective layer adds >= 3 codes to >= 20 px), its position on the line
   light -> image centre (0 the light, 1 the centre, 2 the mirrored point) and its
   distance off that line (px), its hue minus the lamp's (degrees), and how many ghosts
-  of orange lamps (halo hue 10-50 degrees, saturation >= 0.5) are bluer than red (lfw only: a photo has no separate layer);
+  of orange lamps (halo hue 10-50 degrees, saturation >= 0.7: sodium, not warm white) are bluer than red (lfw only: a photo has no separate layer);
 * ``flat%``: share of the glare annulus (24-200 px) lying on flat 8-bit plateaus (5x5
   windows of one code, code >= 3): what shows as contour rings after an 8x gain;
 * ``angles``: the streak's angle (degrees, 0-180) for a photo; for a preset, how many
@@ -53,7 +55,9 @@ from lfw.color.encode import decode_srgb8, encode_srgb8  # noqa: E402
 from lfw.color.composite import composite  # noqa: E402
 from lfw.io.images import read_rgb8, write_image  # noqa: E402
 from lfw.render.renderer import render_flare_layers  # noqa: E402
+from lfw.sensor import expose_images, sensor_from_values  # noqa: E402
 from lfw.spec import load_spec, sample_spec  # noqa: E402
+from lfw.spec.sample import sample_sensor_values  # noqa: E402
 
 LUMA = np.array([0.2126, 0.7152, 0.0722], np.float32)
 RADII = (16, 32, 64, 128)
@@ -322,7 +326,7 @@ def ghost(total: np.ndarray, reflective: np.ndarray, lamp, lamp_rgb) -> dict | N
     off = abs((px - lx) * ay - (py - ly) * ax) / math.sqrt(norm)
     rgb = reflective[seen].sum(axis=0)
     lh, ls = hue_of(lamp_rgb)
-    orange = not math.isnan(lh) and 10 <= lh <= 50 and ls >= 0.5  # sodium-like, not warm white
+    orange = not math.isnan(lh) and 10 <= lh <= 50 and ls >= 0.7  # sodium-like, not warm white
     return {"t": t, "off": off, "hue": hue_diff(hue_of(rgb)[0], lh), "bluer": orange and rgb[2] > rgb[0]}
 
 
@@ -335,11 +339,20 @@ def background(kind: str, shape, lamp) -> np.ndarray | None:
     return night_street(shape[1], shape[0], (int(lamp[0]), int(lamp[1])), seed=0)
 
 
-def render(preset: str, seed: int, shape, lamp, scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(8-bit image, linear flare, linear reflective layer) of one sample."""
-    spec = sample_spec(load_spec(preset), seed)
+def render(preset: str, seed: int, shape, lamp, scene, sensor: str = "spec") -> tuple[np.ndarray, np.ndarray,
+                                                                                   np.ndarray]:
+    """(8-bit image, linear flare, linear reflective layer) of one sample; ``sensor``
+    "spec" (the preset's sensor setting), "on" or "off"."""
+    template = load_spec(preset)
+    spec = sample_spec(template, seed)
     layers = render_flare_layers(spec, shape[1], shape[0], (float(lamp[0]), float(lamp[1])))
     flare = layers["source"] + layers["scattering"] + layers["reflective"]
+    values = sample_sensor_values(template, seed)
+    if sensor != "spec":
+        values["sensor"] = int(sensor == "on")
+    model = sensor_from_values(values)
+    if model is not None:
+        return expose_images(model, seed, scene, flare)[1], flare, layers["reflective"]
     img8 = encode_srgb8(flare) if scene is None else composite(scene, flare, "linear")
     return img8, flare, layers["reflective"]
 
@@ -370,7 +383,7 @@ def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]
         scene = background(args.background, img.shape, lamp)
         ms, ghosts, angles, shown = [], [], [], []
         for seed in range(max(args.seeds, args.angle_seeds)):
-            img8, flare, refl = render(preset, seed, img.shape, lamp, scene)
+            img8, flare, refl = render(preset, seed, img.shape, lamp, scene, args.sensor)
             m = measure(img8, lamp)
             if seed < args.seeds:
                 ms.append(m)
@@ -416,6 +429,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=8)
     ap.add_argument("--angle-seeds", type=int, default=72)
     ap.add_argument("--background", choices=("black", "scene"), default="black")
+    ap.add_argument("--sensor", choices=("spec", "on", "off"), default="spec",
+                    help="sensor noise as the preset says, or on / off for every preset")
     ap.add_argument("--sheet", type=Path, help="write PNG sheets here (one per preset); never into the checkout")
     args = ap.parse_args(argv)
     lamps_file = args.photos / "lamps.json"

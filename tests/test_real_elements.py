@@ -216,6 +216,62 @@ def test_scatter_streak_haze_is_a_soft_wider_glow_around_the_line():
     assert plain[off] < 1e-4 * plain[192] and hazy[off] > 0.05 * hazy[192]
 
 
+def fwhm_across(lum, col):
+    """Full width at half maximum (px) of a column's profile across a horizontal streak."""
+    column = lum[:, col]
+    return float((column >= column.max() / 2).sum())
+
+
+def test_scatter_streak_wedge_widens_it_away_from_the_light():
+    light = (100.0, 192.0)
+    base = {"type": "SCATTER_STREAK", "rotation": 0.0, "scale_y": 0.06, "streak_widening": 0.0}
+    wedge = luminance(render([{**base, "streak_wedge": 0.05}], light=light))
+    plain = luminance(render([base], light=light))
+    near, far = fwhm_across(wedge, 100 + 40), fwhm_across(wedge, 100 + 160)
+    assert far >= 1.3 * near and far >= 2.0 * fwhm_across(plain, 100 + 160)
+    assert fwhm_across(plain, 100 + 160) <= fwhm_across(plain, 100 + 40) + 1
+    assert wedge[192, 100 + 160] == pytest.approx(plain[192, 100 + 160], rel=0.05), "the peak keeps the fade"
+
+
+def test_scatter_streak_irregularity_varies_it_along_its_length_by_seed():
+    light = (100.0, 192.0)
+    base = {"type": "SCATTER_STREAK", "rotation": 0.0, "scale_y": 0.04}
+    plain = luminance(render([base], light=light))[192, 120:400]
+    rough = [luminance(render([{**base, "streak_irregularity": 0.5, "streak_seed": k}], light=light))[192, 120:400]
+             for k in (1, 2)]
+    ratio = rough[0] / plain
+    assert ratio.std() > 0.05 and ratio.max() <= 1.6 and ratio.min() >= 0.4
+    assert not np.allclose(rough[0], rough[1], rtol=0.02), "another seed, another pattern"
+
+
+def _ghost_centroid(img):
+    lum = luminance(img)
+    ys, xs = np.mgrid[0:img.shape[0], 0:img.shape[1]]
+    return float((lum * (xs + 0.5)).sum() / lum.sum()), float((lum * (ys + 0.5)).sum() / lum.sum())
+
+
+def test_ghosts_center_puts_the_mirrored_ghost_through_the_optical_centre():
+    light = (200.0, 150.0)  # W x H = 512 x 384: frame centre (256, 192), 51.2 px per unit
+    ghost = {"type": "GHOSTS", "ghosts_count": 1, "position": 2.0, "scale_x": 0.1, "scale_y": 0.1, "intensity": 1.0}
+    x, y = _ghost_centroid(render([ghost], light=light))
+    assert (x, y) == (pytest.approx(312.0, abs=0.5), pytest.approx(234.0, abs=0.5))
+    x, y = _ghost_centroid(render([{**ghost, "ghosts_center_x": 0.5, "ghosts_center_y": -0.25}], light=light))
+    # the light mirrored through the optical centre (256 + 25.6, 192 + 12.8) px
+    assert (x, y) == (pytest.approx(2 * 281.6 - 200.0, abs=0.5), pytest.approx(2 * 204.8 - 150.0, abs=0.5))
+
+
+@pytest.mark.parametrize("coating", [1, 2])
+def test_ghost_coating_colour_is_the_lamps_times_the_coatings(coating):
+    sodium = (1.0, 0.22, 0.02)
+    for seed in range(12):
+        ghost = {"type": "GHOSTS", "ghosts_count": 1, "position": 2.0, "scale_x": 0.2, "scale_y": 0.2,
+                 "ghosts_coating": coating, "ghosts_random_col_seed": seed, "use_global_color": 1.0}
+        orange = render([ghost], color=list(sodium)).reshape(-1, 3).sum(axis=0)
+        white = render([ghost]).reshape(-1, 3).sum(axis=0)
+        assert np.all(np.isfinite(orange)) and orange[0] > orange[2], f"seed {seed}: bluer than red on sodium"
+        assert orange / orange.max() == pytest.approx(white * sodium / (white * sodium).max(), rel=1e-3)
+
+
 # ---- any valid values: finite, non-negative light -------------------------------------------------
 
 from hypothesis import given, settings, strategies as st  # noqa: E402

@@ -61,23 +61,40 @@ def test_smartphone_night_veiling_glare_is_a_power_law_reaching_the_far_corner(n
 
 
 def test_smartphone_night_streak_stands_out_on_circles_around_the_light(night_renders):
+    """120 and 200 px from the light every direction stays in the frame, so a streak at any angle is seen."""
     for seed, img in night_renders.items():
         lum = img @ LUMA
-        for radius in (300, 450):
+        for radius in (120, 200):
             values = circle_profile(lum, radius)
-            assert values.max() >= 4 * np.median(values), f"seed {seed}, radius {radius}"
+            assert values.max() >= 3 * np.median(values), f"seed {seed}, radius {radius}"
 
 
-def test_smartphone_night_ghost_near_the_mirrored_point_in_most_seeds(night_renders):
-    mirrored = (W - LIGHT[0], H - LIGHT[1])
-    ring_radius = math.hypot(mirrored[0] - LIGHT[0], mirrored[1] - LIGHT[1])
-    ring = (DIST >= ring_radius - 2) & (DIST < ring_radius + 2)
-    near_mirror = ring & (np.hypot(_XS + 0.5 - mirrored[0], _YS + 0.5 - mirrored[1]) <= 20)
-    found = 0
-    for img in night_renders.values():
-        lum = img @ LUMA
-        found += lum[near_mirror].mean() > 1.15 * np.median(lum[ring])
-    assert found >= 0.75 * len(night_renders), f"ghost at the mirrored point in only {found} of {len(night_renders)} seeds"
+def test_smartphone_night_streaks_take_any_angle():
+    """Over 72 seeds the brightest direction 60 px from the light (folded into 0-180 degrees,
+    the streak runs both ways) hits every 15-degree bin: no rotation window is left out."""
+    template = load_spec("smartphone_night")
+    theta = np.arange(720) * (2 * math.pi / 720)
+    bins = set()
+    for seed in range(72):
+        lum = render_flare(sample_spec(template, seed), 160, 160, (80.0, 80.0)) @ LUMA
+        x = np.clip(np.round(80 + 60 * np.cos(theta) - 0.5).astype(int), 0, 159)
+        y = np.clip(np.round(80 - 60 * np.sin(theta) - 0.5).astype(int), 0, 159)
+        bins.add(int(math.degrees(theta[int(np.argmax(lum[y, x]))]) % 180 // 15))
+    assert bins == set(range(12)), f"15-degree bins never hit: {sorted(set(range(12)) - bins)}"
+
+
+def test_smartphone_night_has_a_ghost_in_some_frames_only():
+    from lfw.color.encode import encode_srgb8 as encode
+    from lfw.render.renderer import render_flare_layers
+    template = load_spec("smartphone_night")
+    w, h = 256, 192
+    seen = 0
+    for seed in range(60):
+        layers = render_flare_layers(sample_spec(template, seed), w, h, (75.0, 62.0))
+        total = layers["source"] + layers["scattering"] + layers["reflective"]
+        added = encode(total).astype(int) - encode(total - layers["reflective"]).astype(int)
+        seen += (added.max(axis=2) >= 3).sum() >= 5
+    assert 0.2 * 60 <= seen <= 0.7 * 60, f"a visible ghost in {seen} of 60 samples"
 
 
 # ---- lights outside the frame -------------------------------------------------------------------

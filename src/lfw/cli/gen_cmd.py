@@ -26,9 +26,9 @@ what is missing.
 8-bit RGB JPEG or PNG source, else PNG), flare/ (flare layer, 16-bit sRGB
 PNG: read it with cv2.IMREAD_UNCHANGED) and mask/ (light core, 8-bit PNG)
 with matching names. Their PNGs are stored uncompressed by default
-(--png-level 0: at 1920x1080 about 4 ms and 6.2 MB an 8-bit file, 12.4 MB
-the 16-bit flare/, ~20 MB a pair); --png-level 1 compresses them (~55 ms and
-1.3-4 MB an 8-bit file, ~125 ms and 2.5-4 MB flare/: ~9 MB a pair). --hdr
+(--png-level 0: fastest, and 3 or 6 bytes a pixel for an 8- or 16-bit file);
+--png-level 1 compresses them with zlib (fewer bytes for several times the
+CPU time; docs/performance.md has figures). --hdr
 adds flare_hdr/ (OpenEXR, linear, unclipped), --components adds light/,
 scatter/ and reflect/, and --gt-light keeps the light source in gt/. --layout flare7k writes a Flare7K++
 flare library (Scattering_Flare/Compound_Flare, Scattering_Flare/Light_Source,
@@ -82,9 +82,13 @@ def register(sub) -> None:
                         "Flare7K++ convention")
     p.add_argument("--png-level", "--png_level", dest="png_level", default=None, metavar="N",
                    help="PNG compression 0-9: 0 stores the pixels uncompressed (fastest, largest), "
-                        "1-9 zlib levels (1: ~10x the time of 0, a third to two thirds of the size; "
-                        "higher: slower, a little smaller). Default 0 with --pairs, 1 otherwise; "
+                        "1-9 zlib levels (smaller files for more CPU time; higher: slower, a little "
+                        "smaller). Default 0 with --pairs, 1 otherwise; "
                         "mask/ is always compressed. Logged as png_level")
+    p.add_argument("--sensor", choices=("spec", "on", "off"), default="spec",
+                   help="sensor noise (shot + read, linear light) on input/ and gt/: spec (default: the "
+                        "spec's 'sensor' setting), on (the spec's sensor_* settings, else a phone at night) "
+                        "or off; see docs/sensor.md")
     p.add_argument("--origin", default=None, metavar="random|auto|centre|X,Y",
                    help="light position: random (default, the paper), auto (the image's own lamps: small, "
                         "clipped, glowing sources, not lit walls or glints; random where there are none), "
@@ -147,6 +151,15 @@ def resolve_layout(args) -> tuple[str, str]:
     return layout, args.format or ("png" if layout == "pairs" else "jpg")
 
 
+def apply_sensor_option(template, choice: str) -> None:
+    """``--sensor on|off`` sets the template's ``sensor`` global (``spec`` leaves it)."""
+    if choice == "spec":
+        return
+    template.globals["sensor"] = 1 if choice == "on" else 0
+    if "sensor" not in template.global_order:
+        template.global_order.append("sensor")
+
+
 def parse_origin_option(text: str):
     """``random`` | ``auto`` | ``centre`` | ``X,Y`` -> (mode, (x, y) or None)."""
     from lfw.origins import parse_origin
@@ -167,8 +180,19 @@ def _check_size(width: int, height: int) -> None:
         raise UsageError(str(exc)) from None
 
 
+def _warn_renamed(images, samples) -> None:
+    """One warning listing the sources whose outputs do not carry their own stem."""
+    renamed = [f"{p.name} -> {s.out_name}" for p, s in zip(images, samples)
+               if Path(s.out_name).stem not in (p.stem, f"{p.stem}_lf")]
+    if renamed:
+        shown = ", ".join(renamed[:20]) + (f", ... ({len(renamed)} in all)" if len(renamed) > 20 else "")
+        warn(f"{len(renamed)} source{'s' * (len(renamed) != 1)} renamed so that every source gets its own "
+             f"files (names shared by another source, or hidden): {shown}")
+
+
 def run(args) -> int:
     from lfw.dataset import RunStopped, run_generation
+    from lfw.dataset.lock import OutputLocked
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
@@ -183,6 +207,10 @@ def run(args) -> int:
     png_level = parse_png_level(args.png_level)
     layout, fmt = resolve_layout(args)
     template = load_template(args.lf_params, args.strict)
+    apply_sensor_option(template, args.sensor)
+    if args.composite != "linear" and template.globals.get("sensor", 0) != 0:
+        raise UsageError(f"the sensor model (--sensor, or the spec's 'sensor') adds noise in linear light: "
+                         f"use --composite linear, not {args.composite}")
     source, output = Path(args.source), Path(args.output).absolute()
     if layout == "flare7k" and source.is_dir():
         raise UsageError("--layout flare7k makes a flare library on black: give -s N (a number of "
@@ -199,6 +227,7 @@ def run(args) -> int:
         if not images:
             raise UsageError(f"--source {source} holds no .png/.jpg/.jpeg/.bmp images")
         samples = plan_folder(images, fmt, layout == "pairs")
+        _warn_renamed(images, samples)
     else:
         try:
             count = int(args.source)
@@ -239,7 +268,7 @@ def run(args) -> int:
 
     try:
         report = run_generation(template, samples, options, size, args.workers, args.scheduler, progress)
-    except SchedulerError as exc:
+    except (SchedulerError, OutputLocked) as exc:
         raise UsageError(str(exc)) from None
     except RunStopped as exc:
         r = exc.report
@@ -249,6 +278,9 @@ def run(args) -> int:
         if getattr(exc, "filename", None) is not None or exc.strerror:
             raise UsageError(f"cannot write to --output {output}: {exc.strerror or exc}") from None
         raise
+    if report.stale_lock:
+        info(f"lfw gen: took over {output} from a run that was stopped "
+             f"(PID {report.stale_lock.get('pid', '?')}, started {report.stale_lock.get('started', '?')})")
     for message in report.skipped:
         warn(f"skipping {message}")
     kept = f", {report.kept} already present" if report.kept else ""

@@ -21,7 +21,7 @@ _CIE = (
     "spectrum_to_linear_srgb", "xyz_to_linear_srgb"
 )
 _GHOSTS = (
-    "RGB_WAVELENGTHS", "GhostLayout", "ghost_intensities", "ghost_matrices", "ghost_pairs", "layout_ghosts",
+    "RGB_WAVELENGTHS", "GhostLayout", "checked_lens", "ghost_intensities", "ghost_matrices", "ghost_pairs", "layout_ghosts",
     "pixel_to_field_angle", "reflecting_surfaces", "sensor_mm_to_pixel", "stop_radius_mm", "thin_film_reflectance"
 )
 _LENS = (

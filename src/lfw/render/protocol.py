@@ -5,7 +5,8 @@ element modules name these types freely.
 """
 from __future__ import annotations
 
-from typing import Any, Iterable, Mapping, Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
+from collections.abc import Iterable, Mapping
 
 import numpy as np
 

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
+from collections.abc import Mapping
 
 from lfw.errors import MAX_PROBLEMS_SHOWN, SpecError  # noqa: F401 - the spec's error, re-exported
 

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from lfw.spec.model import MAX_PROBLEMS_SHOWN, ElementTemplate, FlareTemplate, SpecError
-from lfw.spec.properties import ELEMENT_TYPES, GLOBAL, LABELS, MAX_ELEMENTS, Prop, element_props
+from lfw.spec.properties import ELEMENT_TYPES, GLOBAL_KEYS, LABELS, MAX_ELEMENTS, Prop, element_props
 from lfw.spec.values import HSV, RGB, Choice, RandInt, Uniform
 from lfw.suggest import closest, did_you_mean
 
@@ -61,9 +61,9 @@ def parse_spec(data: Any, *, source: str | None = None, base_dir: Path | None = 
     for key, raw in raw_globals.items():
         if key in ("format", "name", "description"):
             continue
-        prop = GLOBAL.get(key)
+        prop = GLOBAL_KEYS.get(key)
         if prop is None:
-            unknown.append((key, key, GLOBAL))
+            unknown.append((key, key, GLOBAL_KEYS))
             continue
         value = parse_value(raw, prop, key, problems, base_dir)
         if value is not None:
@@ -355,7 +355,7 @@ def _texture_problem(path: str) -> str | None:
 
 def _parse_lens(raw, path, problems, base_dir):
     """A lens: built-in name/alias or prescription file; ``{"choice": [...]}`` for several."""
-    from lfw.optics import load_lens
+    from lfw.optics import checked_lens
     names = raw["choice"] if isinstance(raw, dict) and set(raw) == {"choice"} else [raw]
     if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
         problems.add(path, f"expected a lens name or file, got {_show(raw)}")
@@ -365,7 +365,7 @@ def _parse_lens(raw, path, problems, base_dir):
     for name in names:
         candidate = resolve_texture_path(name, base_dir) if base_dir is not None else None
         try:
-            load_lens(str(candidate) if candidate else name)
+            checked_lens(str(candidate) if candidate else name)
         except (ValueError, OSError, RecursionError) as exc:
             problems.add(path, f"lens {_short(name)}: {exc}")
             return None

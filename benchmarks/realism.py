@@ -26,7 +26,8 @@ preset x photo (medians over the seeds). Columns:
   ghost (the reflective layer adds >= 3 codes to >= 20 px), its position on the line
   light -> image centre (0 the light, 1 the centre, 2 the mirrored point) and its
   distance off that line (px), its hue minus the lamp's (degrees), and how many ghosts
-  of orange lamps (halo hue 10-50 degrees, saturation >= 0.7: sodium, not warm white) are bluer than red (lfw only: a photo has no separate layer);
+  of orange lamps (halo hue 10-50 degrees, saturation >= 0.7: sodium, not warm white) are bluer than red
+  (lfw only: a photo has no separate layer);
 * ``flat%``: share of the glare annulus (24-200 px) lying on flat 8-bit plateaus (5x5
   windows of one code, code >= 3): what shows as contour rings after an 8x gain;
 * ``angles``: the streak's angle (degrees, 0-180) for a photo; for a preset, how many
@@ -374,7 +375,8 @@ def fmt(v, digits=0) -> str:
 
 def photo_row(name: str, m: dict) -> list[str]:
     return ([f"real {name}", fmt(m["core"])] + [fmt(v) for v in m["L"]] + [fmt(v, 1) for v in m["W"]]
-            + [fmt(m["corner"]), fmt(m["sHue"]), fmt(m["rays"]), "-", "-", "-", "-", "-", fmt(100 * m["flat"], 1), fmt(m["angle"])])
+            + [fmt(m["corner"]), fmt(m["sHue"]), fmt(m["rays"]), "-", "-", "-", "-", "-",
+               fmt(100 * m["flat"], 1), fmt(m["angle"])])
 
 
 def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]]:
@@ -396,7 +398,8 @@ def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]
         rows.append([f"{preset} @ {name}", fmt(_median(m["core"] for m in ms))]
                     + [fmt(_median(m["L"][i] for m in ms)) for i in range(len(RADII))]
                     + [fmt(_median(m["W"][i] for m in ms), 1) for i in range(len(WIDTH_AT))]
-                    + [fmt(_median(m["corner"] for m in ms)), fmt(_median(m["sHue"] for m in ms)), fmt(_median(m["rays"] for m in ms)),
+                    + [fmt(_median(m["corner"] for m in ms)), fmt(_median(m["sHue"] for m in ms)),
+                       fmt(_median(m["rays"] for m in ms)),
                        fmt(100 * len(seen) / len(ghosts)), fmt(_median(g["t"] for g in seen), 2),
                        fmt(_median(g["off"] for g in seen)), fmt(_median(g["hue"] for g in seen)),
                        str(sum(g["bluer"] for g in seen)), fmt(100 * _median(m["flat"] for m in ms), 1),

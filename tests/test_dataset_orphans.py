@@ -55,7 +55,8 @@ def test_no_worker_outlives_a_killed_gen_parent(tmp_path, sig):
                                "-rx", "320", "-ry", "200", "--workers", "2", "--seed", "1"],
                               env=lfw_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        workers = _wait_for(lambda: _children(parent.pid) if len(_children(parent.pid)) >= 2 else set(), 180)  # a cold kernel cache compiles first
+        # a cold kernel cache compiles first
+        workers = _wait_for(lambda: _children(parent.pid) if len(_children(parent.pid)) >= 2 else set(), 180)
         assert workers, "the run never started its two workers"
         _wait_for(lambda: any(out.glob("lf_*.jpg")), 60)  # the workers are rendering
         parent.send_signal(sig)

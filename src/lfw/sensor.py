@@ -100,7 +100,7 @@ class Sensor:
         return out
 
     @classmethod
-    def from_json(cls, data: dict) -> "Sensor":
+    def from_json(cls, data: dict) -> Sensor:
         """:meth:`to_json` back (missing keys: the defaults); ValueError/TypeError if not one."""
         return cls(full_well=float(data.get("full_well", cls.full_well)), gain=float(data.get("gain", cls.gain)),
                    read_noise=float(data.get("read_noise", cls.read_noise)),

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lfw.io.atomic import write_file_set
+from lfw.io.atomic import Payload, write_file_set
 from lfw.dataset.layouts import ALL_FOLDERS
 
 __all__ = ["ALL_FOLDERS", "files_present", "make_folders", "record_files", "sample_files", "sample_payloads",
@@ -31,7 +31,7 @@ def make_folders(output: Path, files: dict[str, str]) -> None:
         (output / rel).parent.mkdir(parents=True, exist_ok=True)
 
 
-def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, object]]:
+def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, Payload]]:
     """(path, payload) for every file of a sample (every role of ``files``), ``input`` last.
 
     A payload is the file's bytes (gt/ copied from the source) or a function

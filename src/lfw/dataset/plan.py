@@ -35,7 +35,7 @@ class GenOptions:
     default, see :mod:`lfw.io.limits`). Build it with :func:`gen_options`.
     """
 
-    output: Path | None = None
+    output: Path = Path()
     res_x: int = 1920
     res_y: int = 1080
     seed: int = 0
@@ -65,13 +65,12 @@ def parse_png_level(value) -> int | None:
     """``png_level``: an integer 0-9 (or its text), None for the layout's default."""
     if value is None:
         return None
-    try:
-        level = int(value.strip()) if isinstance(value, str) else value
-    except ValueError:
-        level = None
-    if isinstance(level, bool) or level not in PNG_LEVELS:
+    level = value
+    if isinstance(value, str):
+        level = int(value.strip()) if value.strip().isdigit() else None
+    if isinstance(level, bool) or not isinstance(level, int) or level not in PNG_LEVELS:
         raise OptionError("png_level", f"must be an integer from 0 (stored, fastest) to 9 (smallest), got {value!r}")
-    return int(level)
+    return level
 
 
 def resolve_layout(layout: str | None, pairs: bool) -> Layout:
@@ -98,12 +97,12 @@ def gen_options(output, *, layout: str | None = None, pairs: bool = False, size=
         raise OptionError("quality", f"must be between 1 and 100, got {quality}")
     width, height = (w or d for w, d in zip(size or (None, None), chosen.size))
     level = parse_png_level(png_level)
-    options = GenOptions(output=None if output is None else Path(output).absolute(), res_x=int(width),
+    options = GenOptions(output=Path(output).absolute(), res_x=int(width),
                          res_y=int(height), seed=int(seed), flare=flare, layout=chosen.name,
                          fmt=fmt or chosen.formats[0], quality=quality, hdr=bool(hdr), components=bool(components),
                          gt_light=bool(gt_light), png_level=chosen.png_level if level is None else level,
                          max_pixels=max_pixels)
-    chosen.check(options, from_folder=source is not None, source=source)
+    chosen.check(options, source)
     return options
 
 

@@ -13,9 +13,9 @@ import multiprocessing
 import os
 import sys
 import threading
+from collections.abc import Generator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from contextlib import contextmanager
-from typing import Iterator
 
 from lfw import jit, pairs_pass, render  # noqa: F401 - imported: their kernels are registered for jit.warm()
 from lfw.dataset.orphans import guard_worker
@@ -35,7 +35,7 @@ def default_workers() -> int:
 
 
 def run_samples(template, samples: list, options, size=None, workers: int | None = None,
-                scheduler: str | None = None) -> Iterator[SampleResult]:
+                scheduler: str | None = None) -> Generator[SampleResult, None, None]:
     """Render and write ``samples``; yields results as they complete.
 
     ``scheduler``: a Dask scheduler address (e.g. ``tcp://10.0.0.5:8786``);

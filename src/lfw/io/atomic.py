@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Callable, Iterable, Union
 
 #: What to write: the bytes themselves, or a function returning them (called once).
-Payload = Union[bytes, bytearray, memoryview, Callable[[], bytes]]
+Payload = Union[bytes, bytearray, memoryview, Callable[[], Union[bytes, bytearray, memoryview]]]
 
 
 class FileWriteError(OSError):

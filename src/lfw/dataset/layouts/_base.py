@@ -2,14 +2,14 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import PurePath
 from typing import ClassVar
 
+from lfw.io.atomic import Payload  # a file's contents: its bytes, or a function returning them
 from lfw.io.images import encode_rgb
 from lfw.options import OptionError
 from lfw.pipeline import RenderRequest
 
-#: a file's contents: its bytes, or a function returning them (called when the file is written)
-Payload = "bytes | memoryview | Callable[[], bytes | memoryview]"
 
 #: options that add files to a layout that takes them (``--hdr``, ``--components``, ``--gt-light``)
 EXTRAS = ("hdr", "components", "gt_light")
@@ -54,9 +54,9 @@ class Layout:
     folders: ClassVar[tuple[str, ...]] = ()
     unnamed: ClassVar[bool] = False
 
-    def check(self, options, from_folder: bool, source: object = None) -> None:
+    def check(self, options, source: PurePath | None = None) -> None:
         """:class:`~lfw.options.OptionError` when ``options`` do not fit this layout
-        (``from_folder``: the run flares the folder ``source``)."""
+        (``source``: the folder the run flares, None for images on black)."""
         refused = [name for name in EXTRAS if getattr(options, name) and name not in self.extras]
         if refused:
             one = len(refused) == 1
@@ -65,7 +65,7 @@ class Layout:
         if options.fmt not in self.formats:
             raise OptionError("layout", f"{self.name} writes {' or '.join(f.upper() for f in self.formats)} "
                                         f"files; drop {{fmt}} {options.fmt}")
-        if from_folder and not self.from_folder:
+        if source is not None and not self.from_folder:
             raise OptionError("layout", f"{self.name} makes images on black: give {{source}} N (a number "
                                         f"of images), not the folder {source}")
 
@@ -92,7 +92,7 @@ class Layout:
         """(suffix, bytes) of a source file that stands as a file of the sample, or None."""
         return None
 
-    def payloads(self, rendered, options, files: dict[str, str]) -> dict[str, object]:
+    def payloads(self, rendered, options, files: dict[str, str]) -> dict[str, Payload]:
         """Role -> payload (:data:`Payload`) for every role of ``files``."""
         raise NotImplementedError
 
@@ -110,10 +110,11 @@ class Layout:
         return {} if self.unnamed else {"layout": self.name}
 
 
-def image_payload(get_rgb: Callable, suffix: str, quality: int = 95, png_level: int = 1):
+def image_payload(get_rgb: Callable, suffix: str, quality: int = 95, png_level: int = 1) -> Payload:
     """A payload encoding the uint8 RGB image ``get_rgb()`` as ``suffix`` (.png/.jpg), when written."""
     return lambda: encode_rgb(get_rgb(), suffix, quality, png_level)
 
 
 def suffix_of(path: str) -> str:
-    return path[path.rindex("."):]
+    """``.png`` of ``input/a.png``."""
+    return PurePath(path).suffix

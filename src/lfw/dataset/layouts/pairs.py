@@ -33,6 +33,7 @@ stored uncompressed (:mod:`lfw.io.pngstore`), the flare pass writing the
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import PurePath
 
 import numpy as np
 
@@ -67,7 +68,7 @@ class Pairs(Layout):
         return f"{stem}.{fmt}"
 
     def files(self, out_name, options, gt_suffix=".png"):
-        stem = out_name[:out_name.rindex(".")]
+        stem = PurePath(out_name).stem
         files = {"input": f"input/{out_name}", "gt": f"gt/{stem}{gt_suffix}",
                  "flare": f"flare/{stem}.png", "mask": f"mask/{stem}.png"}
         if options.hdr:

@@ -46,6 +46,7 @@ class FlareSample:
     specs: list[FlareSpec]
     lamps: list | None = None  # the Lamp under each light (origin_mode auto), None otherwise
     layered: bool = False  # drawn for (and logged as) a layered render
+    sensor: object = None  # the lfw.sensor.Sensor whose noise the pictures get, None: no noise
 
     @property
     def flares(self) -> list[tuple[FlareSpec, tuple[float, float]]]:
@@ -64,12 +65,14 @@ class FlareSample:
         return {**self.params(), **self.extras()}
 
     def params(self) -> dict:
-        """Seed, size, lights, light seeds, origins (px), border fades and concrete specs, JSON-ready."""
+        """Seed, size, lights, light seeds, origins (px), border fades, concrete specs and the
+        sensor (where there is one), JSON-ready."""
         return {"seed": int(self.seed), "width": int(self.width), "height": int(self.height),
                 "lights": len(self.specs), "light_seeds": [int(s) for s in self.light_seeds],
                 "origins": [[float(o[0]), float(o[1])] for o in self.origins],
                 "fades": [round(f, 4) for f in self.fades()],
-                "specs": [s.to_json() for s in self.specs]}
+                "specs": [s.to_json() for s in self.specs],
+                **({"sensor": self.sensor.to_json()} if self.sensor is not None else {})}
 
     def extras(self) -> dict:
         """``lamps`` (per light the lamp under it, or None) where drawn on lamps; ``layered`` when true."""
@@ -86,9 +89,12 @@ class FlareSample:
         from lfw.spec import concrete_from_json
         specs = [concrete_from_json(s) for s in rec["specs"]]
         origins = [(float(o[0]), float(o[1])) for o in rec["origins"]]
+        from lfw.sensor import Sensor
         seeds = [int(s) for s in rec.get("light_seeds", [0] * len(specs))]
+        sensor = Sensor.from_json(rec["sensor"]) if rec.get("sensor") is not None else None
         return cls(seed=int(rec.get("seed", 0)), width=int(rec["width"]), height=int(rec["height"]),
-                   light_seeds=seeds, origins=origins, specs=specs, layered=bool(rec.get("layered")))
+                   light_seeds=seeds, origins=origins, specs=specs, layered=bool(rec.get("layered")),
+                   sensor=sensor)
 
 
 def load_template(spec) -> FlareTemplate:
@@ -172,12 +178,14 @@ def draw_sample(template: FlareTemplate, seed: int, width: int, height: int,
 
     ``clean``: the uint8 RGB source (lamps for ``origin_mode="auto"``), or None on black.
     """
+    from lfw.sensor import sensor_from_values
+    from lfw.spec.sample import sample_sensor_values
     lights = plan_light_sources(seed, options, width, height, clean)
     return FlareSample(seed=int(seed), width=int(width), height=int(height),
                        light_seeds=[ls for ls, _, _ in lights], origins=[o for _, o, _ in lights],
                        specs=[light_spec(template, ls, lamp, options.color_mode) for ls, _, lamp in lights],
                        lamps=[lamp for _, _, lamp in lights] if options.origin_mode == "auto" else None,
-                       layered=layered)
+                       layered=layered, sensor=sensor_from_values(sample_sensor_values(template, seed)))
 
 
 @dataclass
@@ -244,7 +252,7 @@ class RenderRequest:
 
     def fused(self, sample: FlareSample, background: np.ndarray | None) -> bool:
         """True when the image can come from the canvas in one pass, without the float layer."""
-        return (self.image and not self.keep_flare and not self.layered(sample)
+        return (self.image and not self.keep_flare and not self.layered(sample) and sample.sensor is None
                 and (background is None or (background.dtype == np.uint8 and self.mode == "linear")))
 
 
@@ -253,17 +261,28 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None,
     """Render ``sample``: its flare and what ``request`` asks for.
 
     ``background``: uint8 or float32 (0..1 sRGB) RGB of the sample's size, or
-    None (the image is the flare encoded on black).
+    None (the image is the flare encoded on black). With a ``sample.sensor``,
+    ``image`` and ``gt`` carry its noise (:func:`lfw.sensor.expose_images`; linear
+    composite only); ``flare``, the layers and ``flare16`` stay the clean flare.
     """
+    noisy = sample.sensor is not None and request.image
+    if noisy and request.mode != "linear":
+        raise ValueError("the sensor model adds light in linear light: it needs the linear composite, "
+                         f"not {request.mode!r}")
     if request.fused(sample, background):
         return _render_fused(sample, background, request)
-    from lfw.color.encode import encode_srgb8
     from lfw.color.composite import composite_image
+    from lfw.color.encode import encode_srgb8
 
     flare, parts = render_flare_of(sample, request.layered(sample))
     out = RenderedSample(sample=sample, flare=flare, layers=parts, gt=background)
     if request.flare16:
         out.flare16 = flare16_of(flare, request.flare16)
+    if noisy:
+        from lfw.sensor import expose_images
+        out.gt, out.image = expose_images(sample.sensor, sample.seed, background, flare,
+                                          parts["source"] if request.gt_light else None)
+        return out
     if request.image:
         out.image = encode_srgb8(flare) if background is None else composite_image(background, flare, request.mode)
     if request.gt_light:

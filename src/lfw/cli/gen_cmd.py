@@ -106,6 +106,10 @@ def register(sub) -> None:
                         "smaller). Default "
                         + _per_layout(lambda lay: lay.png_level) + "; mask/ is always compressed. Logged as "
                         "png_level")
+    p.add_argument("--sensor", choices=("spec", "on", "off"), default="spec",
+                   help="sensor noise (shot + read, linear light) on input/ and gt/: spec (default: the "
+                        "spec's 'sensor' setting), on (the spec's sensor_* settings, else a phone at night) "
+                        "or off; see docs/sensor.md")
     p.add_argument("--origin", default=None, metavar="random|auto|center|X,Y",
                    help="light position: random (default, the paper), auto (the image's own lamps: small, "
                         "clipped, glowing sources, not lit walls or glints; random where there are none), "
@@ -140,6 +144,7 @@ def run(args) -> int:
     from lfw.dataset import run_generation
 
     template = load_template(args.lf_params, args.strict)
+    apply_sensor_option(template, args.sensor, args.composite)
     source, output = Path(args.source), Path(args.output).absolute()
     folder = source if source.is_dir() else None
     count = None if folder is not None else parse_count(args.source)
@@ -202,6 +207,18 @@ def run_seed(seed: int | None, output: Path) -> int:
         return secrets.randbits(32)
     info(f"lfw gen: resuming {output} with its logged seed {logged}")
     return logged
+
+
+def apply_sensor_option(template, choice: str, composite: str) -> None:
+    """``--sensor on|off`` sets the template's ``sensor`` global (``spec`` leaves it);
+    UsageError where the sensor is on with a composite other than linear."""
+    if choice != "spec":
+        template.globals["sensor"] = 1 if choice == "on" else 0
+        if "sensor" not in template.global_order:
+            template.global_order.append("sensor")
+    if composite != "linear" and template.globals.get("sensor", 0) != 0:
+        raise UsageError(f"the sensor model (--sensor, or the spec's 'sensor') adds noise in linear light: "
+                         f"use --composite linear, not {composite}")
 
 
 def plan_sources(folder: Path, output: Path, options) -> list:

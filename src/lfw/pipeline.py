@@ -28,6 +28,7 @@ import numpy as np
 
 from lfw.options import FlareOptions
 from lfw.origins import centre_origin, random_origin
+from lfw.sensor import Sensor
 from lfw.spec import FlareSpec, FlareTemplate, sample_seed, sample_spec
 from lfw.streams import stream
 
@@ -46,7 +47,7 @@ class FlareSample:
     specs: list[FlareSpec]
     lamps: list | None = None  # the Lamp under each light (origin_mode auto), None otherwise
     layered: bool = False  # drawn for (and logged as) a layered render
-    sensor: object = None  # the lfw.sensor.Sensor whose noise the pictures get, None: no noise
+    sensor: Sensor | None = None  # the sensor whose noise the pictures get, None: no noise
 
     @property
     def flares(self) -> list[tuple[FlareSpec, tuple[float, float]]]:
@@ -265,8 +266,8 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None,
     ``image`` and ``gt`` carry its noise (:func:`lfw.sensor.expose_images`; linear
     composite only); ``flare``, the layers and ``flare16`` stay the clean flare.
     """
-    noisy = sample.sensor is not None and request.image
-    if noisy and request.mode != "linear":
+    sensor = sample.sensor if request.image else None  # its noise goes on the image and gt
+    if sensor is not None and request.mode != "linear":
         raise ValueError("the sensor model adds light in linear light: it needs the linear composite, "
                          f"not {request.mode!r}")
     if request.fused(sample, background):
@@ -278,9 +279,9 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None,
     out = RenderedSample(sample=sample, flare=flare, layers=parts, gt=background)
     if request.flare16:
         out.flare16 = flare16_of(flare, request.flare16)
-    if noisy:
+    if sensor is not None:
         from lfw.sensor import expose_images
-        out.gt, out.image = expose_images(sample.sensor, sample.seed, background, flare,
+        out.gt, out.image = expose_images(sensor, sample.seed, background, flare,
                                           parts["source"] if request.gt_light else None)
         return out
     if request.image:

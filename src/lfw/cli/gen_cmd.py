@@ -42,7 +42,7 @@ CPU time; docs/performance.md has figures). --hdr
 adds flare_hdr/ (OpenEXR, linear, unclipped), --components adds light/,
 scatter/ and reflect/, and --gt-light keeps the light source in gt/. --layout flare7k writes a Flare7K++
 flare library (Scattering_Flare/Compound_Flare, Scattering_Flare/Light_Source,
-Reflective_Flare; 1440x1440, light near the centre unless -rx/-ry/--origin).
+Reflective_Flare; its own size and a light near the center: see --layout).
 
 examples:
   lfw gen -lf lf_spark.json -s photos -o out
@@ -118,8 +118,9 @@ def register(sub) -> None:
     p.add_argument("--color", choices=COLOR_MODES, default=FlareOptions.color_mode,
                    help="flare colour: spec (default, the spec's global colour) or auto (with --origin auto: "
                         "each flare on a lamp takes the colour of the lamp's halo)")
-    p.add_argument("--lights", default="1", metavar="K|A-B",
-                   help="flares per image: K, or a range A-B drawn per image (default 1)")
+    p.add_argument("--lights", default=None, metavar="K|A-B",
+                   help="flares per image: K, or a range A-B drawn per image (default "
+                        + "-".join(map(str, sorted(set(FlareOptions.lights)))) + ")")
     p.add_argument("--workers", type=positive_int, default=None,
                    help=f"local worker processes (default: all cores, here {os.cpu_count()})")
     p.add_argument("--scheduler", metavar="ADDRESS",
@@ -177,7 +178,7 @@ def parse_options(args, output: Path, folder: Path | None, seed: int):
         options = gen_options(output, layout=args.layout, pairs=args.pairs, size=run_size(args, folder),
                               fmt=args.format, quality=args.quality, png_level=args.png_level, hdr=args.hdr,
                               components=args.components, gt_light=args.gt_light, origin=args.origin,
-                              lights=args.lights, color=args.color, mode=args.composite,
+                              lights=FlareOptions.lights if args.lights is None else args.lights, color=args.color, mode=args.composite,
                               outside_image=args.outside_image, seed=seed, max_pixels=max_pixels(), source=folder)
     except OptionError as exc:
         raise usage_error(exc) from None

@@ -21,7 +21,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 
 #: What to write: the bytes themselves, or a function returning them (called once).
-Payload = bytes | bytearray | memoryview | Callable[[], bytes]
+Payload = bytes | bytearray | memoryview | Callable[[], bytes | bytearray | memoryview]
 
 
 class FileWriteError(OSError):

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from lfw.cli.main import main
-from lfw.generate import unique_stems
+from lfw.dataset.plan import unique_stems
 from tests.conftest import write_photo
 
 NAMES = ["a.jpg", "a.png", "a_jpg.png", "b.JPG", "b.jpg"]

@@ -147,3 +147,45 @@ def test_presets_list_show_and_convert(tmp_path, capsys):
     legacy = tmp_path / "legacy.json"
     assert main(["convert", "-lf", str(out), "-o", str(legacy), "--legacy"]) == 0
     assert isinstance(json.loads(legacy.read_text()), list)
+
+
+def test_render_from_a_record_without_specs_names_the_missing_field(tmp_path, capsys):
+    log = tmp_path / "metadata.jsonl"
+    log.write_text(json.dumps({"file_name": "lf_0000.jpg", "index": 0, "width": 8, "height": 8,
+                               "origins": [[1, 1]]}) + "\n")
+    assert main(["render", "--from-metadata", str(log), "--index", "0", "-o", str(tmp_path / "o.png")]) == 2
+    err = capsys.readouterr().err
+    assert "the line of sample 0 has no 'specs' field" in err and str(log) in err
+
+
+def test_render_writes_through_a_symlink_and_keeps_it(tmp_path):
+    target = tmp_path / "real" / "image.png"
+    target.parent.mkdir()
+    target.write_bytes(b"old")
+    link = tmp_path / "link.png"
+    link.symlink_to(target)
+    assert main(["render", "-lf", "lf_spark", "-o", str(link), "-rx", "32", "-ry", "24"]) == 0
+    assert link.is_symlink() and link.resolve() == target
+    assert cv2.imread(str(target)).shape == (24, 32, 3)
+    assert sorted(p.name for p in target.parent.iterdir()) == ["image.png"]
+
+
+def test_validate_says_ok_with_its_warnings_and_shows_them(tmp_path, capsys):
+    spec = tmp_path / "typo.json"
+    spec.write_text(json.dumps({"elements": [{"type": "GLOW", "intensty": 2}]}))
+    assert main(["validate", "-lf", str(spec)]) == 0
+    captured = capsys.readouterr()
+    assert "OK, 1 warning (1 element: GLOW" in captured.out
+    assert "lfw: warning: " in captured.err and "intensty" in captured.err and "intensity" in captured.err
+
+
+@pytest.mark.parametrize("command", ["render", "gen"])
+def test_an_origin_whose_flare_fades_out_warns_that_images_have_no_flare(tmp_path, capsys, command):
+    out = tmp_path / ("o.png" if command == "render" else "out")
+    args = [command, "-lf", "lf_spark", "-o", str(out), "-rx", "64", "-ry", "48", "--origin", "5000,5000"]
+    assert main(args + (["-s", "1", "--seed", "1"] if command == "gen" else [])) == 0
+    err = capsys.readouterr().err
+    assert "--origin 5000,5000 lies outside the 64x48 frame" in err and "no flare" in err
+    assert main([a if a != "5000,5000" else "60,40" for a in args]
+                + (["-s", "1", "--seed", "2", "-o", str(tmp_path / "b")] if command == "gen" else [])) == 0
+    assert "lies outside" not in capsys.readouterr().err

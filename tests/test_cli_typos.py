@@ -123,4 +123,4 @@ def test_validate_strict_counts_unknown_keys_as_errors_without_saying_ignored(tm
     assert main(["validate", "-lf", str(only_unknown)]) == 0
     captured = capsys.readouterr()
     assert "unknown properties ignored: elements[0] (GLOW).intensty" in captured.err
-    assert "OK (1 element: GLOW" in captured.out
+    assert "OK, 1 warning (1 element: GLOW" in captured.out

@@ -46,9 +46,8 @@ def test_a_second_run_into_a_busy_folder_is_refused_and_the_log_stays_the_first_
 
 
 def test_two_simultaneous_library_locks_exclude_each_other(tmp_path):
-    with OutputLock(tmp_path):
-        with pytest.raises(OutputLocked, match=r"PID \d+ on "):
-            OutputLock(tmp_path).acquire()
+    with OutputLock(tmp_path), pytest.raises(OutputLocked, match=r"PID \d+ on "):
+        OutputLock(tmp_path).acquire()
     with OutputLock(tmp_path) as again:  # released: free for the next run
         assert again.stale is None
 

@@ -368,3 +368,28 @@ def test_a_hostile_lens_number_is_one_line_naming_file_surface_and_field(tmp_pat
         first = run.stderr.strip().splitlines()[0]
         assert "lens.json" in first and "surface 1" in first and field in first, first
         assert len(first) < 400, first
+
+
+# --- the library API's light position ----------------------------------------------------------
+
+COORDS = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.sampled_from(
+    [0.0, -1.0, 47.9, 1e6, -1e6, 1e6 + 1, 1e39, -1e39, 3.5e38, 1e308, 5e-324, math.nan, math.inf]),
+    st.integers(-(2 ** 70), 2 ** 70))
+
+
+@settings(FUZZ, max_examples=200)
+@given(x=COORDS, y=COORDS, preset=st.sampled_from(["default", "smartphone", "lf_spark", "dusty_backlight"]),
+       glare=st.booleans())
+def test_any_api_light_position_renders_finite_or_is_a_clear_value_error(x, y, preset, glare):
+    template = load_spec(preset)
+    spec = sample_spec(template, 1)
+    if glare:  # the element that once turned (1e39, 0) into NaN
+        from lfw.spec import parse_spec
+        spec = sample_spec(parse_spec({"elements": [{"type": "VEILING_GLARE"}]}), 1)
+    try:
+        image = render_flare(spec, 48, 32, (x, y))
+    except ValueError as exc:
+        assert "light position" in str(exc)
+        assert not (abs(float(x)) <= 1e6 and abs(float(y)) <= 1e6), (x, y)
+        return
+    assert np.isfinite(image).all() and image.min() >= 0.0

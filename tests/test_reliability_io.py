@@ -419,3 +419,30 @@ def test_texture_conversion_equals_the_formula(channels, dtype, h, w, grey, seed
     got, want = texture_from_decoded(img), _texture_by_formula(img)
     assert got.dtype == np.float32 and got.shape == want.shape
     assert np.array_equal(got, want)
+
+
+def test_disk_full_with_workers_logs_every_sample_left_on_disk_and_counts_it(tmp_path, capsys, monkeypatch):
+    import re
+    import time as _time
+
+    import lfw.atomicio as atomicio
+    real = atomicio.fill
+
+    def disk_full(f, data, path):  # in every forked worker too
+        if path.name.startswith("lf_0003"):
+            raise OSError(errno.ENOSPC, "No space left on device")
+        if path.suffix != ".jsonl":
+            _time.sleep(0.15)  # the other worker's samples are still being written when lf_0003 fails
+        real(f, data, path)
+
+    monkeypatch.setattr(atomicio, "fill", disk_full)
+    out = tmp_path / "out"
+    assert main(["gen", "-s", "12", "-o", str(out), "-rx", "48", "-ry", "32", "--seed", "1",
+                 "--workers", "2"]) == 2
+    err = capsys.readouterr().err
+    assert "No space left on device" in err
+    logged = {json.loads(line)["file_name"] for line in (out / "metadata.jsonl").read_text().splitlines()}
+    on_disk = {p.name for p in out.glob("lf_*.jpg")}
+    assert on_disk == logged and "lf_0003.jpg" not in on_disk
+    written = int(re.search(r"stopped after writing (\d+) image", err).group(1))
+    assert written == len(logged)

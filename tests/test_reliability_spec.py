@@ -395,3 +395,11 @@ def test_a_long_thin_scatter_streak_has_a_bounded_strip():
     image, half_u, half_v = strip(24000.0, 7.2, 1.0, 2.0, 2.0, step_u=1.0, step_v=1.0, haze=10.0)
     assert image.shape[0] * image.shape[1] <= MAX_STRIP_SAMPLES and np.isfinite(image).all()
     assert half_u == 24000.0 and image[:, image.shape[1] // 2].max() > 0.5  # still the whole streak, bright at the light
+
+
+def test_a_light_far_outside_the_frame_is_a_clear_error_through_the_library_api():
+    from lfw.spec import parse_spec
+    spec = sample_spec(parse_spec({"elements": [{"type": "VEILING_GLARE"}]}), 1)
+    with pytest.raises(ValueError, match=r"light position must be two finite pixel coordinates within \+-1e\+06"):
+        render_flare(spec, 48, 32, (1e39, 0.0))
+    assert np.isfinite(render_flare(spec, 48, 32, (1e6, 0.0))).all()  # the bound itself renders

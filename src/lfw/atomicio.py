@@ -10,6 +10,9 @@ killed) and renamed over the target. The temporary file is created with
 temporary names first, then all renamed; if any write or rename fails, the
 temporaries and the members already renamed are removed, so the set is
 complete or absent. The error names the file that failed.
+
+A target that is a symbolic link is written through: the file it points to
+is replaced (its temporary made in that file's folder) and the link stays.
 """
 from __future__ import annotations
 
@@ -98,7 +101,7 @@ def write_file_set(items: Iterable[tuple[str | os.PathLike, Payload]]) -> None:
     temporary and every member already renamed into place is removed, and
     :class:`FileWriteError` names the file whose write failed.
     """
-    items = [(Path(p), d) for p, d in items]
+    items = [(_through_links(Path(p)), d) for p, d in items]
     temps: list[tuple[Path, Path]] = []
     placed: list[Path] = []
     try:
@@ -117,6 +120,11 @@ def write_file_set(items: Iterable[tuple[str | os.PathLike, Payload]]) -> None:
             for path in placed:
                 _unlink(path)
         raise
+
+
+def _through_links(path: Path) -> Path:
+    """``path``, or where it points when it is a symbolic link (followed to the end, dangling too)."""
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
 
 
 def _unlink(path: Path) -> None:

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lfw.cli.common import UsageError, add_pixel_limit_option, add_size_options, add_spec_option, load_template
+from lfw.cli.common import (UsageError, add_pixel_limit_option, add_size_options, add_spec_option, load_template,
+                            warn_if_faded_out)
 from lfw.composite import MODES
 
 
@@ -71,6 +72,7 @@ def run_render(args) -> int:
     w, h = (background.shape[1], background.shape[0]) if background is not None else (args.res_x, args.res_y)
     _check_output_suffix(args.output)
     origin = parse_origin(args.origin) if args.origin else Frame(w, h).to_px(2.0, 2.0)
+    warn_if_faded_out(template, origin, w, h, "--origin")
     sample = draw_sample(template, args.seed, w, h, SampleOptions(origin_mode="fixed", origin=origin))
     image = render_sample(sample, background, args.composite, keep_flare=False).image
     write_image(args.output, image, args.quality or 95)
@@ -91,10 +93,14 @@ def _render_from_metadata(args) -> int:
     _check_output_suffix(args.output)
     try:
         rec = find_record(Path(args.from_metadata), args.index)
-        sample = FlareSample.from_record(rec)
     except KeyError as exc:
         raise UsageError(str(exc.args[0])) from None
-    except (TypeError, ValueError, IndexError):
+    try:
+        sample = FlareSample.from_record(rec)
+    except KeyError as exc:
+        raise UsageError(f"{args.from_metadata}: the line of sample {args.index} has no {exc.args[0]!r} field "
+                         "(not a whole lfw gen record)") from None
+    except (TypeError, ValueError, IndexError, AttributeError):
         raise UsageError(f"{args.from_metadata}: the line of sample {args.index} is not an lfw gen record") from None
     w, h = sample.width, sample.height
     clean = None
@@ -169,9 +175,10 @@ def run_convert(args) -> int:
 
 
 def run_validate(args) -> int:
-    template = load_template(args.lf_params, args.strict)
+    template = load_template(args.lf_params, args.strict)  # its warnings on stderr
     kinds = ", ".join(e.type for e in template.elements) or "no elements"
-    n = len(template.elements)
-    print(f"{args.lf_params}: OK ({n} element{'s' * (n != 1)}: {kinds}; "
+    n, w = len(template.elements), len(template.warnings)
+    verdict = f"OK, {w} warning{'s' * (w != 1)}" if w else "OK"
+    print(f"{args.lf_params}: {verdict} ({n} element{'s' * (n != 1)}: {kinds}; "
           f"{'has ranges' if template.is_random else 'no ranges'})")
     return 0

@@ -59,3 +59,16 @@ def load_template(name, strict=False):
     for w in template.warnings:
         warn(w)
     return template
+
+
+def warn_if_faded_out(template, origin, width: int, height: int, what: str, draws: int = 8) -> None:
+    """Warn when a fixed light ``origin`` (px) lies so far outside the frame that the spec's
+    ``detect_borders`` fades every flare to nothing (tried over ``draws`` range draws)."""
+    from lfw.pipeline import SampleOptions, draw_sample
+    options = SampleOptions(origin_mode="fixed", origin=origin)
+    for seed in range(draws):
+        if any(f > 0 for f in draw_sample(template, seed, width, height, options).fades()):
+            return
+    warn(f"{what} {origin[0]:g},{origin[1]:g} lies outside the {width}x{height} frame beyond the spec's "
+         "border_distance: detect_borders fades the flare out, so the images get no flare "
+         "(black on black, the source unchanged otherwise); move the light into the frame or set detect_borders to 0")

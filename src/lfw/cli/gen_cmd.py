@@ -7,7 +7,8 @@ import secrets
 import sys
 from pathlib import Path
 
-from lfw.cli.common import UsageError, add_size_options, add_spec_option, info, load_template, positive_int, warn
+from lfw.cli.common import (UsageError, add_size_options, add_spec_option, info, load_template, positive_int, warn,
+                            warn_if_faded_out)
 from lfw.composite import MODES
 from lfw.generate import LAYOUTS
 from lfw.presets import DEFAULT_PRESET
@@ -167,6 +168,19 @@ def _check_size(width: int, height: int) -> None:
         raise UsageError(str(exc)) from None
 
 
+def _warn_faded(template, origin, size, samples) -> None:
+    """--origin X,Y far outside the frame (of the first source, or -rx x -ry): say the images stay unflared."""
+    from lfw.imagelimits import image_size
+    if size is None:
+        first = next((s.source for s in samples if s.source is not None and s.source.is_file()), None)
+        try:
+            size = image_size(first.read_bytes()) if first is not None else None
+        except OSError:
+            size = None
+    if size is not None:
+        warn_if_faded_out(template, origin, size[0], size[1], "--origin")
+
+
 def _warn_renamed(images, samples) -> None:
     """One warning listing the sources whose outputs do not carry their own stem."""
     renamed = [f"{p.name} -> {s.out_name}" for p, s in zip(images, samples)
@@ -229,6 +243,8 @@ def run(args) -> int:
     if args.color == "auto" and origin_mode != "auto":
         raise UsageError("--color auto takes each flare's colour from the lamp it sits on; "
                          f"use it with --origin auto (got --origin {args.origin or origin_mode})")
+    if origin_mode == "fixed":
+        _warn_faded(template, origin, size, samples)
     seed = args.seed
     if seed is None:
         seed = previous_root_seed(output) if output.is_dir() else None

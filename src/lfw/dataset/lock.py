@@ -77,7 +77,7 @@ class OutputLock:
         self.stale: dict | None = None
         self._fd: int | None = None
 
-    def acquire(self) -> "OutputLock":
+    def acquire(self) -> OutputLock:
         acquire = self._acquire_flock if fcntl is not None else self._acquire_excl
         acquire()
         return self
@@ -143,7 +143,7 @@ class OutputLock:
         os.close(self._fd)
         self._fd = None
 
-    def __enter__(self) -> "OutputLock":
+    def __enter__(self) -> OutputLock:
         return self.acquire()
 
     def __exit__(self, *exc) -> None:

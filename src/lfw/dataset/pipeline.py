@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 import dataclasses
+import threading
 import time
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from lfw.dataset.metadata import LOG_NAME, MetadataLog, read_log, write_log
 from lfw.dataset.lock import OutputLock
+from lfw.dataset.metadata import LOG_NAME, MetadataLog, read_log, write_log
 from lfw.dataset.outputs import make_folders, sample_files
 from lfw.dataset.resume import prepare_resume, run_fingerprint
 from lfw.dataset.runner import run_samples
@@ -17,7 +18,7 @@ from lfw.dataset.runner import run_samples
 class RunStopped(OSError):
     """Writing an output failed (disk full, unwritable): the run stopped; ``report`` says what was kept."""
 
-    def __init__(self, message: str, report: "GenReport"):
+    def __init__(self, message: str, report: GenReport):
         super().__init__(message)
         self.report = report
 
@@ -80,25 +81,31 @@ def _run_locked(template, samples, options, size, workers, scheduler, progress, 
                        kept=len(samples) - len(todo))
     bar = progress(len(samples), report.kept) if progress else None
     start = time.perf_counter()
-    stop = None
+    stop, log_broken = None, False
     try:
         with MetadataLog(output / LOG_NAME) as log:
-            results = run_samples(template, todo, options, size, workers, scheduler)
+            halt = threading.Event()  # set at the first failure: samples already rendering still get logged
+            results = run_samples(template, todo, options, size, workers, scheduler, halt)
             try:
                 for result in results:
                     if result.ok:
+                        if log_broken:
+                            continue
                         result.record["run"] = fingerprint
                         try:
                             log.append(result.record)
                         except OSError as exc:
-                            stop = f"cannot write {log.path}: {exc.strerror or exc}"
-                            break
+                            stop = stop or f"cannot write {log.path}: {exc.strerror or exc}"
+                            log_broken = True
+                            halt.set()
+                            continue
                         report.written += 1
                     elif result.error == "unreadable":
                         report.skipped.append(result.message)
                     else:
-                        stop = result.message
-                        break
+                        stop = stop or result.message
+                        halt.set()
+                        continue
                     if bar is not None:
                         bar.update(1)
             except BrokenProcessPool:

@@ -34,19 +34,22 @@ def default_workers() -> int:
 
 
 def run_samples(template, samples: list, options, size=None, workers: int | None = None,
-                scheduler: str | None = None) -> Iterator[SampleResult]:
+                scheduler: str | None = None, stop: threading.Event | None = None) -> Iterator[SampleResult]:
     """Render and write ``samples``; yields results as they complete.
 
     ``scheduler``: a Dask scheduler address (e.g. ``tcp://10.0.0.5:8786``);
     otherwise ``workers`` local processes (default: all cores; 1 = here).
-    Closing the generator early cancels what has not started.
+    Once ``stop`` is set nothing new starts, and the samples already being
+    rendered are still yielded (their files are written: the caller logs
+    them). Closing the generator early cancels what has not started.
     """
+    stop = stop or threading.Event()
     if scheduler:
-        return _run_dask(template, samples, options, size, scheduler)
+        return _run_dask(template, samples, options, size, scheduler, stop)
     workers = default_workers() if workers is None else max(1, int(workers))
     if workers == 1 or len(samples) <= 1:
-        return _run_here(template, samples, options, size)
-    return _run_pool(template, samples, options, size, min(workers, len(samples)))
+        return _run_here(template, samples, options, size, stop)
+    return _run_pool(template, samples, options, size, min(workers, len(samples)), stop)
 
 
 def _small_run(count: int, workers: int) -> bool:
@@ -65,9 +68,11 @@ def _one_cv2_thread():
         cv2.setNumThreads(before)
 
 
-def _run_here(template, samples, options, size):
+def _run_here(template, samples, options, size, stop):
     with _one_cv2_thread(), kernels.numpy_only(_small_run(len(samples), 1)):
         for sample in samples:
+            if stop.is_set():
+                return
             yield process_sample(template, sample, options, size)
 
 
@@ -108,12 +113,12 @@ def _mp_context():
     return multiprocessing.get_context("spawn")
 
 
-def _run_pool(template, samples, options, size, workers):
+def _run_pool(template, samples, options, size, workers, stop):
     with _one_cv2_thread():
-        yield from _pool_results(template, samples, options, size, workers)
+        yield from _pool_results(template, samples, options, size, workers, stop)
 
 
-def _pool_results(template, samples, options, size, workers):
+def _pool_results(template, samples, options, size, workers, stop):
     window = 2 * workers
     ctx = _mp_context()
     forked = ctx.get_start_method() == "fork"
@@ -133,7 +138,13 @@ def _pool_results(template, samples, options, size, workers):
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             for fut in done:
+                if fut.cancelled():
+                    continue
                 yield fut.result()
+                if stop.is_set():  # let what is running finish; start nothing new
+                    for queued in pending:
+                        queued.cancel()
+                    continue
                 nxt = next(todo, None)
                 if nxt is not None:
                     pending.add(pool.submit(_pool_task, nxt))
@@ -164,7 +175,7 @@ def connect(address: str, timeout: float | None = None):
                              f"({type(exc).__name__}: {exc})") from None
 
 
-def _run_dask(template, samples, options, size, address):
+def _run_dask(template, samples, options, size, address, stop):
     from distributed import as_completed
 
     client = connect(address)
@@ -181,7 +192,7 @@ def _run_dask(template, samples, options, size, address):
             result = fut.result()
             pending.remove(fut)
             yield result
-            nxt = next(todo, None)
+            nxt = None if stop.is_set() else next(todo, None)
             if nxt is not None:
                 new = client.submit(_dask_task, remote_template, options, size, nxt, pure=False)
                 pending.append(new)

@@ -1,7 +1,6 @@
 """The flare renderer: a pure function of spec, size and light position."""
 from __future__ import annotations
 
-import math
 from typing import Sequence
 
 import numpy as np
@@ -49,12 +48,25 @@ def render_canvas(flares: Sequence[tuple[FlareSpec, tuple[float, float]]], width
     frame = Frame(int(width), int(height))
     canvas = Canvas(frame)
     for spec, light_px in flares:
-        if not all(math.isfinite(float(v)) for v in light_px[:2]):
-            raise ValueError(f"light position must be two finite pixel coordinates, got {tuple(light_px)}")
+        check_light(light_px)
         _render_into(canvas, spec, frame, light_px)
     if not canvas.finite():  # last line of defence: validation bounds every number so kernels stay finite
         raise SpecError([_non_finite_culprit(flares, frame)])
     return canvas
+
+
+def check_light(light_px) -> None:
+    """ValueError unless ``light_px`` is two finite pixel coordinates within
+    +-:data:`~lfw.origins.MAX_ORIGIN_PX` (the bound ``--origin`` has: a light
+    farther out casts nothing into any frame, and the kernels stay finite)."""
+    from lfw.origins import MAX_ORIGIN_PX
+    try:
+        x, y = float(light_px[0]), float(light_px[1])
+    except (TypeError, ValueError, IndexError, OverflowError):
+        raise ValueError(f"light position must be two pixel coordinates (column, row), got {light_px!r}") from None
+    if not (abs(x) <= MAX_ORIGIN_PX and abs(y) <= MAX_ORIGIN_PX):  # also refuses NaN and infinity
+        raise ValueError(f"light position must be two finite pixel coordinates within +-{MAX_ORIGIN_PX:g}, "
+                         f"got ({x!r}, {y!r})")
 
 
 def _non_finite_culprit(flares, frame: Frame) -> str:
@@ -104,6 +116,7 @@ def render_flares_layers(flares: Sequence[tuple[FlareSpec, tuple[float, float]]]
     frame = Frame(int(width), int(height))
     canvases = _ComponentCanvases(frame)
     for spec, light_px in flares:
+        check_light(light_px)
         _render_into(canvases, spec, frame, light_px)
     return {name: canvases[name].result() if name in canvases.made else
             np.zeros((frame.height, frame.width, 3), np.float32) for name in COMPONENTS}

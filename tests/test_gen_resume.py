@@ -8,6 +8,7 @@ import time
 
 import cv2
 import numpy as np
+import pytest
 
 from lfw.cli.main import main
 
@@ -38,6 +39,7 @@ def image_files(out):
     return [p for p in out.rglob("*") if p.is_file() and p.suffix in (".png", ".jpg")]
 
 
+@pytest.mark.slow
 def test_kill_9_then_resume(tmp_path):
     src = make_sources(tmp_path / "src")
     out = tmp_path / "out"
@@ -121,7 +123,7 @@ def test_other_settings_rerender_and_seed_is_reused(tmp_path, capsys):
 def test_full_disk_stops_cleanly_and_keeps_what_was_written(tmp_path, capsys, monkeypatch):
     import errno
 
-    import lfw.atomicio as atomicio
+    import lfw.io.atomic as atomicio
     src = make_sources(tmp_path / "src", n=6, size=(32, 48))
     out = tmp_path / "out"
     real = atomicio.fill

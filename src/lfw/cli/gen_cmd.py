@@ -9,7 +9,7 @@ from pathlib import Path
 
 from lfw.cli.common import (UsageError, add_size_options, add_spec_option, info, load_template, positive_int, warn,
                             warn_if_faded_out)
-from lfw.composite import MODES
+from lfw.color.composite import MODES
 from lfw.generate import LAYOUTS
 from lfw.presets import DEFAULT_PRESET
 
@@ -27,9 +27,9 @@ what is missing.
 8-bit RGB JPEG or PNG source, else PNG), flare/ (flare layer, 16-bit sRGB
 PNG: read it with cv2.IMREAD_UNCHANGED) and mask/ (light core, 8-bit PNG)
 with matching names. Their PNGs are stored uncompressed by default
-(--png-level 0: at 1920x1080 about 4 ms and 6.2 MB an 8-bit file, 12.4 MB
-the 16-bit flare/, ~20 MB a pair); --png-level 1 compresses them (~55 ms and
-1.3-4 MB an 8-bit file, ~125 ms and 2.5-4 MB flare/: ~9 MB a pair). --hdr
+(--png-level 0: fastest, and 3 or 6 bytes a pixel for an 8- or 16-bit file);
+--png-level 1 compresses them with zlib (fewer bytes for several times the
+CPU time; docs/performance.md has figures). --hdr
 adds flare_hdr/ (OpenEXR, linear, unclipped), --components adds light/,
 scatter/ and reflect/, and --gt-light keeps the light source in gt/. --layout flare7k writes a Flare7K++
 flare library (Scattering_Flare/Compound_Flare, Scattering_Flare/Light_Source,
@@ -83,8 +83,8 @@ def register(sub) -> None:
                         "Flare7K++ convention")
     p.add_argument("--png-level", "--png_level", dest="png_level", default=None, metavar="N",
                    help="PNG compression 0-9: 0 stores the pixels uncompressed (fastest, largest), "
-                        "1-9 zlib levels (1: ~10x the time of 0, a third to two thirds of the size; "
-                        "higher: slower, a little smaller). Default 0 with --pairs, 1 otherwise; "
+                        "1-9 zlib levels (smaller files for more CPU time; higher: slower, a little "
+                        "smaller). Default 0 with --pairs, 1 otherwise; "
                         "mask/ is always compressed. Logged as png_level")
     p.add_argument("--origin", default=None, metavar="random|auto|centre|X,Y",
                    help="light position: random (default, the paper), auto (the image's own lamps: small, "
@@ -161,7 +161,7 @@ def parse_origin_option(text: str):
 
 def _check_size(width: int, height: int) -> None:
     """UsageError when -rx x -ry is over the pixel limit (before anything is written)."""
-    from lfw.imagelimits import OutputTooLarge, check_output_size
+    from lfw.io.limits import OutputTooLarge, check_output_size
     try:
         check_output_size(width, height, "the image size (-rx x -ry)")
     except OutputTooLarge as exc:
@@ -170,7 +170,7 @@ def _check_size(width: int, height: int) -> None:
 
 def _warn_faded(template, origin, size, samples) -> None:
     """--origin X,Y far outside the frame (of the first source, or -rx x -ry): say the images stay unflared."""
-    from lfw.imagelimits import image_size
+    from lfw.io.limits import image_size
     if size is None:
         first = next((s.source for s in samples if s.source is not None and s.source.is_file()), None)
         try:
@@ -197,8 +197,8 @@ def run(args) -> int:
     from lfw.dataset.resume import previous_root_seed
     from lfw.dataset.runner import SchedulerError
     from lfw.generate import GenOptions, list_source_images, plan_black, plan_folder, same_folder
-    from lfw.imageio import read_rgb8
-    from lfw.imagelimits import max_pixels
+    from lfw.io.images import read_rgb8
+    from lfw.io.limits import max_pixels
 
     if not 0 <= args.outside_image <= 1000:
         raise UsageError(f"--outside_image must be a percentage between 0 and 1000, got {args.outside_image}")

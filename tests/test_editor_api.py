@@ -31,6 +31,8 @@ SMALL = {"format": "lfw-spec/1", "elements": [
 TRAVERSALS = ["../../etc/passwd", "/etc/passwd", "%2e%2e%2f%2e%2e%2fetc%2fpasswd", "..%2F..%2Fetc%2Fpasswd",
               "Glow.jpg/../../../etc/passwd"]
 
+OCTETS = {"content-type": "application/octet-stream"}  # what the page sends with an upload
+
 
 def png_bytes(w=16, h=16, value=200) -> bytes:
     ok, buf = cv2.imencode(".png", np.full((h, w, 3), value, np.uint8))
@@ -186,12 +188,12 @@ def test_thumbnails_of_builtin_textures(env):
 
 def test_upload_accepts_images_only(env):
     client, _, uploads = env
-    assert client.post("/api/upload", content=b"#!/bin/sh\necho not an image\n").status_code == 422
-    assert client.post("/api/upload", content=b"\x89PNG\r\n\x1a\nbroken").status_code == 422
-    r = client.post("/api/upload", content=b"\0" * (MAX_UPLOAD_BYTES + 1))
+    assert client.post("/api/upload", content=b"#!/bin/sh\necho not an image\n", headers=OCTETS).status_code == 422
+    assert client.post("/api/upload", content=b"\x89PNG\r\n\x1a\nbroken", headers=OCTETS).status_code == 422
+    r = client.post("/api/upload", content=b"\0" * (MAX_UPLOAD_BYTES + 1), headers=OCTETS)
     assert r.status_code == 413
     assert list(uploads.iterdir()) == []
-    r = client.post("/api/upload", content=png_bytes())
+    r = client.post("/api/upload", content=png_bytes(), headers=OCTETS)
     assert r.status_code == 200
     name = r.json()["name"]
     assert [str(p) for p in uploads.iterdir()] == [name]

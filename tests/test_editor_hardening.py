@@ -34,6 +34,8 @@ SRC = str(Path(__file__).resolve().parents[1] / "src")
 BASE = "http://127.0.0.1:8765"
 SMALL = {"elements": [{"type": "GLOW", "scale_x": 0.5, "scale_y": 0.5}]}
 
+OCTETS = {"content-type": "application/octet-stream"}  # what the page sends with an upload
+
 
 @pytest.fixture
 def editor(tmp_path):
@@ -60,7 +62,7 @@ def test_chunked_bodies_are_limited_on_the_bytes_read(editor):
     r = client.post("/api/save", content=_chunks(MAX_BODY_BYTES + 1), headers={"content-type": "application/json"})
     assert r.status_code == 413 and "too large" in r.json()["problems"][0]["message"]
     assert not save.exists()
-    r = client.post("/api/upload", content=_chunks(MAX_UPLOAD_BYTES + 1))
+    r = client.post("/api/upload", content=_chunks(MAX_UPLOAD_BYTES + 1), headers=OCTETS)
     assert r.status_code == 413 and list(uploads.iterdir()) == []
     # a chunked body within the limit still works (it is buffered, then handed on unchanged)
     body = json.dumps({"spec": SMALL}).encode()
@@ -83,32 +85,91 @@ def test_only_loopback_hosts_are_allowed_unless_the_factory_is_told_otherwise(tm
     assert TestClient(injected).post("/api/save", json={"spec": SMALL}).status_code == 200
 
 
+@pytest.mark.parametrize("headers", [
+    {"Host": "127.0.0.1:8765@evil.com"},  # a name the guard once cut at the last colon
+    {"Host": "127.0.0.1:8765:80"},
+    {"Origin": "https://127.0.0.1:8765"},  # the same host and port, another scheme
+    {"Origin": "http://127.0.0.1:8766"},
+    {"Origin": "null"},
+    {"Content-Type": "text/plain"},  # a cross-site form or fetch: no Origin needed to refuse it
+    {"Content-Type": "application/x-www-form-urlencoded"},
+    {"Content-Type": "multipart/form-data; boundary=x"},
+    {"Content-Type": ""},
+    {"Sec-Fetch-Site": "cross-site"},
+], ids=lambda h: next(iter(h.items()))[0] + "=" + next(iter(h.values())))
+def test_cross_site_requests_are_refused_before_they_touch_anything(editor, headers):
+    client, _, save, _ = editor
+    body = json.dumps({"spec": SMALL}).encode()
+    sent = {"content-type": "application/json", **{k.lower(): v for k, v in headers.items()}}
+    r = client.post("/api/save", content=body, headers=sent)
+    assert r.status_code == 403 and "not from this editor's page" in r.json()["problems"][0]["message"]
+    assert not save.exists()
+    assert client.post("/api/save", content=body, headers={"content-type": "application/json",
+                                                           "origin": BASE}).status_code == 200
+
+
+@pytest.mark.parametrize("raw, ctype", [(b"{", "application/json"), (b"\xff\xfe", "application/json"),
+                                        (b"--x--", "application/json"), (b"", "application/json")])
+def test_unparseable_bodies_answer_the_problems_list(editor, raw, ctype):
+    client, _, _, _ = editor
+    r = client.post("/api/save", content=raw, headers={"content-type": ctype})
+    assert r.status_code in (400, 422)
+    body = r.json()
+    assert set(body) == {"problems"} and body["problems"][0]["message"], body
+    r = client.get("/api/no-such-endpoint")
+    assert r.status_code == 404 and set(r.json()) == {"problems"}
+
+
 def test_upload_bombs_are_refused_from_the_header_without_decoding(editor, monkeypatch):
     client, _, _, uploads = editor
     decoded = []
     real = cv2.imdecode
     monkeypatch.setattr(cv2, "imdecode", lambda *a: decoded.append(1) or real(*a))
     for (w, h), needle in [((50000, 50000), "50000x50000"), ((9000, 10), "8192 px")]:
-        r = client.post("/api/upload", content=png_claiming(w, h))
+        r = client.post("/api/upload", content=png_claiming(w, h), headers=OCTETS)
         assert r.status_code == 422 and needle in r.json()["problems"][0]["message"]
     assert decoded == [] and list(uploads.iterdir()) == []
     for bad in (b"", b"\x89PNG\r\n\x1a\n", png_claiming(64, 64)):  # empty, header cut, no pixel data
-        r = client.post("/api/upload", content=bad)
+        r = client.post("/api/upload", content=bad, headers=OCTETS)
         problem = r.json()["problems"][0]
         assert r.status_code == 422 and problem["path"] == "upload" and "image" in problem["message"]
 
 
-def test_render_lock_waits_a_bounded_time_then_answers_busy(editor):
+def _stuck_renderer(service):
+    """Occupy the render thread until the returned event is set."""
+    import threading
+    started, release = threading.Event(), threading.Event()
+    service.submit(lambda: (started.set(), release.wait()))
+    assert started.wait(10)
+    return release
+
+
+def test_a_full_render_queue_answers_busy_at_once_and_state_still_answers(editor):
     client, app, _, _ = editor
     service = app.state.service
-    service.wait_s = 0.05
-    assert service._lock.acquire()  # a runaway render holding the lock
+    release = _stuck_renderer(service)  # a runaway render on the render thread
     try:
+        for _ in range(service.slots):
+            service.submit(lambda: None)  # the queue full behind it
         r = client.post("/api/preview", json={"spec": SMALL, "width": 64})
         assert r.status_code == 503 and "busy" in r.json()["problems"][0]["message"]
+        assert client.get("/api/state").status_code == 200  # answered while the renderer is stuck
+        assert client.get("/api/schema").status_code == 200
     finally:
-        service._lock.release()
+        release.set()
     assert client.post("/api/preview", json={"spec": SMALL, "width": 64}).status_code == 200
+
+
+def test_a_preview_that_waits_too_long_for_its_turn_answers_busy(editor):
+    client, app, _, _ = editor
+    service = app.state.service
+    service.wait_s = 0.2
+    release = _stuck_renderer(service)
+    try:
+        r = client.post("/api/preview", json={"spec": SMALL, "width": 64})
+        assert r.status_code == 503 and "waited 0.2 s" in r.json()["problems"][0]["message"]
+    finally:
+        release.set()
 
 
 def test_save_keeps_the_mode_of_an_existing_file_and_honours_the_umask(editor):

@@ -2,10 +2,20 @@
 
 Previews are rendered at most 960 px wide: the frame is 10 units wide at any
 resolution, so a smaller render with the light scaled is the same flare.
+
+Renders run on one thread of their own, fed by a bounded queue
+(:meth:`RenderService.run`): a request waiting for its preview holds no
+server thread, so every other endpoint answers at once however many
+previews are pending; a preview that finds :data:`QUEUE_SLOTS` others
+waiting is answered 503 (busy) at once, and one that waits longer than
+:data:`RENDER_WAIT_S` for its turn is answered 503 too.
 """
 from __future__ import annotations
 
+import asyncio
+import queue
 import threading
+from concurrent.futures import Future
 from functools import lru_cache
 
 import cv2
@@ -19,24 +29,71 @@ from lfw.spec import FlareTemplate, SpecError
 
 PREVIEW_MAX_WIDTH = 960
 JPEG_QUALITY = 85
-#: Seconds a request waits for the render lock before answering "busy" (503).
+#: Seconds a request waits for its render before answering "busy" (503).
 RENDER_WAIT_S = 10.0
+#: Renders that may wait behind the one running; one more is answered "busy" (503) at once.
+QUEUE_SLOTS = 4
 
 
 class RenderBusy(RuntimeError):
-    """Another render has held the lock for longer than :data:`RENDER_WAIT_S`."""
+    """The render queue is full, or a request waited longer than :data:`RENDER_WAIT_S`."""
 
 
 class RenderService:
-    """Renders views of a template over the reference image (or black)."""
+    """Renders views of a template over the reference image (or black), one at a time,
+    on a thread of its own (:meth:`run`)."""
 
     def __init__(self, width: int, height: int, background: np.ndarray | None = None,
-                 wait_s: float = RENDER_WAIT_S):
+                 wait_s: float = RENDER_WAIT_S, slots: int = QUEUE_SLOTS):
         self.width, self.height = int(width), int(height)
         self.wait_s = float(wait_s)
         self.background = background
-        self._lock = threading.Lock()  # one render at a time: the CPU is shared
+        self.slots = int(slots)
+        self._jobs: queue.Queue = queue.Queue(maxsize=self.slots)
+        self._thread: threading.Thread | None = None
+        self._start = threading.Lock()
         self._backgrounds: dict[tuple[int, int], np.ndarray] = {}
+
+    def submit(self, fn, *args) -> Future:
+        """Queue ``fn(*args)`` for the render thread; RenderBusy at once when the queue is full."""
+        with self._start:
+            if self._thread is None or not self._thread.is_alive():
+                self._thread = threading.Thread(target=self._serve, name="lfw-editor-render", daemon=True)
+                self._thread.start()
+        job: Future = Future()
+        try:
+            self._jobs.put_nowait((job, fn, args))
+        except queue.Full:
+            raise RenderBusy(f"the renderer is busy ({self.slots} previews are waiting); try again") from None
+        return job
+
+    async def run(self, fn, *args):
+        """``fn(*args)`` on the render thread, awaited without holding a server thread;
+        RenderBusy when the queue is full or the result takes over ``wait_s`` seconds."""
+        job = self.submit(fn, *args)
+        try:
+            return await asyncio.wait_for(asyncio.wrap_future(job), self.wait_s)
+        except asyncio.TimeoutError:
+            job.cancel()  # dropped if it has not started
+            raise RenderBusy(f"the renderer is busy with other previews (waited {self.wait_s:g} s); "
+                             "try again") from None
+
+    def close(self) -> None:
+        """Stop the render thread once the jobs queued before have run."""
+        if self._thread is not None and self._thread.is_alive():
+            self._jobs.put((None, None, None))
+
+    def _serve(self) -> None:
+        while True:
+            job, fn, args = self._jobs.get()
+            if job is None:
+                return
+            if not job.set_running_or_notify_cancel():
+                continue  # its request gave up waiting
+            try:
+                job.set_result(fn(*args))
+            except BaseException as exc:  # noqa: BLE001 - handed to the waiting request
+                job.set_exception(exc)
 
     def size_for(self, max_width: int) -> tuple[int, int]:
         """Render size for a view at most ``max_width`` wide, keeping the aspect ratio."""
@@ -66,16 +123,11 @@ class RenderService:
         f = w / self.width
         sample = draw_sample(resolve_template(template), seed, w, h,
                              SampleOptions(origin_mode="fixed", origin=(light_px[0] * f, light_px[1] * f)))
-        if not self._lock.acquire(timeout=self.wait_s):
-            raise RenderBusy(f"the renderer is busy with another preview (waited {self.wait_s:g} s); "
-                             "try again")
         try:
             return render_sample(sample, None if flare_only else self.background_at(w, h), mode,
                                  keep_flare=False).image
         except NotImplementedError as exc:
             raise SpecError([_no_renderer_problem(template, str(exc))]) from None
-        finally:
-            self._lock.release()
 
     def preview_jpeg(self, template, seed, light_px, mode="linear", flare_only=False,
                      max_width=PREVIEW_MAX_WIDTH) -> bytes:

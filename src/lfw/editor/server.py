@@ -12,6 +12,7 @@ import errno
 import hashlib
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any, Literal, Optional
 
@@ -21,6 +22,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
+from starlette.exceptions import HTTPException as StarletteHTTPException
 from pydantic import BaseModel, Field
 
 from lfw.color.composite import MODES
@@ -107,7 +109,11 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
 
     app = FastAPI(title="lfw setup", docs_url=None, redoc_url=None, openapi_url=None)
     app.state.service, app.state.policy, app.state.save_path = service, policy, save_path
-    app.state.cleanup = cleanup
+    def close():
+        service.close()
+        cleanup()
+
+    app.state.cleanup = close
     hosts = tuple(allowed_hosts)
 
     @app.exception_handler(RequestValidationError)
@@ -121,6 +127,10 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
     @app.exception_handler(SpecError)
     async def _bad_spec(request, exc: SpecError):
         return problems_response(exc.problems)
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http_error(request, exc: StarletteHTTPException):  # unparseable bodies, 404, 405: a problems list
+        return problems_response([f"request: {exc.detail}"], exc.status_code)
 
     @app.exception_handler(RenderBusy)
     async def _busy(request, exc: RenderBusy):
@@ -163,8 +173,6 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
             return problems_response([f"texture: {exc}"])
         if isinstance(exc, ValueError):
             return problems_response([f"render: {exc}"])
-        if isinstance(exc, RenderBusy):
-            raise exc  # 503: try again
         return problems_response([f"render: this spec cannot be rendered ({type(exc).__name__}: {exc})"])
 
     @app.get("/")
@@ -173,35 +181,43 @@ def create_app(template: FlareTemplate, *, save_path: str | Path, background: np
 
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
 
+    # state and schema are async: answered on the event loop at once, whatever the render queue holds
     @app.get("/api/schema")
-    def schema():
+    async def schema():
         return schema_json(ELEMENT_RENDERERS)
 
     @app.get("/api/state")
-    def state():
+    async def state():
         return {"spec": template_to_json(template), "save_path": str(save_path), "width": width,
                 "height": height, "light": list(default_light), "has_ref": background is not None,
                 "preview": list(service.size_for(PREVIEW_MAX_WIDTH)), "uploads": policy.uploads(),
                 "source": template.source or "", "warnings": template.warnings}
 
-    @app.post("/api/preview")
-    def preview(req: ViewRequest):
-        t = validated(req.spec)
+    def preview_job(req: ViewRequest) -> Response:
+        """On the render thread: validate (texture decoding included), render, encode."""
         try:
+            t = validated(req.spec)
             data = service.preview_jpeg(t, req.seed, light_of(req), req.mode, req.flare_only, req.width)
-        except Exception as exc:  # noqa: BLE001 - texture read failures become 422
+        except Exception as exc:  # noqa: BLE001 - spec and texture problems become 422
             return render_problem(exc)
         return Response(data, media_type="image/jpeg", headers={"Cache-Control": "no-store"})
 
-    @app.post("/api/contact_sheet")
-    def contact_sheet(req: SheetRequest):
-        t = validated(req.spec)
+    def sheet_job(req: SheetRequest) -> Response:
         try:
+            t = validated(req.spec)
             data = service.contact_sheet(t, req.seed, req.count, light_of(req), req.mode, req.flare_only,
                                          min(req.width, 320))
         except Exception as exc:  # noqa: BLE001
             return render_problem(exc)
         return Response(data, media_type="image/jpeg", headers={"Cache-Control": "no-store"})
+
+    @app.post("/api/preview")
+    async def preview(req: ViewRequest):
+        return await service.run(preview_job, req)  # RenderBusy (503) when the queue is full
+
+    @app.post("/api/contact_sheet")
+    async def contact_sheet(req: SheetRequest):
+        return await service.run(sheet_job, req)
 
     @app.post("/api/validate")
     def validate(req: SpecRequest):
@@ -288,13 +304,34 @@ def _spec_text(template: FlareTemplate) -> str:
     return json.dumps(template_to_json(template), indent=2) + "\n"
 
 
+_HOST = re.compile(r"^(?P<name>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9.-]+)(?::(?P<port>[0-9]{1,5}))?$")
+#: Content types a cross-site page can send without a CORS preflight (which this server never grants).
+_SIMPLE_TYPES = ("", "text/plain", "application/x-www-form-urlencoded", "multipart/form-data")
+
+
 def _same_site(request: Request, hosts: tuple[str, ...] | None) -> bool:
-    """Any Origin is this same host (port included); the Host name is in ``hosts`` if given."""
+    """A request from the editor's own page.
+
+    The Host header is a plain ``name[:port]`` (``127.0.0.1:8765@evil.com``
+    is not), its name in ``hosts`` if given; an Origin, when sent, is this
+    scheme, host and port exactly; and a POST has a content type that no
+    other site can send without a CORS preflight (the page's ``fetch`` sends
+    ``application/json``, uploads ``application/octet-stream``), so a
+    cross-site form or ``fetch`` is refused even when no Origin is sent.
+    """
     host = request.headers.get("host", "")
-    name = host.rsplit(":", 1)[0] if not host.startswith("[") else host.split("]")[0] + "]"
-    if hosts is not None and name.lower() not in hosts:
+    match = _HOST.match(host)
+    if match is None:
+        return False
+    if hosts is not None and match.group("name").lower() not in hosts:
         return False
     origin = request.headers.get("origin")
-    if origin is None:
-        return True
-    return origin != "null" and origin.split("://", 1)[-1] == host
+    if origin is not None and origin != f"{request.url.scheme}://{host}":
+        return False
+    if request.method not in ("GET", "HEAD", "OPTIONS"):
+        kind = request.headers.get("content-type", "").split(";", 1)[0].strip().lower()
+        if kind in _SIMPLE_TYPES:
+            return False
+        if request.headers.get("sec-fetch-site", "same-origin") not in ("same-origin", "none"):
+            return False
+    return True

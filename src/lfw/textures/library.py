@@ -10,6 +10,7 @@ import numpy as np
 
 from lfw.spec.model import SpecError
 from lfw.textures import dirt, procedural
+from lfw.textures.cache import texture_cache
 
 _POLY = re.compile(r"^poly_([a-z]+)_smt(\d)\.png$", re.IGNORECASE)
 
@@ -36,7 +37,7 @@ def is_builtin_texture(name: str) -> bool:
     return poly_parts(name) is not None or name.lower() == "glow.jpg" or dirt.is_dirt_name(name)
 
 
-@lru_cache(maxsize=64)
+@texture_cache
 def load_texture(name: str) -> np.ndarray:
     """Texture -> float32 linear-light array, (H, W) grey or (H, W, 3) colour.
 
@@ -145,7 +146,7 @@ def texture_file_problem(path: str | Path, name: str | None = None) -> str | Non
     return None
 
 
-@lru_cache(maxsize=256)
+@texture_cache
 def texture_mip(name: str, level: int) -> np.ndarray:
     """Texture downsampled by 2**level (area filter), for small sprites."""
     tex = load_texture(name)
@@ -156,7 +157,7 @@ def texture_mip(name: str, level: int) -> np.ndarray:
     return cv2.resize(tex, (max(1, w // f), max(1, h // f)), interpolation=cv2.INTER_AREA)
 
 
-@lru_cache(maxsize=128)
+@texture_cache
 def ghost_texture(name: str, softness: float, rim: float) -> tuple[np.ndarray, float]:
     """(texture, extent) of a ghost with a soft edge and a bright rim.
 
@@ -180,7 +181,7 @@ def ghost_texture(name: str, softness: float, rim: float) -> tuple[np.ndarray, f
     return cv2.GaussianBlur(padded, (0, 0), sigma), extent
 
 
-@lru_cache(maxsize=256)
+@texture_cache
 def ghost_texture_mip(name: str, softness: float, rim: float, level: int) -> np.ndarray:
     """:func:`ghost_texture` downsampled by 2**level (area filter), cached."""
     tex = ghost_texture(name, softness, rim)[0]

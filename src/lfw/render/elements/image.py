@@ -15,7 +15,6 @@ COMPONENT = "scattering"  # light scattered around the source
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import cv2
 import numpy as np
@@ -24,6 +23,7 @@ from lfw.render.context import element_center, element_color, element_gain, elem
 from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
 from lfw.render.elements._grid import offsets_px
 from lfw.render.sprite import Textured, warp_texture
+from lfw.textures.cache import texture_cache
 from lfw.textures import load_texture, texture_mip
 
 MAX_BLUR_SIGMA = 8.0  # px: blurs wider than this run on a texture shrunk to match (same look, bounded cost)
@@ -40,7 +40,7 @@ DEFAULTS = {"scale_x": 0.5, "scale_y": 0.5}
 NOTES = {"rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL}}
 
 
-@lru_cache(maxsize=64)
+@texture_cache  # within the shared texture budget: a user texture's padded copies are large
 def feathered_texture(name: str, level: int, feather: float) -> tuple[np.ndarray, float]:
     """Mip ``level`` of a texture blurred by ``feather`` percent of its width.
 

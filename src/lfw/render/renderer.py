@@ -1,7 +1,7 @@
 """The flare renderer: a pure function of spec, size and light position."""
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

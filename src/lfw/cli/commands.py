@@ -3,8 +3,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lfw.cli.common import (UsageError, add_pixel_limit_option, add_size_options, add_spec_option, load_template,
-                            warn_if_faded_out)
+from lfw.cli.common import (UsageError, add_pixel_limit_option, add_size_options, add_spec_option, check_budget,
+                            load_template, positive_int, warn_if_faded_out)
 from lfw.color.composite import MODES
 
 
@@ -50,8 +50,12 @@ def register(sub) -> None:
     p.add_argument("--legacy", action="store_true", help="write the paper's list form")
     p.set_defaults(func=run_convert)
 
-    p = sub.add_parser("validate", help="check a spec and report its problems")
+    p = sub.add_parser("validate", help="check a spec, report its problems and its estimated cost")
     add_spec_option(p, required=True)
+    p.add_argument("-rx", "--res_x", "--res-x", dest="res_x", type=positive_int, default=1920,
+                   help="width in pixels the cost is estimated at (default 1920)")
+    p.add_argument("-ry", "--res_y", "--res-y", dest="res_y", type=positive_int, default=1080,
+                   help="height in pixels the cost is estimated at (default 1080)")
     p.set_defaults(func=run_validate)
 
 
@@ -71,6 +75,7 @@ def run_render(args) -> int:
     background = read_rgb8(args.ref_image) if args.ref_image else None
     w, h = (background.shape[1], background.shape[0]) if background is not None else (args.res_x, args.res_y)
     _check_output_suffix(args.output)
+    check_budget(template, w, h)
     origin = parse_origin(args.origin) if args.origin else Frame(w, h).to_px(2.0, 2.0)
     warn_if_faded_out(template, origin, w, h, "--origin")
     sample = draw_sample(template, args.seed, w, h, SampleOptions(origin_mode="fixed", origin=origin))
@@ -175,10 +180,12 @@ def run_convert(args) -> int:
 
 
 def run_validate(args) -> int:
+    from lfw.render.budget import check
     template = load_template(args.lf_params, args.strict)  # its warnings on stderr
+    cost = check(template, args.res_x, args.res_y)  # SpecError over the budget: exit 2 with the estimate
     kinds = ", ".join(e.type for e in template.elements) or "no elements"
     n, w = len(template.elements), len(template.warnings)
     verdict = f"OK, {w} warning{'s' * (w != 1)}" if w else "OK"
     print(f"{args.lf_params}: {verdict} ({n} element{'s' * (n != 1)}: {kinds}; "
-          f"{'has ranges' if template.is_random else 'no ranges'})")
+          f"{'has ranges' if template.is_random else 'no ranges'}); {cost.describe()}")
     return 0

@@ -72,3 +72,10 @@ def warn_if_faded_out(template, origin, width: int, height: int, what: str, draw
     warn(f"{what} {origin[0]:g},{origin[1]:g} lies outside the {width}x{height} frame beyond the spec's "
          "border_distance: detect_borders fades the flare out, so the images get no flare "
          "(black on black, the source unchanged otherwise); move the light into the frame or set detect_borders to 0")
+
+
+def check_budget(template, width: int, height: int) -> None:
+    """SpecError (exit 2, with the estimate) when one render at ``width`` x ``height`` is over
+    the per-spec budget (:mod:`lfw.render.budget`)."""
+    from lfw.render.budget import check
+    check(template, width, height)

@@ -7,8 +7,8 @@ import secrets
 import sys
 from pathlib import Path
 
-from lfw.cli.common import (UsageError, add_size_options, add_spec_option, info, load_template, positive_int, warn,
-                            warn_if_faded_out)
+from lfw.cli.common import (UsageError, add_size_options, add_spec_option, check_budget, info, load_template,
+                            positive_int, warn, warn_if_faded_out)
 from lfw.color.composite import MODES
 from lfw.generate import LAYOUTS
 from lfw.presets import DEFAULT_PRESET
@@ -181,17 +181,17 @@ def _check_size(width: int, height: int) -> None:
         raise UsageError(str(exc)) from None
 
 
-def _warn_faded(template, origin, size, samples) -> None:
-    """--origin X,Y far outside the frame (of the first source, or -rx x -ry): say the images stay unflared."""
+def _first_source_size(samples) -> tuple[int, int] | None:
+    """(width, height) of the first readable source, from its header; None if there is none."""
     from lfw.io.limits import image_size
-    if size is None:
-        first = next((s.source for s in samples if s.source is not None and s.source.is_file()), None)
-        try:
-            size = image_size(first.read_bytes()) if first is not None else None
-        except OSError:
-            size = None
-    if size is not None:
-        warn_if_faded_out(template, origin, size[0], size[1], "--origin")
+    for sample in samples:
+        if sample.source is not None and sample.source.is_file():
+            try:
+                with open(sample.source, "rb") as f:
+                    return image_size(f.read(1 << 16))
+            except OSError:
+                continue
+    return None
 
 
 def _warn_renamed(images, samples) -> None:
@@ -260,8 +260,11 @@ def run(args) -> int:
     if args.color == "auto" and origin_mode != "auto":
         raise UsageError("--color auto takes each flare's colour from the lamp it sits on; "
                          f"use it with --origin auto (got --origin {args.origin or origin_mode})")
-    if origin_mode == "fixed":
-        _warn_faded(template, origin, size, samples)
+    first_size = size or _first_source_size(samples)
+    if first_size is not None:
+        check_budget(template, *first_size)  # refused before anything is written, with the estimate
+    if origin_mode == "fixed" and first_size is not None:
+        warn_if_faded_out(template, origin, first_size[0], first_size[1], "--origin")
     seed = args.seed
     if seed is None:
         seed = previous_root_seed(output) if output.is_dir() else None

@@ -6,6 +6,15 @@ only inside its bounding box. The last step (upsample to full resolution, add
 the patches, and optionally composite or encode) is one pass per output row
 (:func:`lfw.render.canvas_pass.canvas_pass`), only over the rows and columns the
 flare reaches.
+
+Memory is bounded by design: once the full-resolution patches of the
+elements already drawn hold more than :data:`PATCH_BUDGET_BYTES`, they are
+cut to the box of their non-zero pixels (adding zero changes nothing: same
+bytes), and if that is not enough they are added, in order, into one
+full-frame accumulation patch. So a canvas holds at most the budget plus one
+frame plus the patches of the element being drawn, whatever the number of
+elements. (Only a flare whose patches overlap past the budget can differ,
+by float rounding, from adding every patch at the end.)
 """
 from __future__ import annotations
 
@@ -19,6 +28,8 @@ from lfw.render.canvas_pass import canvas_pass
 from lfw.render.frame import Frame
 
 LEVELS = (1, 2, 4, 8)
+#: Bytes of full-resolution patches a canvas keeps before trimming, then folding them.
+PATCH_BUDGET_BYTES = 64 * 2 ** 20
 
 
 class Region:
@@ -40,6 +51,10 @@ class Canvas:
         self._buffers: dict[int, np.ndarray] = {}
         self._patches: list[tuple[int, int, np.ndarray]] = []  # full-resolution (row, col, pixels)
         self._boxes: dict[int, list[int]] = {}  # level -> [i0, i1, j0, j1] touched (level pixels)
+        self._drawn = 0  # patches [0, _drawn) belong to elements whose drawing has ended
+        self._patch_bytes = 0
+        self._folded: np.ndarray | None = None  # the full-frame accumulation patch, once made
+        self.budget_bytes = PATCH_BUDGET_BYTES
 
     def _buffer(self, factor: int) -> np.ndarray:
         buf = self._buffers.get(factor)
@@ -89,9 +104,56 @@ class Canvas:
         pixels = np.zeros((i1 - i0, j1 - j0, 3), np.float32)
         if pixels.size:
             self._patches.append((i0, j0, pixels))
+            self._patch_bytes += pixels.nbytes
         xs = np.arange(j0, j1, dtype=np.float32) + 0.5
         ys = np.arange(i0, i1, dtype=np.float32) + 0.5
         return Region(pixels, xs, ys, 1)
+
+    def element_done(self) -> None:
+        """The element drawing into this canvas has finished: its patches may now be
+        trimmed or folded (see the module's note on memory)."""
+        self._drawn = len(self._patches)
+        if self._patch_bytes > self.budget_bytes:
+            self._trim()
+        if self._patch_bytes > self.budget_bytes:
+            self._fold()
+
+    def patch_bytes(self) -> int:
+        """Bytes the full-resolution patches hold now."""
+        return self._patch_bytes
+
+    def _trim(self) -> None:
+        """Cut each finished patch to the box of its non-zero pixels (dropping all-zero ones)."""
+        kept = []
+        for n, (i0, j0, pixels) in enumerate(self._patches):
+            if n >= self._drawn or pixels is self._folded:
+                kept.append((i0, j0, pixels))
+                continue
+            lit = pixels.any(axis=2)
+            rows, cols = np.flatnonzero(lit.any(axis=1)), np.flatnonzero(lit.any(axis=0))
+            if rows.size == 0:
+                continue
+            r0, r1, c0, c1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+            if (r1 - r0, c1 - c0) != pixels.shape[:2]:
+                pixels = pixels[r0:r1, c0:c1].copy()
+            kept.append((i0 + int(r0), j0 + int(c0), pixels))
+        self._patches = kept
+        self._drawn = len(kept)
+        self._patch_bytes = sum(p.nbytes for _, _, p in kept)
+
+    def _fold(self) -> None:
+        """Add the finished patches, in order, into the full-frame accumulation patch
+        (which stays first: the final pass adds it before the later patches)."""
+        if self._folded is None:
+            self._folded = np.zeros((self.frame.height, self.frame.width, 3), np.float32)
+        acc = self._folded
+        for i0, j0, pixels in self._patches[:self._drawn]:
+            if pixels is not acc:
+                h, w = pixels.shape[:2]
+                np.add(acc[i0:i0 + h, j0:j0 + w], pixels, out=acc[i0:i0 + h, j0:j0 + w])
+        self._patches = [(0, 0, acc)] + self._patches[self._drawn:]
+        self._drawn = 1
+        self._patch_bytes = sum(p.nbytes for _, _, p in self._patches)
 
     def whole(self, factor: int) -> Region:
         return self.region(factor, 0, 0, self.frame.width, self.frame.height)

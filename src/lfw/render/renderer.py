@@ -163,3 +163,4 @@ def _render_into(canvas, spec: FlareSpec, frame: Frame, light_px) -> None:
         if layout is not None:  # None: the element adds no light
             target = canvas[ELEMENT_COMPONENTS[element["type"]]] if isinstance(canvas, dict) else canvas
             module.draw(layout, target)  # the kernel: pixel numbers -> light in the canvas
+            target.element_done()  # its patches may now be trimmed or folded: memory stays bounded

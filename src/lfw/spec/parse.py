@@ -21,7 +21,15 @@ MAX_CHOICES = 1000  # options of one choice (textures included)
 MAX_DEPTH = 32  # nesting of JSON lists/objects; a spec needs about 6 (a choice of ranges in an element)
 
 
+#: Decoded pixels all the user textures of one spec may have together (each distinct file counted once).
+TEXTURE_PIXEL_BUDGET = 100_000_000
+
+
 class _Problems(list):
+    def __init__(self):
+        super().__init__()
+        self.texture_pixels: dict[str, int] = {}  # user texture file -> its pixels (from the header)
+
     def add(self, path: str, message: str):
         self.append(f"{path}: {message}")
 
@@ -329,8 +337,10 @@ def _parse_texture(raw, path, problems, base_dir):
             problems.add(sub, f"texture {_short(name)} is neither a built-in texture nor a readable image file")
             ok = False
             continue
-        # the header first (no decoding past the pixel limit), then a decode: render cannot fail on it
-        problem = texture_file_problem(resolved, name) or _texture_problem(str(resolved))
+        # the header first (no decoding past the pixel limit or the spec's budget), then a decode:
+        # render cannot fail on it
+        problem = (texture_file_problem(resolved, name) or _texture_budget_problem(resolved, name, problems)
+                   or _texture_problem(str(resolved)))
         if problem:
             problems.add(sub, problem)
             ok = False
@@ -339,6 +349,26 @@ def _parse_texture(raw, path, problems, base_dir):
     if len(names) == 1 and not as_choice:
         return (names[0],) if isinstance(raw, list) else names[0]
     return Choice(tuple(names))
+
+
+def _texture_budget_problem(path, name: str, problems) -> str | None:
+    """Why adding texture ``path`` would take the spec's user textures past
+    :data:`TEXTURE_PIXEL_BUDGET` decoded pixels (from its header), or None."""
+    from lfw.io.limits import image_size
+    key = os.path.realpath(path)
+    if key not in problems.texture_pixels:
+        try:
+            with open(path, "rb") as f:
+                size = image_size(f.read(1 << 16))
+        except OSError:
+            size = None
+        problems.texture_pixels[key] = size[0] * size[1] if size else 0
+    total = sum(problems.texture_pixels.values())
+    if total <= TEXTURE_PIXEL_BUDGET:
+        return None
+    return (f"texture {_short(name)}: the spec's user textures would decode to {total / 1e6:.0f} million pixels "
+            f"in all, over the budget of {TEXTURE_PIXEL_BUDGET / 1e6:.0f} million per spec "
+            f"({len(problems.texture_pixels)} files); use smaller or fewer textures")
 
 
 def _texture_problem(path: str) -> str | None:

@@ -11,10 +11,12 @@ from lfw.cli.common import (
     UsageError,
     add_size_options,
     add_spec_option,
+    check_budget,
     info,
     load_template,
     positive_int,
     warn,
+    warn_if_faded_out,
 )
 from lfw.color.composite import MODES
 from lfw.dataset.layouts import LAYOUTS
@@ -154,6 +156,7 @@ def run(args) -> int:
         samples, size = plan_sources(folder, output, options), None
     else:
         samples, size = plan_count(count, options), (options.res_x, options.res_y)
+    check_cost(template, options, size or _first_source_size(samples))
     report = _run_reporting_errors(run_generation, template, samples, options, size, args)
     return report_run(report, output, options.seed)
 
@@ -178,7 +181,8 @@ def parse_options(args, output: Path, folder: Path | None, seed: int):
         options = gen_options(output, layout=args.layout, pairs=args.pairs, size=run_size(args, folder),
                               fmt=args.format, quality=args.quality, png_level=args.png_level, hdr=args.hdr,
                               components=args.components, gt_light=args.gt_light, origin=args.origin,
-                              lights=FlareOptions.lights if args.lights is None else args.lights, color=args.color, mode=args.composite,
+                              lights=FlareOptions.lights if args.lights is None else args.lights,
+                              color=args.color, mode=args.composite,
                               outside_image=args.outside_image, seed=seed, max_pixels=max_pixels(), source=folder)
     except OptionError as exc:
         raise usage_error(exc) from None
@@ -235,6 +239,29 @@ def plan_sources(folder: Path, output: Path, options) -> list:
     samples = plan_folder(images, options)
     _warn_renamed(images, samples)
     return samples
+
+
+def check_cost(template, options, size: tuple[int, int] | None) -> None:
+    """Refuse a spec over the render budget at the run's (first) image size, with its
+    estimate, and warn when a fixed --origin puts the flare out of sight."""
+    if size is None:
+        return
+    check_budget(template, *size)  # refused before anything is written
+    if options.flare.origin_mode == "fixed":
+        warn_if_faded_out(template, options.flare.origin, size[0], size[1], "--origin")
+
+
+def _first_source_size(samples) -> tuple[int, int] | None:
+    """(width, height) of the first readable source, from its header; None if there is none."""
+    from lfw.io.limits import image_size
+    for sample in samples:
+        if sample.source is not None and sample.source.is_file():
+            try:
+                with open(sample.source, "rb") as f:
+                    return image_size(f.read(1 << 16))
+            except OSError:
+                continue
+    return None
 
 
 def _warn_renamed(images, samples) -> None:

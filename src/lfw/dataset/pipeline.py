@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 import dataclasses
+import threading
 import time
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from lfw.dataset.metadata import LOG_NAME, MetadataLog, read_log, write_log
 from lfw.dataset.lock import OutputLock
+from lfw.dataset.metadata import LOG_NAME, MetadataLog, read_log, write_log
 from lfw.dataset.outputs import make_folders, sample_files
 from lfw.dataset.resume import prepare_resume, run_fingerprint
 from lfw.dataset.runner import run_samples
@@ -83,9 +84,10 @@ def _run_locked(template, samples, options, size, workers, scheduler, progress, 
     start = time.perf_counter()
     try:
         with MetadataLog(output / LOG_NAME) as log:
-            results = run_samples(template, todo, options, size, workers, scheduler)
+            halt = threading.Event()  # set at the first failure: samples already rendering still get logged
+            results = run_samples(template, todo, options, size, workers, scheduler, halt)
             try:
-                stop = _log_results(results, log, report, bar)
+                stop = _log_results(results, log, report, bar, halt)
             except BrokenProcessPool:
                 stop = ("a worker process died (out of memory? in a script, call lfw from under "
                         "`if __name__ == \"__main__\":`)")
@@ -101,22 +103,33 @@ def _run_locked(template, samples, options, size, workers, scheduler, progress, 
     return report
 
 
-def _log_results(results, log: MetadataLog, report: GenReport, bar) -> str | None:
-    """Log each written sample and count it in ``report``; -> why the run must stop, or None."""
+def _log_results(results, log: MetadataLog, report: GenReport, bar, halt: threading.Event) -> str | None:
+    """Log each written sample and count it in ``report``; -> why the run must stop, or None.
+
+    At the first failure ``halt`` is set (no new sample starts) and the samples already
+    rendering are still logged, so every finished sample on disk has its log line."""
+    stop, log_broken = None, False
     for result in results:
         if result.ok:
+            if log_broken:
+                continue
             try:
                 log.append(result.record)
             except OSError as exc:
-                return f"cannot write {log.path}: {exc.strerror or exc}"
+                stop = stop or f"cannot write {log.path}: {exc.strerror or exc}"
+                log_broken = True
+                halt.set()
+                continue
             report.written += 1
         elif result.error == "unreadable":
             report.skipped.append(result.message)
         else:
-            return result.message
+            stop = stop or result.message
+            halt.set()
+            continue
         if bar is not None:
             bar.update(1)
-    return None
+    return stop
 
 
 def _sort_log(path: Path) -> None:

@@ -15,7 +15,6 @@ COMPONENT = "scattering"  # light scattered around the source
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -24,6 +23,7 @@ from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, 
 from lfw.render.elements._grid import offsets_px
 from lfw.render.protocol import Backend, Surface
 from lfw.render.sprite import Textured, warp_texture
+from lfw.textures.cache import texture_cache
 
 MAX_BLUR_SIGMA = 8.0  # px: blurs wider than this run on a texture shrunk to match (same look, bounded cost)
 
@@ -39,7 +39,7 @@ DEFAULTS = {"scale_x": 0.5, "scale_y": 0.5}
 NOTES = {"rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL}}
 
 
-@lru_cache(maxsize=64)
+@texture_cache  # within the shared texture budget: a user texture's padded copies are large
 def feathered_texture(backend: Backend, name: str, level: int, feather: float) -> tuple[np.ndarray, float]:
     """Mip ``level`` of a texture blurred by ``feather`` percent of its width.
 

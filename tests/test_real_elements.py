@@ -261,15 +261,22 @@ def test_ghosts_center_puts_the_mirrored_ghost_through_the_optical_centre():
 
 
 @pytest.mark.parametrize("coating", [1, 2])
-def test_ghost_coating_colour_is_the_lamps_times_the_coatings(coating):
-    sodium = (1.0, 0.22, 0.02)
+def test_ghost_coating_colour_is_the_lamps_through_the_coating(coating):
+    """A white lamp's ghost takes the coating's residual colour; a sodium lamp's stays orange
+    (a narrow-band lamp can only make ghosts of its own colour), a warm lamp's lies between."""
+    from lfw.render.elements.ghosts import coating_color
+    sodium, warm = (1.0, 0.22, 0.02), (1.0, 0.6, 0.35)
     for seed in range(12):
         ghost = {"type": "GHOSTS", "ghosts_count": 1, "position": 2.0, "scale_x": 0.2, "scale_y": 0.2,
                  "ghosts_coating": coating, "ghosts_random_col_seed": seed, "use_global_color": 1.0}
-        orange = render([ghost], color=list(sodium)).reshape(-1, 3).sum(axis=0)
         white = render([ghost]).reshape(-1, 3).sum(axis=0)
-        assert np.all(np.isfinite(orange)) and orange[0] > orange[2], f"seed {seed}: bluer than red on sodium"
-        assert orange / orange.max() == pytest.approx(white * sodium / (white * sodium).max(), rel=1e-3)
+        orange = render([ghost], color=list(sodium)).reshape(-1, 3).sum(axis=0)
+        between = render([ghost], color=list(warm)).reshape(-1, 3).sum(axis=0)
+        assert np.all(np.isfinite(orange)) and orange[0] > orange[1] > orange[2], f"seed {seed}: not orange"
+        tint = coating_color(coating, seed)
+        assert white / white.max() == pytest.approx(tint / tint.max(), abs=2e-3)
+        assert orange / orange.max() == pytest.approx(np.array(sodium), abs=0.08), f"seed {seed}: sodium's hue"
+        assert between[0] >= between[2], f"seed {seed}: bluer than red on a warm lamp"
 
 
 # ---- any valid values: finite, non-negative light -------------------------------------------------

@@ -40,3 +40,24 @@ def lamp_rgb(el: dict) -> np.ndarray:
     if temperature > 0:
         temperature = round(max(temperature, MIN_TEMPERATURE_K) / 50.0) * 50.0
     return np.asarray(_spectrum_rgb(lamp, temperature), np.float32)
+
+
+def through_coating(light: np.ndarray, residual: np.ndarray) -> np.ndarray:
+    """Linear RGB of a ghost: a lamp of colour ``light`` reflected by a coating whose
+    residual for white light is ``residual`` (RGB, any scale).
+
+    RGB products stand in for the spectra: exact for a white lamp (``light * residual``),
+    while a saturated, narrow-band lamp (low-pressure sodium) can only make ghosts of its
+    own colour, the coating scaling it. Between the two the residual's colour is kept in
+    proportion to the lamp's whiteness: ``residual^(1 - s) * mean^s`` with s = 1 - min/max
+    of ``light`` and mean the residual weighted by the lamp's channels.
+    """
+    light = np.asarray(light)
+    residual = np.asarray(residual)
+    top = float(light.max())
+    s = 1.0 - float(light.min()) / top if top > 0 else 0.0
+    if s <= 0:
+        return light * residual
+    mean = float((residual * light).sum() / light.sum())
+    kept = np.maximum(residual, 1e-12) ** (1.0 - s) * mean ** s
+    return (light * kept).astype(np.result_type(light, residual))

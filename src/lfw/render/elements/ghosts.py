@@ -15,7 +15,8 @@ the frame centre (red outwards, each channel spread over its band of the
 spectrum so the colours blend), and ``ghosts_coating`` 1 / 2 replaces the
 ramp by the residual colour of a single MgF2 layer (violet, magenta, blue)
 or of a multi-layer coating (green, amber, violet, ...), drawn per ghost
-from ``ghosts_random_col_seed``, times the element's colour (the light's).
+from ``ghosts_random_col_seed``, times the element's colour (the light's; a
+saturated, narrow-band lamp keeps its own hue: ``_lamp.through_coating``).
 ``ghosts_center_x`` / ``ghosts_center_y`` move the optical centre off the
 frame centre (units): the chain then lies on the line through the light and
 that point (axis position 1 is the optical centre, 2 the light mirrored
@@ -38,6 +39,7 @@ from lfw.render.context import (
 from lfw.render.elements._declare import (
     COLOURED, GAIN, PLACED, SIZED, TURNED, choice, colour, integer, number, offset, seed, texture,
 )
+from lfw.render.elements._lamp import through_coating
 from lfw.render.sprite import SpriteLayout, draw_sprite, sprite_layout
 
 _POLYGON = {"image": "Poly_hexagon_smt1.png"}  # a round ghost does not show its rotation
@@ -151,7 +153,7 @@ def layout(el: dict, ctx) -> GhostsLayout | None:
         if ghost["tint"] is None:
             rgb = element_color(el, ctx, base=ghost["base"]) * gain
         else:  # the light's colour through the coating's residual reflectance
-            rgb = element_color(el, ctx) * ghost["tint"] * gain
+            rgb = through_coating(element_color(el, ctx), ghost["tint"]) * gain
         cx, cy = ghost["center"]
         radii_px = (ghost["radius"][0] * unit, ghost["radius"][1] * unit)
         if el["ghosts_chroma"] == 0:

@@ -35,6 +35,7 @@ import numpy as np
 
 from lfw.render.context import element_color, element_gain
 from lfw.render.elements._declare import COLOURED, GAIN, choice, integer, lens, number, seed
+from lfw.render.elements._lamp import through_coating
 from lfw.render.sprite import SpriteLayout, draw_sprite, sprite_layout
 
 PROPERTIES = {
@@ -143,7 +144,10 @@ def layout(el: dict, ctx) -> LensGhostsLayout | None:
     for g in range(len(layout.pairs)):
         r_units = np.maximum(radii[g, :n_wl] / unit * size_k, 0.5 / unit)
         density = GHOST_GAIN * layout.energies[g, :n_wl] / (math.pi * r_units * r_units)
-        values = gain * density * tint[:n_wl] * size_fade(el, r_units)
+        if n_wl == 3 and tint.min() < tint.max():  # a coloured lamp: its spectrum through the coating
+            values = gain * through_coating(tint, density) * size_fade(el, r_units)
+        else:
+            values = gain * density * tint[:n_wl] * size_fade(el, r_units)
         keep = (density >= MIN_DENSITY) & (r_units <= 40) & (size_fade(el, r_units) > 0)
         if not keep.any() or not values.any():
             continue

@@ -26,7 +26,7 @@ preset x photo (medians over the seeds). Columns:
   ghost (the reflective layer adds >= 3 codes to >= 20 px), its position on the line
   light -> image centre (0 the light, 1 the centre, 2 the mirrored point) and its
   distance off that line (px), its hue minus the lamp's (degrees), and how many ghosts
-  of orange lamps (halo hue 10-50 degrees, saturation >= 0.7: sodium, not warm white) are bluer than red (lfw only: a photo has no separate layer);
+  of orange lamps (halo hue 10-50 degrees, saturation >= 0.8: sodium, not warm white) are bluer than red (lfw only: a photo has no separate layer);
 * ``flat%``: share of the glare annulus (24-200 px) lying on flat 8-bit plateaus (5x5
   windows of one code, code >= 3): what shows as contour rings after an 8x gain;
 * ``angles``: the streak's angle (degrees, 0-180) for a photo; for a preset, how many
@@ -326,7 +326,7 @@ def ghost(total: np.ndarray, reflective: np.ndarray, lamp, lamp_rgb) -> dict | N
     off = abs((px - lx) * ay - (py - ly) * ax) / math.sqrt(norm)
     rgb = reflective[seen].sum(axis=0)
     lh, ls = hue_of(lamp_rgb)
-    orange = not math.isnan(lh) and 10 <= lh <= 50 and ls >= 0.7  # sodium-like, not warm white
+    orange = not math.isnan(lh) and 10 <= lh <= 50 and ls >= 0.8  # sodium-like, not warm white
     return {"t": t, "off": off, "hue": hue_diff(hue_of(rgb)[0], lh), "bluer": orange and rgb[2] > rgb[0]}
 
 

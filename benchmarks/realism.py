@@ -14,6 +14,8 @@ preset x photo (medians over the seeds). Columns:
 
 * ``core``: clipped-core area, px (connected pixels with every channel >= 250 at the lamp, or
   >= the lamp's peak - 4 where a photo's encoder stops short of 255);
+* ``coreAR``: the clipped core's elongation (ratio of its principal axes; a spindle where a
+  streak meets the core shows as a large one);
 * ``L16 .. L128``: radial median luma (8-bit codes) on rings 16 / 32 / 64 / 128 px from the lamp;
 * ``corner``: median luma (codes) of the 9 x 9 px at the frame corner farthest from the lamp;
 * ``W40 .. W200``: streak width, px (FWHM across the streak, over its local floor) at that
@@ -65,7 +67,7 @@ RADII = (16, 32, 64, 128)
 WIDTH_AT = (40, 80, 120, 160, 200)
 CLIP = 250
 GHOST_CODES, GHOST_PIXELS = 3, 20
-COLUMNS = (["source", "core"] + [f"L{r}" for r in RADII] + [f"W{r}" for r in WIDTH_AT]
+COLUMNS = (["source", "core", "coreAR"] + [f"L{r}" for r in RADII] + [f"W{r}" for r in WIDTH_AT]
            + ["corner", "sHue", "rays", "ghost%", "gT", "gOff", "gHue", "blue", "flat%", "angles"])
 
 
@@ -87,19 +89,27 @@ def clip_level(img8: np.ndarray, lamp) -> int:
     return min(CLIP, peak - 4)
 
 
-def core_area(img8: np.ndarray, lamp) -> int:
-    """Pixels of the clipped component (every channel >= :func:`clip_level`) at, or nearest
-    within 6 px of, the lamp."""
+def core_shape(img8: np.ndarray, lamp) -> tuple[int, float]:
+    """(pixels, elongation) of the clipped component (every channel >= :func:`clip_level`) at,
+    or nearest within 6 px of, the lamp; elongation: the ratio of its principal axes (1 round,
+    a spindle where a streak meets the core several)."""
     clipped = (img8 >= clip_level(img8, lamp)).all(axis=2).astype(np.uint8)
     n, labels = cv2.connectedComponents(clipped, connectivity=8)
     if n <= 1:
-        return 0
+        return 0, math.nan
     d = distances(img8.shape, lamp)
     near = (d <= 6) & (labels > 0)
     if not near.any():
-        return 0
-    label = labels[near][np.argmin(d[near])]
-    return int((labels == label).sum())
+        return 0, math.nan
+    ys, xs = np.nonzero(labels == labels[near][np.argmin(d[near])])
+    if len(xs) < 3:
+        return len(xs), math.nan
+    small, large = np.linalg.eigvalsh(np.cov(np.stack([xs, ys]).astype(np.float64)))
+    return len(xs), float(math.sqrt(large / max(small, 1e-9)))
+
+
+def core_area(img8: np.ndarray, lamp) -> int:
+    return core_shape(img8, lamp)[0]
 
 
 def far_corner(lum: np.ndarray, lamp) -> float:
@@ -299,10 +309,10 @@ def measure(img8: np.ndarray, lamp) -> dict:
     lin = decode_srgb8(img8)
     lum = luma(img8)
     dist = distances(img8.shape, lamp)
-    core = core_area(img8, lamp)
+    core, elongation = core_shape(img8, lamp)
     angle = streak_angle(lum, lamp)
     lamp_hue = hue_of(lamp_colour(lin, img8, dist, core))[0]
-    return {"core": core, "L": ring_medians(lum, dist), "W": streak_widths(lum, lamp, angle),
+    return {"core": core, "coreAR": elongation, "L": ring_medians(lum, dist), "W": streak_widths(lum, lamp, angle),
             "corner": far_corner(lum, lamp),
             "sHue": hue_diff(streak_hue(lin, lamp, angle), lamp_hue), "rays": ray_count(lum, lamp, angle, core),
             "flat": flat_share(img8, dist), "angle": angle, "lamp_rgb": lamp_colour(lin, img8, dist, core)}
@@ -374,7 +384,7 @@ def fmt(v, digits=0) -> str:
 
 
 def photo_row(name: str, m: dict) -> list[str]:
-    return ([f"real {name}", fmt(m["core"])] + [fmt(v) for v in m["L"]] + [fmt(v, 1) for v in m["W"]]
+    return ([f"real {name}", fmt(m["core"]), fmt(m["coreAR"], 2)] + [fmt(v) for v in m["L"]] + [fmt(v, 1) for v in m["W"]]
             + [fmt(m["corner"]), fmt(m["sHue"]), fmt(m["rays"]), "-", "-", "-", "-", "-",
                fmt(100 * m["flat"], 1), fmt(m["angle"])])
 
@@ -395,7 +405,8 @@ def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]
             ghosts.append(ghost(flare if scene is None else decode_srgb8(img8), refl, lamp, m["lamp_rgb"]))
         seen = [g for g in ghosts if g is not None]
         bins = {int(a // 15) for a in angles if a is not None}
-        rows.append([f"{preset} @ {name}", fmt(_median(m["core"] for m in ms))]
+        rows.append([f"{preset} @ {name}", fmt(_median(m["core"] for m in ms)),
+                     fmt(_median(m["coreAR"] for m in ms), 2)]
                     + [fmt(_median(m["L"][i] for m in ms)) for i in range(len(RADII))]
                     + [fmt(_median(m["W"][i] for m in ms), 1) for i in range(len(WIDTH_AT))]
                     + [fmt(_median(m["corner"] for m in ms)), fmt(_median(m["sHue"] for m in ms)),

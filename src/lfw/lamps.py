@@ -22,7 +22,15 @@ it lie square rings at r..2r+2, ..4r+6, ..8r+14, ..16r+30 px (r: core radius).
 Score = product of the first five (each 0..1) x log2(1 + light) x
 sqrt(log2(2 + area)). A core with no halo that is tiny (<= ``GLINT_AREA``
 px) or thin (compactness < ``GLINT_COMPACTNESS``) is a specular glint and is
-never a lamp. The search runs on the image pooled to
+never a lamp. So is a core of radius under ``SMALL_CORE_RADIUS`` px unless
+it has a halo and a glow in every direction (``SMALL_LAMP_GLOW``), in a dark
+surround (its darker fifth <= ``SMALL_LAMP_BACKGROUND``) that is not leaf
+green: teeth, a zipper, a cup handle, a leaf in daylight are glints. So is a
+core with no halo in a lit or leaf-green surround (a clipped patch of a lit
+surface or a leaf). A compact haloed blob beyond ``MAX_AREA_FRACTION`` still
+counts: a lamp inside heavy glare clips into a large disc with glare falling
+around it. A lamp's position is the centre of its core's widest part (which a
+lit pole or a streak touching the core cannot move). The search runs on the image pooled to
 at most ``WORK_SIZE`` px on the long side (a block is core if any of its
 pixels is); positions and colours are measured at full resolution.
 
@@ -58,6 +66,26 @@ GLINT_HALO = 0.08
 GLINT_COMPACTNESS = 0.4
 #: Halo level that counts as a full halo.
 FULL_HALO = 0.15
+#: Cores of a smaller radius (full-resolution px, 90th percentile) are lamps only with a
+#: halo (``SMALL_LAMP_HALO``) on every side in a dark surround (a far lamp at night); in a lit scene (daylight, a
+#: lit face, sunlit leaves) they are specular glints: teeth, a zipper, a cup handle, a leaf.
+SMALL_CORE_RADIUS = 3.5
+#: Halo level a small core needs on its darkest side to be a lamp.
+SMALL_LAMP_HALO = 0.1
+#: Glow (linear, above the surround's floor) a small core needs in every eighth of its second
+#: ring: a lamp's glow reaches that far on every side, a glint's blur does not.
+SMALL_LAMP_GLOW = 0.01
+#: Level (linear, brightest channel; sRGB code ~56) that the darker fifth of a core's
+#: surround (second to fourth ring) exceeds where it is lit: a glint on a surface, not a lamp.
+SMALL_LAMP_BACKGROUND = 0.04
+#: A small core whose first ring is greener than this times its red and its blue sits on a
+#: leaf; a larger core without a halo needs a greener ring (a lamp's own light, mixed into
+#: the leaves it lights, makes them less green).
+SMALL_LEAF_GREEN = 1.4
+LEAF_GREEN = 1.8
+#: A blob larger than ``MAX_AREA_FRACTION`` still counts when it is this compact and has a
+#: full halo: the clipped disc of a lamp in heavy glare, not a wall or the sky.
+GLARE_COMPACTNESS = 0.7
 #: Core / far-ring ratio that counts as full contrast.
 FULL_CONTRAST = 10.0
 #: Core radius, as a fraction of the frame diagonal, above which a core is
@@ -65,6 +93,11 @@ FULL_CONTRAST = 10.0
 LAMP_RADIUS = 0.015
 #: ... but never less than this many px (small frames).
 MIN_LAMP_RADIUS = 5.0
+#: Pixels across a core's surround that its floor, glow and greenness sample (a large core's
+#: surround is read on a coarser grid).
+SURROUND_SAMPLES = 64
+#: Quantile (per channel) of the halo's and the background ring's pixels that gives their light.
+HALO_QUANTILE = 0.1
 #: Smallest measurable halo colour (linear light above the background).
 MIN_HALO_LIGHT = 0.004
 
@@ -253,22 +286,95 @@ def _candidates(img, peak8, core, factor) -> "_Candidates | None":
     falling = np.minimum.accumulate(np.where(np.isnan(rings), np.inf, rings), axis=0)
     glow = np.where(np.isfinite(falling), np.clip(falling - background, 0.0, None), 0.0)
     flux = area + np.sum(glow * ring_px, axis=0) * factor * factor
-    lampness = (contrast * compact * (0.5 + 0.5 * sat) * (0.2 + 0.8 * np.clip(halo / FULL_HALO, 0.0, 1.0))
-                * _size_penalty((r90 + 0.5) * factor, math.hypot(h, w)))
+    haloed = np.clip(halo / FULL_HALO, 0.0, 1.0)
+    core_radius = (r90 + 0.5) * factor               # full-resolution px
+    lampness = (contrast * compact * (0.5 + 0.5 * sat) * (0.2 + 0.8 * haloed)
+                * _size_penalty(core_radius, math.hypot(h, w)))
     score = lampness * np.log2(1.0 + flux) * np.sqrt(np.log2(2.0 + area))
     keep = np.arange(1, n)
     max_blocks = MAX_AREA_FRACTION * w_core.size
-    keep = keep[(blocks[keep] <= max_blocks) & (area[keep] > 0)]
+    glare_disc = (compact >= GLARE_COMPACTNESS) & (halo >= FULL_HALO)
+    keep = keep[((blocks[keep] <= max_blocks) | glare_disc[keep]) & (area[keep] > 0)]
     if keep.size == 0:
         return None
     glint = (halo < GLINT_HALO) & ((area <= GLINT_AREA) | (compact < GLINT_COMPACTNESS))
+    # a lit surround: even its darker pixels (the 20th percentile from the second ring to
+    # the fourth) are bright; a lamp at night has dark sky between the leaves or walls it
+    # lights, a glint on a face, a cup or a table has none
+    small = core_radius < SMALL_CORE_RADIUS
+    # the costlier surround measures, only where the cheaper tests leave the question open
+    asked = ((small & (halo >= SMALL_LAMP_HALO)) | (halo < GLINT_HALO)) & ~glint & (blocks <= max_blocks)
+    asked[0] = False                                 # label 0: the frame outside every core
+    floor, glow = _surround(w_mean, cx, cy, edges, asked)
+    lit_surround = floor > SMALL_LAMP_BACKGROUND
+    green = _greenness(img, factor, cx, cy, edges, asked)
+    glint |= small & ((halo < SMALL_LAMP_HALO) | (glow < SMALL_LAMP_GLOW) | lit_surround | (green > SMALL_LEAF_GREEN))
+    glint |= (halo < GLINT_HALO) & (lit_surround | (green > LEAF_GREEN))  # a clipped patch of a lit surface or a leaf
     c = _Candidates(label=keep, cx=cx[keep], cy=cy[keep], radius=radius[keep], area=area[keep],
                     score=score[keep], glint=glint[keep], pixels=(py, px, plab),
                     features={"saturation": sat[keep], "compactness": compact[keep], "halo": halo[keep],
                               "contrast": contrast[keep], "light": flux[keep], "lampness": lampness[keep],
                               "r90": r90[keep], "rings": rings[:, keep].T, "background": background[keep],
-                              "level": level[keep]})
+                              "level": level[keep], "floor": floor[keep], "glow": glow[keep]})
     return c
+
+
+def _surround(level, cx, cy, edges, which, q=0.2) -> tuple[np.ndarray, np.ndarray]:
+    """Per candidate of ``which`` (0 elsewhere), from ``level`` (working px):
+
+    * floor: the ``q`` quantile of the square annulus from the second ring to the fourth
+      (``edges[1]`` to ``edges[3]``): how dark the darker part of the surround is;
+    * glow: the dimmest of eight sectors of the second ring (``edges[1]`` to ``edges[2]``)
+      less the floor: light that surrounds the core on every side, beyond a lens's blur.
+    """
+    h, w = level.shape
+    floor, glow = np.zeros(len(cx)), np.zeros(len(cx))
+    for i in np.flatnonzero(which):
+        outer = edges[3][i]
+        x0, x1 = max(0, int(cx[i] - outer)), min(w, int(math.ceil(cx[i] + outer)))
+        y0, y1 = max(0, int(cy[i] - outer)), min(h, int(math.ceil(cy[i] + outer)))
+        if x1 <= x0 or y1 <= y0:
+            continue
+        step = max(1, (x1 - x0) // SURROUND_SAMPLES)   # a large core's surround, sampled
+        yy, xx = np.mgrid[y0:y1:step, x0:x1:step]
+        dx, dy = xx + 0.5 - cx[i], yy + 0.5 - cy[i]
+        cheb = np.maximum(np.abs(dx), np.abs(dy))
+        patch = level[y0:y1:step, x0:x1:step]
+        around = cheb >= edges[1][i]
+        if not around.any():
+            continue
+        floor[i] = float(np.quantile(patch[around], q))
+        ring = around & (cheb < edges[2][i])
+        sector = ((np.arctan2(dy, dx) + np.pi) * (4.0 / np.pi)).astype(np.int64) % 8
+        sums = np.bincount(sector[ring], weights=patch[ring], minlength=8)
+        counts = np.bincount(sector[ring], minlength=8)
+        seen = counts > 0
+        glow[i] = float(np.min(sums[seen] / counts[seen])) - floor[i] if seen.any() else 0.0
+    return floor, glow
+
+
+def _greenness(img, factor, cx, cy, edges, which) -> np.ndarray:
+    """Green over the larger of red and blue (linear) in the first ring around each core of
+    ``which`` (0 elsewhere), measured on the full-resolution ``img``: leaf green is
+    ~1.5-2.5, a lamp lights its surround in its own colour (a white or bluish LED ~1,
+    sodium < 1)."""
+    out = np.zeros(len(cx))
+    lut = srgb8_to_linear_lut()
+    h, w = img.shape[:2]
+    for i in np.flatnonzero(which):
+        x, y = cx[i] * factor, cy[i] * factor
+        inner, outer = edges[0][i] * factor, edges[1][i] * factor
+        x0, x1 = max(0, int(x - outer)), min(w, int(math.ceil(x + outer)))
+        y0, y1 = max(0, int(y - outer)), min(h, int(math.ceil(y + outer)))
+        if x1 <= x0 or y1 <= y0:
+            continue
+        step = max(1, (x1 - x0) // SURROUND_SAMPLES)
+        yy, xx = np.mgrid[y0:y1:step, x0:x1:step]
+        ring = np.maximum(np.abs(xx + 0.5 - x), np.abs(yy + 0.5 - y)) >= inner
+        if ring.any():
+            r, g, b = lut[img[y0:y1:step, x0:x1:step][ring]].mean(axis=0)
+            out[i] = g / max(r, b, 1e-6)
+    return out
 
 
 def _size_penalty(radius_px, diagonal) -> np.ndarray:
@@ -296,25 +402,45 @@ def _percentile_by_label(lab, values, n, q) -> np.ndarray:
 
 
 def _refine(img, pixels, label) -> tuple[float, float, float]:
-    """Full-resolution centroid (luminance-weighted, continuous px) and enclosing radius (px)
-    of the core pixels of blob ``label``."""
+    """Full-resolution centre (continuous px) and radius (px) of the core pixels of blob ``label``.
+
+    A round core: its luminance-weighted centroid and enclosing radius. A core much longer
+    than it is wide (a lamp whose clipped glare touches a lit pole or a streak): the
+    centroid of its widest part (where the distance to its edge is within 80 % of the
+    largest), and the 90th-percentile radius around it.
+    """
     py, px, plab = pixels
     mine = plab == label
     ys, xs = py[mine], px[mine]
     wgt = luminance(decode_srgb8(img[ys, xs][None])[0]).astype(np.float64) + 1e-6
     x = float(np.sum(wgt * (xs + 0.5)) / wgt.sum())
     y = float(np.sum(wgt * (ys + 0.5)) / wgt.sum())
-    r = float(np.max(np.hypot(xs + 0.5 - x, ys + 0.5 - y))) + 0.5
+    dist = np.hypot(xs + 0.5 - x, ys + 0.5 - y)
+    r = float(np.max(dist)) + 0.5
+    y0, x0 = int(ys.min()), int(xs.min())
+    mask = np.zeros((int(ys.max()) - y0 + 3, int(xs.max()) - x0 + 3), np.uint8)
+    mask[ys - y0 + 1, xs - x0 + 1] = 1
+    depth = cv2.distanceTransform(mask, cv2.DIST_L2, 5)[ys - y0 + 1, xs - x0 + 1]
+    widest = float(depth.max())
+    if widest >= 3.0 and r > 1.3 * (widest + 1.0):
+        ridge = depth >= 0.8 * widest
+        x = float(np.mean(xs[ridge] + 0.5))
+        y = float(np.mean(ys[ridge] + 0.5))
+        dist = np.hypot(xs + 0.5 - x, ys + 0.5 - y)
+        r = min(r, float(np.quantile(dist, 0.9)) + 0.5)
     return x, y, r
 
 
 def halo_color(image_u8: np.ndarray, x: float, y: float, radius: float) -> tuple[float, float, float]:
     """Linear RGB of the light around a core at (x, y) of ``radius`` px, max channel 1.
 
-    The median of the unclipped pixels ``r + 1`` to ``3 r + 6`` px from the centre,
-    less the median of a background ring (``4 r + 4`` to ``6 r + 8`` px), so
-    a lamp in front of a green tree is not green. With no measurable halo
-    (a hard-edged clipped disc) the core's own colour (white when it clipped).
+    Per channel, the lower decile of the unclipped pixels of each 1 px shell ``r + 1``
+    to ``3 r + 6`` px from the centre, averaged over the shells, less the lower decile
+    of a background ring (``4 r + 4`` to ``6 r + 8`` px): the lamp's glow lies all round
+    it, a surface it lights (green leaves, a wall) only on some sides, so a shell's lower
+    decile is the glow's, and a white LED in front of a tree it lights stays white.
+    With no measurable halo (a hard-edged clipped disc) the core's own colour (white
+    when it clipped).
     """
     h, w = image_u8.shape[:2]
     outer = 6.0 * radius + 8.0
@@ -329,9 +455,14 @@ def halo_color(image_u8: np.ndarray, x: float, y: float, radius: float) -> tuple
     coreish = d <= radius
     rgb = None
     if halo.sum() >= 3:
-        light = np.median(patch[halo], axis=0)
+        shell = np.floor(d[halo] - (radius + 1.0)).astype(np.int64)   # 1 px shells outward
+        pix = patch[halo]
+        light = np.zeros(3)
+        for k in np.unique(shell):
+            light += np.quantile(pix[shell == k], HALO_QUANTILE, axis=0)
+        light /= len(np.unique(shell))
         if ring.any():
-            light = light - np.median(patch[ring], axis=0)
+            light = light - np.quantile(patch[ring], HALO_QUANTILE, axis=0)
         light = np.clip(light, 0.0, None)
         if light.max() >= MIN_HALO_LIGHT:
             rgb = light

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from lfw.cli.main import main
-from lfw.colorspace import decode_srgb8, encode_srgb8
+from lfw.color.encode import decode_srgb8, encode_srgb8
 from lfw.pipeline import FlareSample, draw_sample, render_sample
 from lfw.sensor import Sensor, expose, expose_images, noise_fields, sensor_from_values
 from lfw.spec import SpecError, dumps_spec, parse_spec

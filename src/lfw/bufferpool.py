@@ -1,8 +1,7 @@
 """Large work arrays reused once nothing refers to them any more.
 
 A fresh 1080p array costs a page fault every 4 kB the first time it is
-written (~3,000 faults, several ms of system time, for a 12 MB ``--pairs``
-flare file). :func:`empty` hands out an array from this thread's pool when
+written (3,000 faults for a 12 MB ``--pairs`` flare file). :func:`empty` hands out an array from this thread's pool when
 one of the same size is free, i.e. when no array, view or buffer made from
 it is alive (CPython's reference count says so), else a new one, which it
 keeps for later. So a caller that holds on to a result (a library user
@@ -62,3 +61,18 @@ def empty(shape, dtype) -> np.ndarray:
                 break
         del pool[drop]
     return block.view(dtype).reshape(shape)
+
+
+_SCRATCH = threading.local()
+
+
+def scratch(name: str, shape: tuple, dtype) -> np.ndarray:
+    """A reusable work array of this thread (contents undefined): large fresh
+    arrays cost page faults, a render needs the same sizes again."""
+    pool = getattr(_SCRATCH, "arrays", None)
+    if pool is None:
+        pool = _SCRATCH.arrays = {}
+    a = pool.get(name)
+    if a is None or a.shape != tuple(shape) or a.dtype != np.dtype(dtype):
+        a = pool[name] = np.empty(shape, dtype)
+    return a

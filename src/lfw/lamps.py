@@ -45,7 +45,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from lfw.colorspace import decode_srgb8, luminance, srgb8_to_linear_lut
+from lfw.color.encode import decode_srgb8
+from lfw.color.srgb import luminance, srgb8_to_linear_lut
 
 #: Linear level (brightest channel) a pixel needs to be part of a light's core;
 #: 0.9 is sRGB code ~243.
@@ -232,7 +233,7 @@ def _side_means(integral, cx, cy, inner, outer) -> np.ndarray:
     return np.stack(out)
 
 
-def _candidates(img, peak8, core, factor) -> "_Candidates | None":
+def _candidates(img, peak8, core, factor) -> _Candidates | None:
     """Blobs of the pooled core mask with their features and lamp score."""
     lut = srgb8_to_linear_lut()
     h, w = core.shape

@@ -100,7 +100,7 @@ class Sensor:
         return out
 
     @classmethod
-    def from_json(cls, data: dict) -> "Sensor":
+    def from_json(cls, data: dict) -> Sensor:
         """:meth:`to_json` back (missing keys: the defaults); ValueError/TypeError if not one."""
         return cls(full_well=float(data.get("full_well", cls.full_well)), gain=float(data.get("gain", cls.gain)),
                    read_noise=float(data.get("read_noise", cls.read_noise)),
@@ -153,7 +153,8 @@ def expose_images(sensor: Sensor, seed: int, background: np.ndarray | None, flar
     Returns images of ``background``'s type (uint8 on black); gt is ``background``
     itself (None on black) where the sensor leaves the scene as it is.
     """
-    from lfw.colorspace import decode_srgb8, encode_srgb8, linear_to_srgb, srgb_to_linear
+    from lfw.color.encode import decode_srgb8, encode_srgb8
+    from lfw.color.srgb import linear_to_srgb, srgb_to_linear
 
     h, w = flare.shape[:2]
     if background is None:

@@ -16,7 +16,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from lfw.colorspace import linear_to_srgb
+from lfw.color.srgb import linear_to_srgb
 from lfw.pipeline import COLOR_MODES, SampleOptions, draw_sample, load_template, render_sample
 
 __all__ = ["LAYERS", "FlareDataset", "fit_to_size"]
@@ -38,7 +38,7 @@ def fit_to_size(image: np.ndarray, height: int, width: int) -> np.ndarray:
     return np.ascontiguousarray(resized[y0:y0 + height, x0:x0 + width])
 
 
-def _chw(array: np.ndarray, scale: float) -> "torch.Tensor":
+def _chw(array: np.ndarray, scale: float) -> torch.Tensor:
     if array.ndim == 2:
         array = array[:, :, None]
     t = torch.from_numpy(np.ascontiguousarray(array.transpose(2, 0, 1)))
@@ -77,7 +77,7 @@ class FlareDataset(Dataset):
     def __init__(self, images, spec=None, size=256, seed: int = 0, lights=1, mode: str = "linear",
                  origin: str = "random", outside_image: float = 20.0, color: str = "spec",
                  layers=(), gt_light: bool = False):
-        from lfw.composite import MODES
+        from lfw.color.composite import MODES
         from lfw.generate import list_source_images
 
         if isinstance(images, bool):
@@ -124,7 +124,7 @@ class FlareDataset(Dataset):
         return self.count
 
     def __getitem__(self, index: int) -> dict:
-        from lfw.imageio import read_rgb8
+        from lfw.io.images import read_rgb8
         from lfw.lights import light_mask
         from lfw.spec import sample_seed
 

@@ -15,10 +15,12 @@ import sys
 import threading
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from contextlib import contextmanager
-from typing import Iterator
+from collections.abc import Iterator
 
+from lfw import jit, pairs_pass, render  # noqa: F401 - imported: their kernels are registered for jit.warm()
+from lfw.dataset.orphans import guard_worker
 from lfw.dataset.worker import SampleResult, process_sample
-from lfw.render import kernels
+from lfw.io import pngruns  # noqa: F401 - (the mask's kernel)
 
 #: Seconds to wait for a Dask scheduler before giving up.
 DASK_CONNECT_TIMEOUT = 5.0
@@ -50,7 +52,7 @@ def run_samples(template, samples: list, options, size=None, workers: int | None
 
 def _small_run(count: int, workers: int) -> bool:
     """Too few samples a worker to repay loading the compiled kernels (same bytes either way)."""
-    return count < kernels.COMPILE_MIN_SAMPLES * max(1, workers)
+    return count < jit.COMPILE_MIN_SAMPLES * max(1, workers)
 
 
 @contextmanager
@@ -65,7 +67,7 @@ def _one_cv2_thread():
 
 
 def _run_here(template, samples, options, size):
-    with _one_cv2_thread(), kernels.numpy_only(_small_run(len(samples), 1)):
+    with _one_cv2_thread(), jit.numpy_only(_small_run(len(samples), 1)):
         for sample in samples:
             yield process_sample(template, sample, options, size)
 
@@ -73,11 +75,13 @@ def _run_here(template, samples, options, size):
 _WORKER_STATE: dict = {}
 
 
-def _init_worker(template, options, size, set_cv2_threads=True, numpy_only=False) -> None:
+def _init_worker(template, options, size, set_cv2_threads=True, numpy_only=False,
+                 parent: int | None = None) -> None:
+    guard_worker(parent)  # exit with the parent, however it dies
     if set_cv2_threads:  # a forked child inherits the parent's single OpenCV thread instead
         import cv2
         cv2.setNumThreads(1)
-    kernels.set_numpy_only(numpy_only)
+    jit.set_numpy_only(numpy_only)
     _WORKER_STATE.update(template=template, options=options, size=size)
 
 
@@ -116,9 +120,10 @@ def _pool_results(template, samples, options, size, workers):
     forked = ctx.get_start_method() == "fork"
     small = _small_run(len(samples), workers)
     if forked and not small:
-        kernels.warm()  # load (or compile) the kernels once, here, for every forked worker
+        jit.warm()  # load (or compile) the kernels once, here, for every forked worker
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
-                               initargs=(template, options, size, not forked, small))
+                               initargs=(template, options, size, not forked, small,
+                                         None if ctx.get_start_method() == "forkserver" else os.getpid()))
     pending = set()
     todo = iter(samples)
     try:

@@ -13,7 +13,7 @@ import hashlib
 import json
 import math
 from pathlib import Path
-from typing import Any, Literal, Optional
+from typing import Any, Literal
 
 import cv2
 import numpy as np
@@ -23,13 +23,13 @@ from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, Field
 
-from lfw.composite import MODES
+from lfw.color.composite import MODES
 from lfw.editor.limits import BodyLimit
 from lfw.editor.render_service import PREVIEW_MAX_WIDTH, RenderBusy, RenderService, texture_thumbnail
 from lfw.editor.safety import TexturePolicy, split_problem, trusted_textures, validate_browser_spec
 from lfw.editor.schema import schema_json
-from lfw.imageio import ImageReadError, atomic_write_bytes, decode_image
-from lfw.imagelimits import check_image_bytes
+from lfw.io.images import ImageReadError, atomic_write_bytes, decode_image
+from lfw.io.limits import check_image_bytes
 from lfw.spec import FlareTemplate, SpecError, template_to_json
 from lfw.spec.io import decode_json
 from lfw.tempdirs import make_temp_dir, remove_temp_dir
@@ -43,7 +43,7 @@ LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "[::1]")
 class ViewRequest(BaseModel):
     spec: Any
     seed: int = Field(0, ge=0, le=2**63 - 1)
-    light: Optional[tuple[float, float]] = None
+    light: tuple[float, float] | None = None
     mode: Literal[MODES] = "linear"  # type: ignore[valid-type]
     flare_only: bool = False
     width: int = Field(PREVIEW_MAX_WIDTH, ge=16, le=PREVIEW_MAX_WIDTH)

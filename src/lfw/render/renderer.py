@@ -2,11 +2,11 @@
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
-from lfw.imagelimits import check_output_size
+from lfw.io.limits import check_output_size
 from lfw.render.canvas import Canvas
 from lfw.render.context import FlareContext, border_fade
 from lfw.render.elements import COMPONENTS, ELEMENT_COMPONENTS, ELEMENT_RENDERERS

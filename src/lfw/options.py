@@ -104,6 +104,13 @@ def parse_choice(option: str, value, choices: tuple[str, ...]) -> str:
     return value
 
 
+def parse_flag(option: str, value) -> bool:
+    """``value`` if it is True or False, else OptionError."""
+    if not isinstance(value, bool):
+        raise OptionError(option, f"must be True or False, got {value!r}")
+    return value
+
+
 def parse_outside(value) -> float:
     """``outside_image``: percent of the frame size the light may go beyond it, 0..1000."""
     try:
@@ -126,6 +133,9 @@ class FlareOptions:
     ``color_mode``: ``spec`` or ``auto`` (a light on a lamp takes the lamp's
     halo colour as its global colour; needs ``origin_mode="auto"`` where the
     options are parsed). ``mode``: the compositing mode (:data:`lfw.color.composite.MODES`).
+    ``visible``: a random origin whose flare the border fade puts out is drawn
+    again (from the same stream) until the flare shows; not the paper's
+    behaviour (it keeps such black samples).
     Build it from user input with :meth:`parse`; the fields are already parsed values.
     """
 
@@ -135,6 +145,7 @@ class FlareOptions:
     outside_image: float = 20.0
     color_mode: str = "spec"
     mode: str = "linear"
+    visible: bool = False
 
     def __post_init__(self):
         if self.origin is not None and self.origin_mode == "random":
@@ -146,7 +157,7 @@ class FlareOptions:
 
     @classmethod
     def parse(cls, *, lights=lights, origin=origin_mode, outside_image=outside_image, color=color_mode,
-              mode=mode, allowed_origins: tuple[str, ...] | None = None) -> FlareOptions:
+              mode=mode, visible=visible, allowed_origins: tuple[str, ...] | None = None) -> FlareOptions:
         """Options from user values (see the module); OptionError on the first bad one.
 
         ``allowed_origins``: the origin modes a front end can honour (None: all, and ``fixed``).
@@ -160,4 +171,4 @@ class FlareOptions:
                                        f"{{origin}} auto (got {{origin}} {origin})")
         return cls(origin_mode=origin_mode, origin=xy, lights=parse_lights(lights),
                    outside_image=parse_outside(outside_image), color_mode=color,
-                   mode=parse_choice("mode", mode, MODES))
+                   mode=parse_choice("mode", mode, MODES), visible=parse_flag("visible", visible))

@@ -89,10 +89,16 @@ def register(sub) -> None:
                    help="write input/, gt/, flare/ and mask/ with matching names (training pairs; "
                         "same as --layout pairs)")
     p.add_argument("--layout", choices=tuple(LAYOUTS), default=None,
-                   help="paper (default: one flared image per source), pairs (as --pairs) or flare7k "
+                   help="paper (default: one flared image per source), pairs (as --pairs), flare7k "
                         "(a Flare7K++ flare library on black: Scattering_Flare/Compound_Flare, "
-                        "Scattering_Flare/Light_Source, Reflective_Flare). Default size: "
+                        "Scattering_Flare/Light_Source, Reflective_Flare) or webdataset (the pairs in tar "
+                        "shards: shard-000000.tar ..., one key per sample). Default size: "
                         + _per_layout(lambda lay: "x".join(map(str, lay.size))))
+    p.add_argument("--shard-size", "--shard_size", dest="shard_size", type=positive_int, default=None, metavar="N",
+                   help="with --layout webdataset: samples per tar shard (default 100)")
+    p.add_argument("--transfer", choices=("srgb", "gamma2.2"), default="srgb",
+                   help="with --layout flare7k: the files' 8-bit curve, srgb (default, exact sRGB) or "
+                        "gamma2.2 (x^(1/2.2), what the Flare7K++ loader decodes: the exact linear flare there)")
     p.add_argument("--hdr", action="store_true",
                    help="with --pairs: also flare_hdr/<stem>.exr, the flare in linear light, unclipped "
                         "(float32 RGB OpenEXR)")
@@ -123,6 +129,9 @@ def register(sub) -> None:
     p.add_argument("--lights", default=None, metavar="K|A-B",
                    help="flares per image: K, or a range A-B drawn per image (default "
                         + "-".join(map(str, sorted(set(FlareOptions.lights)))) + ")")
+    p.add_argument("--visible", action="store_true",
+                   help="redraw a random light origin until its flare shows (not the paper's behaviour, "
+                        "which keeps the flares its border fade puts out: black images on black)")
     p.add_argument("--workers", type=positive_int, default=None,
                    help=f"local worker processes (default: all cores, here {os.cpu_count()})")
     p.add_argument("--scheduler", metavar="ADDRESS",
@@ -135,7 +144,8 @@ def register(sub) -> None:
 FLAGS = {"lights": "--lights", "origin": "--origin", "color": "--color", "mode": "--composite",
          "outside_image": "--outside_image", "quality": "--quality", "png_level": "--png-level",
          "layout": "--layout", "pairs": "--pairs", "hdr": "--hdr", "components": "--components",
-         "gt_light": "--gt-light", "fmt": "--format", "source": "-s"}
+         "gt_light": "--gt-light", "fmt": "--format", "source": "-s", "transfer": "--transfer",
+         "shard_size": "--shard-size", "visible": "--visible"}
 
 
 def usage_error(exc: OptionError) -> UsageError:
@@ -152,6 +162,8 @@ def run(args) -> int:
     folder = source if source.is_dir() else None
     count = None if folder is not None else parse_count(args.source)
     options = parse_options(args, output, folder, seed=run_seed(args.seed, output))
+    for message in light_warnings(template, options, args.lf_params):
+        warn(message)
     if folder is not None:
         samples, size = plan_sources(folder, output, options), None
     else:
@@ -183,12 +195,29 @@ def parse_options(args, output: Path, folder: Path | None, seed: int):
                               components=args.components, gt_light=args.gt_light, origin=args.origin,
                               lights=FlareOptions.lights if args.lights is None else args.lights,
                               color=args.color, mode=args.composite,
-                              outside_image=args.outside_image, seed=seed, max_pixels=max_pixels(), source=folder)
+                              outside_image=args.outside_image, seed=seed, max_pixels=max_pixels(), source=folder,
+                              visible=args.visible, transfer=args.transfer, shard_size=args.shard_size)
     except OptionError as exc:
         raise usage_error(exc) from None
     if folder is None and not args.ref_image:
         _check_size(options.res_x, options.res_y)
     return options
+
+
+def light_warnings(template, options, spec_name) -> list[str]:
+    """Warnings for a run whose light-source output would be black: ``--layout flare7k``
+    or ``--gt-light`` with a spec that has no LIGHT_SOURCE element."""
+    if any(element.type == "LIGHT_SOURCE" for element in template.elements):
+        return []
+    if options.layout == "flare7k":
+        what = "Scattering_Flare/Light_Source/ will be all black and the Flare7K++ loader's gt gets no lamp"
+    elif options.gt_light:
+        what = "--gt-light adds nothing: the target will be the source alone"
+    else:
+        return []
+    return [f"spec {spec_name} has no LIGHT_SOURCE element: {what}; use a spec with one (the presets "
+            f"default, dslr_zoom_sun, smartphone_night, double_gauss_street and dashcam_windshield_night "
+            f"have one)"]
 
 
 def run_size(args, folder: Path | None) -> tuple[int | None, int | None] | None:
@@ -300,10 +329,11 @@ def _run_reporting_errors(run_generation, template, samples, options, size, args
     from lfw.dataset import RunStopped
     from lfw.dataset.lock import OutputLocked
     from lfw.dataset.runner import SchedulerError
+    from lfw.dataset.shards import OtherRun
 
     try:
         return run_generation(template, samples, options, size, args.workers, args.scheduler, progress_bar)
-    except (SchedulerError, OutputLocked) as exc:
+    except (SchedulerError, OutputLocked, OtherRun) as exc:
         raise UsageError(str(exc)) from None
     except RunStopped as exc:
         r = exc.report
@@ -330,4 +360,8 @@ def report_run(report, output: Path, seed: int) -> int:
         shown = ", ".join(Path(n).name for n in names[:10]) + (", ..." if len(names) > 10 else "")
         line += f"; skipped {len(names)} unreadable: {shown}"
     info(line)
+    if report.faded:
+        info(f"lfw gen: {report.faded} of {report.written} flares fall outside the frame: the border fade "
+             "puts every light of those images out, so they show no flare (black on black; the paper's "
+             "behaviour; --visible redraws such origins)")
     return 1 if report.skipped else 0

@@ -21,7 +21,8 @@ def generate(source, output, spec=None, *, seed: int = 0, size=None, pairs: bool
              fmt: str | None = None, quality: int = GenOptions.quality,
              outside_image: float = FlareOptions.outside_image, origin=None, lights=FlareOptions.lights,
              color: str = FlareOptions.color_mode, progress=None, layout: str | None = None, hdr: bool = False,
-             components: bool = False, gt_light: bool = False, png_level: int | None = None) -> GenReport:
+             components: bool = False, gt_light: bool = False, png_level: int | None = None,
+             visible: bool = False, transfer: str = "srgb", shard_size: int | None = None) -> GenReport:
     """Library form of ``lfw gen``.
 
     ``source``: a folder of images or an int N (N images on black of
@@ -33,12 +34,13 @@ def generate(source, output, spec=None, *, seed: int = 0, size=None, pairs: bool
     ``"spec"`` or ``"auto"`` (with ``origin="auto"``: each flare on a lamp
     takes the lamp's halo colour); these as :class:`lfw.options.FlareOptions`.
     ``layout``: a name of :data:`lfw.dataset.layouts.LAYOUTS` (``"paper"``,
-    ``"pairs"`` = ``pairs=True``, ``"flare7k"``); ``hdr``, ``components``,
+    ``"pairs"`` = ``pairs=True``, ``"flare7k"``, ``"webdataset"``); ``hdr``, ``components``,
     ``gt_light`` add to pairs as the CLI flags do. ``fmt``: ``"jpg"`` or
     ``"png"`` (default the layout's: png for pairs and flare7k, else jpg).
     ``png_level``: 0 (stored) to 9, as ``--png-level`` (default the layout's:
-    0 for pairs, 1 otherwise). Bad values raise :class:`lfw.options.OptionError`
-    (a ValueError).
+    0 for pairs, 1 otherwise). ``visible``, ``transfer`` (flare7k) and
+    ``shard_size`` (webdataset) as ``--visible``, ``--transfer``, ``--shard-size``.
+    Bad values raise :class:`lfw.options.OptionError` (a ValueError).
     """
     from lfw.dataset.plan import (
         gen_options,
@@ -53,7 +55,7 @@ def generate(source, output, spec=None, *, seed: int = 0, size=None, pairs: bool
     options = gen_options(output, layout=layout, pairs=pairs, size=size, fmt=fmt, quality=quality,
                           png_level=png_level, hdr=hdr, components=components, gt_light=gt_light, origin=origin,
                           lights=lights, color=color, mode=mode, outside_image=outside_image, seed=seed,
-                          source=folder)
+                          source=folder, visible=visible, transfer=transfer, shard_size=shard_size)
     template = spec if isinstance(spec, FlareTemplate) else load_spec(spec or DEFAULT_PRESET)
     if folder is None:
         samples, run_size = plan_black(source, options), (options.res_x, options.res_y)

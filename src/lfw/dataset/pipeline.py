@@ -25,7 +25,8 @@ class RunStopped(OSError):
 
 @dataclass
 class GenReport:
-    """What a run did: images ``written`` now, ``kept`` from before, ``skipped`` sources;
+    """What a run did: images ``written`` now, ``kept`` from before, ``skipped`` sources,
+    ``faded``: images written whose every light the border fade put out (no flare);
     ``stale_lock``: the lock record of a killed run whose folder this run took over."""
 
     output: Path
@@ -35,6 +36,7 @@ class GenReport:
     kept: int = 0
     skipped: list[str] = field(default_factory=list)
     elapsed: float = 0.0
+    faded: int = 0
     stale_lock: dict | None = None
 
     @property
@@ -73,6 +75,8 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
 
 
 def _run_locked(template, samples, options, size, workers, scheduler, progress, output) -> GenReport:
+    if options.output_layout.sharded:
+        return _run_sharded(template, samples, options, size, workers, scheduler, progress)
     if samples:
         make_folders(output, sample_files(samples[0], options))
     fingerprint = run_fingerprint(template, options, size)
@@ -121,6 +125,7 @@ def _log_results(results, log: MetadataLog, report: GenReport, bar, halt: thread
                 halt.set()
                 continue
             report.written += 1
+            report.faded += faded(result.record)
         elif result.error == "unreadable":
             report.skipped.append(result.message)
         else:
@@ -130,6 +135,25 @@ def _log_results(results, log: MetadataLog, report: GenReport, bar, halt: thread
         if bar is not None:
             bar.update(1)
     return stop
+
+
+def faded(record: dict) -> bool:
+    """True when every light of a logged sample was put out by the border fade (no flare)."""
+    fades = record.get("fades")
+    return bool(fades) and not any(fades)
+
+
+def _run_sharded(template, samples, options, size, workers, scheduler, progress) -> GenReport:
+    """:func:`run_generation` for a layout of tar shards (:mod:`lfw.dataset.shards`)."""
+    from lfw.dataset.shards import run_shard_generation
+    fingerprint = run_fingerprint(template, options, size)
+    options = dataclasses.replace(options, run=fingerprint)
+    report = GenReport(output=Path(options.output), seed=options.seed, total=len(samples))
+    stop = run_shard_generation(template, samples, options, size, workers, scheduler, fingerprint, report,
+                                progress)
+    if stop:
+        raise RunStopped(stop, report)
+    return report
 
 
 def _sort_log(path: Path) -> None:

@@ -32,7 +32,9 @@ class GenOptions:
     ``png_level``: the PNG files' compression, 0 (stored: fastest, largest)
     to 9 (zlib; see :func:`lfw.io.images.png_params`).
     ``max_pixels``: the image-size limit in the workers (None: their own
-    default, see :mod:`lfw.io.limits`). Build it with :func:`gen_options`.
+    default, see :mod:`lfw.io.limits`). ``transfer``: the 8-bit curve of a flare
+    library (:mod:`lfw.color.transfer`; ``flare7k``); ``shard_size``: samples per
+    tar shard (``webdataset``; None: its default). Build it with :func:`gen_options`.
     """
 
     output: Path = Path()
@@ -48,6 +50,8 @@ class GenOptions:
     gt_light: bool = False
     png_level: int = 1
     max_pixels: int | None = None
+    transfer: str = "srgb"
+    shard_size: int | None = None
     run: str | None = None  # the run's fingerprint (set by the runner, logged with every sample)
 
     @property
@@ -85,14 +89,15 @@ def gen_options(output, *, layout: str | None = None, pairs: bool = False, size=
                 quality: int = GenOptions.quality, png_level=None, hdr: bool = False, components: bool = False,
                 gt_light: bool = False, origin=None, lights=FlareOptions.lights, color: str = FlareOptions.color_mode,
                 mode: str = FlareOptions.mode, outside_image: float = FlareOptions.outside_image, seed: int = 0,
-                max_pixels: int | None = None, source=None) -> GenOptions:
+                max_pixels: int | None = None, source=None, visible: bool = False, transfer: str = "srgb",
+                shard_size: int | None = None) -> GenOptions:
     """The run's options from user values, with the layout's defaults where a value is None:
     ``size`` (width, height; either may be None), ``origin``, ``fmt``, ``png_level``. ``source``: the folder
     the run flares (None: samples on black). :class:`~lfw.options.OptionError` on the first
     bad value or pair of values that do not go together."""
     chosen = resolve_layout(layout, pairs)
     flare = FlareOptions.parse(lights=lights, origin=chosen.origin if origin is None else origin,
-                               outside_image=outside_image, color=color, mode=mode)
+                               outside_image=outside_image, color=color, mode=mode, visible=visible)
     if isinstance(quality, bool) or not isinstance(quality, int) or not 1 <= quality <= 100:
         raise OptionError("quality", f"must be between 1 and 100, got {quality}")
     width, height = (w or d for w, d in zip(size or (None, None), chosen.size))
@@ -101,7 +106,7 @@ def gen_options(output, *, layout: str | None = None, pairs: bool = False, size=
                          res_y=int(height), seed=int(seed), flare=flare, layout=chosen.name,
                          fmt=fmt or chosen.formats[0], quality=quality, hdr=bool(hdr), components=bool(components),
                          gt_light=bool(gt_light), png_level=chosen.png_level if level is None else level,
-                         max_pixels=max_pixels)
+                         max_pixels=max_pixels, transfer=transfer, shard_size=shard_size)
     chosen.check(options, source)
     return options
 

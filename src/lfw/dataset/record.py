@@ -43,6 +43,8 @@ class RunSettings:
     hdr: bool = _since(False)
     components: bool = _since(False)
     gt_light: bool = _since(False)
+    visible: bool = _since(False)
+    transfer: str = _since("srgb")
 
     @classmethod
     def of(cls, template, options, size) -> RunSettings:
@@ -57,7 +59,7 @@ class RunSettings:
                    origin_mode="centre" if flare.origin_mode == "center" else flare.origin_mode,  # as first logged
                    origin=list(flare.origin) if flare.origin is not None else None, lights=list(flare.lights),
                    color_mode=flare.color_mode, png_level=png, hdr=options.hdr, components=options.components,
-                   gt_light=options.gt_light, **layout.fingerprint(options))
+                   gt_light=options.gt_light, visible=flare.visible, **layout.fingerprint(options))
 
     def fingerprint(self) -> str:
         """Short hash of the settings (those added later only where they are not their default)."""

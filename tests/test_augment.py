@@ -115,8 +115,8 @@ def test_official_mask_counts_pixels_above_threshold_only():
 
 
 def test_flare_without_the_light_adds_up_with_a_lit_target():
-    common = dict(spec=LAMP_SPEC, size=(40, 40), seed=5, origin="centre", gt_light=True,
-                  augment=Augment(gamma=2.2), layers=("light",))
+    common = {"spec": LAMP_SPEC, "size": (40, 40), "seed": 5, "origin": "centre", "gt_light": True,
+              "augment": Augment(gamma=2.2), "layers": ("light",)}
     with_light = FlareDataset(2, **common)[0]
     without = FlareDataset(2, flare_light=False, **common)[0]
     assert torch.equal(with_light["clean"], without["clean"])

@@ -82,7 +82,7 @@ class Augment:
             raise TypeError(f"noise must be None or an lfw.sensor.Sensor, got {type(self.noise).__name__}")
 
     @classmethod
-    def flare7k(cls, **changes) -> "Augment":
+    def flare7k(cls, **changes) -> Augment:
         """The official Flare7K++ loader's background defaults: gamma 1.8..2.2, gain
         0.5..1.2, random crop and flips, no mask (``mask_type: ~``; pass ``mask=``)."""
         values = {"gamma": (1.8, 2.2), "gain": (0.5, 1.2), "crop": "random", "flip": True}

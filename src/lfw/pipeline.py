@@ -28,6 +28,7 @@ import numpy as np
 
 from lfw.options import FlareOptions
 from lfw.origins import centre_origin, random_origin
+from lfw.sensor import Sensor
 from lfw.spec import FlareSpec, FlareTemplate, sample_seed, sample_spec
 from lfw.streams import stream
 
@@ -46,7 +47,7 @@ class FlareSample:
     specs: list[FlareSpec]
     lamps: list | None = None  # the Lamp under each light (origin_mode auto), None otherwise
     layered: bool = False  # drawn for (and logged as) a layered render
-    sensor: object = None  # the lfw.sensor.Sensor whose noise the pictures get, None: no noise
+    sensor: Sensor | None = None  # the sensor whose noise the pictures get, None: no noise
 
     @property
     def flares(self) -> list[tuple[FlareSpec, tuple[float, float]]]:
@@ -65,12 +66,14 @@ class FlareSample:
         return {**self.params(), **self.extras()}
 
     def params(self) -> dict:
-        """Seed, size, lights, light seeds, origins (px), border fades and concrete specs, JSON-ready."""
+        """Seed, size, lights, light seeds, origins (px), border fades, concrete specs and the
+        sensor (where there is one), JSON-ready."""
         return {"seed": int(self.seed), "width": int(self.width), "height": int(self.height),
                 "lights": len(self.specs), "light_seeds": [int(s) for s in self.light_seeds],
                 "origins": [[float(o[0]), float(o[1])] for o in self.origins],
                 "fades": [round(f, 4) for f in self.fades()],
-                "specs": [s.to_json() for s in self.specs]}
+                "specs": [s.to_json() for s in self.specs],
+                **({"sensor": self.sensor.to_json()} if self.sensor is not None else {})}
 
     def extras(self) -> dict:
         """``lamps`` (per light the lamp under it, or None) where drawn on lamps; ``layered`` when true."""
@@ -79,8 +82,6 @@ class FlareSample:
             rec["lamps"] = [lamp.to_json() if lamp is not None else None for lamp in self.lamps]
         if self.layered:
             rec["layered"] = True
-        if self.sensor is not None:
-            rec["sensor"] = self.sensor.to_json()
         return rec
 
     @classmethod
@@ -163,7 +164,7 @@ def plan_light_sources(seed: int, options: FlareOptions, width: int, height: int
             rng = stream("origin", ls)
             origin, lamp = random_origin(rng, width, height, options.outside_image), None
             if options.visible and fade is not None:
-                origin = _visible_origin(rng, origin, lambda o: fade(ls, o), width, height, options.outside_image)
+                origin = _visible_origin(rng, origin, lambda o, ls=ls: fade(ls, o), width, height, options.outside_image)
         out.append((ls, origin, lamp))
     return out
 
@@ -291,24 +292,26 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None,
     """Render ``sample``: its flare and what ``request`` asks for.
 
     ``background``: uint8 or float32 (0..1 sRGB) RGB of the sample's size, or
-    None (the image is the flare encoded on black).
+    None (the image is the flare encoded on black). With a ``sample.sensor``,
+    ``image`` and ``gt`` carry its noise (:func:`lfw.sensor.expose_images`; linear
+    composite only); ``flare``, the layers and ``flare16`` stay the clean flare.
     """
-    noisy = sample.sensor is not None and request.image
-    if noisy and request.mode != "linear":
+    sensor = sample.sensor if request.image else None  # its noise goes on the image and gt
+    if sensor is not None and request.mode != "linear":
         raise ValueError("the sensor model adds light in linear light: it needs the linear composite, "
                          f"not {request.mode!r}")
     if request.fused(sample, background):
         return _render_fused(sample, background, request)
-    from lfw.color.encode import encode_srgb8
     from lfw.color.composite import composite_image
+    from lfw.color.encode import encode_srgb8
 
     flare, parts = render_flare_of(sample, request.layered(sample))
     out = RenderedSample(sample=sample, flare=flare, layers=parts, gt=background)
     if request.flare16:
         out.flare16 = flare16_of(flare, request.flare16)
-    if noisy:
+    if sensor is not None:
         from lfw.sensor import expose_images
-        out.gt, out.image = expose_images(sample.sensor, sample.seed, background, flare,
+        out.gt, out.image = expose_images(sensor, sample.seed, background, flare,
                                           parts["source"] if request.gt_light else None)
         return out
     if request.image:

@@ -11,10 +11,12 @@ from lfw.cli.common import (
     UsageError,
     add_size_options,
     add_spec_option,
+    check_budget,
     info,
     load_template,
     positive_int,
     warn,
+    warn_if_faded_out,
 )
 from lfw.color.composite import MODES
 from lfw.dataset.layouts import LAYOUTS
@@ -42,7 +44,7 @@ CPU time; docs/performance.md has figures). --hdr
 adds flare_hdr/ (OpenEXR, linear, unclipped), --components adds light/,
 scatter/ and reflect/, and --gt-light keeps the light source in gt/. --layout flare7k writes a Flare7K++
 flare library (Scattering_Flare/Compound_Flare, Scattering_Flare/Light_Source,
-Reflective_Flare; 1440x1440, light near the centre unless -rx/-ry/--origin).
+Reflective_Flare; its own size and a light near the center: see --layout).
 
 examples:
   lfw gen -lf lf_spark.json -s photos -o out
@@ -124,8 +126,9 @@ def register(sub) -> None:
     p.add_argument("--color", choices=COLOR_MODES, default=FlareOptions.color_mode,
                    help="flare colour: spec (default, the spec's global colour) or auto (with --origin auto: "
                         "each flare on a lamp takes the colour of the lamp's halo)")
-    p.add_argument("--lights", default="1", metavar="K|A-B",
-                   help="flares per image: K, or a range A-B drawn per image (default 1)")
+    p.add_argument("--lights", default=None, metavar="K|A-B",
+                   help="flares per image: K, or a range A-B drawn per image (default "
+                        + "-".join(map(str, sorted(set(FlareOptions.lights)))) + ")")
     p.add_argument("--visible", action="store_true",
                    help="redraw a random light origin until its flare shows (not the paper's behaviour, "
                         "which keeps the flares its border fade puts out: black images on black)")
@@ -154,10 +157,7 @@ def run(args) -> int:
     from lfw.dataset import run_generation
 
     template = load_template(args.lf_params, args.strict)
-    apply_sensor_option(template, args.sensor)
-    if args.composite != "linear" and template.globals.get("sensor", 0) != 0:
-        raise UsageError(f"the sensor model (--sensor, or the spec's 'sensor') adds noise in linear light: "
-                         f"use --composite linear, not {args.composite}")
+    apply_sensor_option(template, args.sensor, args.composite)
     source, output = Path(args.source), Path(args.output).absolute()
     folder = source if source.is_dir() else None
     count = None if folder is not None else parse_count(args.source)
@@ -168,6 +168,7 @@ def run(args) -> int:
         samples, size = plan_sources(folder, output, options), None
     else:
         samples, size = plan_count(count, options), (options.res_x, options.res_y)
+    check_cost(template, options, size or _first_source_size(samples))
     report = _run_reporting_errors(run_generation, template, samples, options, size, args)
     return report_run(report, output, options.seed)
 
@@ -192,7 +193,8 @@ def parse_options(args, output: Path, folder: Path | None, seed: int):
         options = gen_options(output, layout=args.layout, pairs=args.pairs, size=run_size(args, folder),
                               fmt=args.format, quality=args.quality, png_level=args.png_level, hdr=args.hdr,
                               components=args.components, gt_light=args.gt_light, origin=args.origin,
-                              lights=args.lights, color=args.color, mode=args.composite,
+                              lights=FlareOptions.lights if args.lights is None else args.lights,
+                              color=args.color, mode=args.composite,
                               outside_image=args.outside_image, seed=seed, max_pixels=max_pixels(), source=folder,
                               visible=args.visible, transfer=args.transfer, shard_size=args.shard_size)
     except OptionError as exc:
@@ -200,15 +202,6 @@ def parse_options(args, output: Path, folder: Path | None, seed: int):
     if folder is None and not args.ref_image:
         _check_size(options.res_x, options.res_y)
     return options
-
-
-def apply_sensor_option(template, choice: str) -> None:
-    """``--sensor on|off`` sets the template's ``sensor`` global (``spec`` leaves it)."""
-    if choice == "spec":
-        return
-    template.globals["sensor"] = 1 if choice == "on" else 0
-    if "sensor" not in template.global_order:
-        template.global_order.append("sensor")
 
 
 def light_warnings(template, options, spec_name) -> list[str]:
@@ -250,6 +243,18 @@ def run_seed(seed: int | None, output: Path) -> int:
     return logged
 
 
+def apply_sensor_option(template, choice: str, composite: str) -> None:
+    """``--sensor on|off`` sets the template's ``sensor`` global (``spec`` leaves it);
+    UsageError where the sensor is on with a composite other than linear."""
+    if choice != "spec":
+        template.globals["sensor"] = 1 if choice == "on" else 0
+        if "sensor" not in template.global_order:
+            template.global_order.append("sensor")
+    if composite != "linear" and template.globals.get("sensor", 0) != 0:
+        raise UsageError(f"the sensor model (--sensor, or the spec's 'sensor') adds noise in linear light: "
+                         f"use --composite linear, not {composite}")
+
+
 def plan_sources(folder: Path, output: Path, options) -> list:
     """One sample per image of the --source folder (refusing an --output that is that folder)."""
     from lfw.dataset.plan import list_source_images, plan_folder, same_folder
@@ -263,6 +268,29 @@ def plan_sources(folder: Path, output: Path, options) -> list:
     samples = plan_folder(images, options)
     _warn_renamed(images, samples)
     return samples
+
+
+def check_cost(template, options, size: tuple[int, int] | None) -> None:
+    """Refuse a spec over the render budget at the run's (first) image size, with its
+    estimate, and warn when a fixed --origin puts the flare out of sight."""
+    if size is None:
+        return
+    check_budget(template, *size)  # refused before anything is written
+    if options.flare.origin_mode == "fixed":
+        warn_if_faded_out(template, options.flare.origin, size[0], size[1], "--origin")
+
+
+def _first_source_size(samples) -> tuple[int, int] | None:
+    """(width, height) of the first readable source, from its header; None if there is none."""
+    from lfw.io.limits import image_size
+    for sample in samples:
+        if sample.source is not None and sample.source.is_file():
+            try:
+                with open(sample.source, "rb") as f:
+                    return image_size(f.read(1 << 16))
+            except OSError:
+                continue
+    return None
 
 
 def _warn_renamed(images, samples) -> None:

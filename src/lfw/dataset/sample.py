@@ -38,9 +38,9 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
     layout = options.output_layout
     sample = draw_sample(template, seed, width, height, options.flare, clean, layered=layout.layered(options))
     out = render_sample(sample, clean, layout.request(options))
-    # a source file stands for gt only where the target is the source (no sensor noise on it)
-    gt_file = layout.gt_file(options, source_file) if out.gt is clean else None
-    return Rendered(out=out, clean=clean, gt_file=gt_file)
+    # a source file stands for a file of the sample only where the target is the source (no sensor noise)
+    copy = layout.gt_file(options, source_file) if out.gt is clean else None
+    return Rendered(out=out, clean=clean, gt_file=copy)
 
 
 def render_planned(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> Rendered:

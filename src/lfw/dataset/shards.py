@@ -107,7 +107,7 @@ def write_shard(template, shard: Shard, options, size=None) -> ShardResult:
                 named = {r: f"{shard.name}/{m}" for r, m in members.items()}
                 record = SampleRecord.of(sample, named, rendered, dataclasses.replace(options, run=None)).to_json()
                 record["shard"], record["key"] = shard.name, Path(members["input"]).name.split(".")[0]
-                for (path, payload), role in zip(sample_payloads(Path("."), files, rendered, options),
+                for (_, payload), role in zip(sample_payloads(Path("."), files, rendered, options),
                                                  [r for r in files if r != "input"] + ["input"]):
                     data = payload() if callable(payload) else payload
                     _add(tar, members[role], bytes(data))

@@ -25,7 +25,7 @@ def add_rgb(pixels: np.ndarray, value, rgb) -> None:
     """``pixels[..., c] += value * float32(rgb[c])`` for each channel c whose
     rgb is not 0, in place: ``pixels`` float32 (h, w, 3), ``value``
     broadcastable to (h, w). A float32 ``value`` goes to the compiled kernel
-    (3-5x faster than NumPy's three strided passes; the same float32 product
+    (one pass instead of NumPy's three strided ones; the same float32 product
     and sum, so the same bytes); other dtypes keep NumPy's type promotion."""
     value = np.broadcast_to(value, pixels.shape[:2])
     gains = np.asarray(rgb, np.float32)[:3]
@@ -37,15 +37,6 @@ def add_rgb(pixels: np.ndarray, value, rgb) -> None:
     for ch in range(3):
         if gains[ch] != 0:
             pixels[..., ch] += value * gains[ch]
-
-
-def plane(x, shape, dtype=None) -> np.ndarray:
-    """``x`` as a writable C-contiguous array of ``shape`` (broadcast and copied only
-    when needed): one array type a kernel argument, so one compiled signature."""
-    x = np.asarray(x, dtype)
-    if x.shape == tuple(shape) and x.flags.writeable:
-        return np.ascontiguousarray(x)
-    return np.array(np.broadcast_to(x, shape), order="C")
 
 
 def table_product_sum(index_a: np.ndarray, index_b: np.ndarray, tables_a, tables_b) -> np.ndarray:
@@ -61,7 +52,7 @@ def table_product_sum(index_a: np.ndarray, index_b: np.ndarray, tables_a, tables
         ta = np.ascontiguousarray(np.stack([np.asarray(t, np.float32) for t in tables_a]))
         tb = np.ascontiguousarray(np.stack([np.asarray(t, np.float32) for t in tables_b]))
         out = np.empty(shape, np.float32)
-        k.table_product_sum(plane(index_a, shape).reshape(-1), plane(index_b, shape).reshape(-1), ta, tb,
+        k.table_product_sum(jit.plane(index_a, shape).reshape(-1), jit.plane(index_b, shape).reshape(-1), ta, tb,
                             out.reshape(-1))
         return out
     total = np.zeros(shape, np.float32)

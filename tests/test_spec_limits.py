@@ -14,9 +14,10 @@ from lfw import SpecError, load_spec, render_flare, sample_spec
 from lfw.cli.main import main
 from lfw.optics.lens import LensError, load_lens_file
 from lfw.render.elements import streaks
+from lfw.render.backend import CPU
 from lfw.render.elements.image import feathered_texture
 from lfw.spec import FlareSpec, loads_spec, parse_spec
-from lfw.spec.files import MAX_SPEC_BYTES
+from lfw.io.textfiles import MAX_SPEC_BYTES
 from lfw.spec.properties import MAX_ELEMENTS, POSITION_LIMIT, SEED_MAX
 from lfw.textures import TextureError
 from lfw.textures.library import load_texture
@@ -227,7 +228,7 @@ def test_the_element_count_is_capped_and_problems_listed_are_capped():
 
 def test_a_wide_feather_blurs_a_reduced_texture_with_the_same_result():
     tex = load_texture("Glow.jpg")
-    fast, growth = feathered_texture("Glow.jpg", 0, 20.0)
+    fast, growth = feathered_texture(CPU, "Glow.jpg", 0, 20.0)
     assert max(fast.shape) < max(tex.shape)  # the wide blur ran on a smaller copy
     sigma = 0.2 * tex.shape[1]  # the reference: the full texture blurred directly
     pad = int(math.ceil(3 * sigma))
@@ -395,3 +396,11 @@ def test_a_long_thin_scatter_streak_has_a_bounded_strip():
     image, half_u, half_v = strip(24000.0, 7.2, 1.0, 2.0, 2.0, step_u=1.0, step_v=1.0, haze=10.0)
     assert image.shape[0] * image.shape[1] <= MAX_STRIP_SAMPLES and np.isfinite(image).all()
     assert half_u == 24000.0 and image[:, image.shape[1] // 2].max() > 0.5  # still the whole streak, bright at the light
+
+
+def test_a_light_far_outside_the_frame_is_a_clear_error_through_the_library_api():
+    from lfw.spec import parse_spec
+    spec = sample_spec(parse_spec({"elements": [{"type": "VEILING_GLARE"}]}), 1)
+    with pytest.raises(ValueError, match=r"light position must be two finite pixel coordinates within \+-1e\+06"):
+        render_flare(spec, 48, 32, (1e39, 0.0))
+    assert np.isfinite(render_flare(spec, 48, 32, (1e6, 0.0))).all()  # the bound itself renders

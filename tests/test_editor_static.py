@@ -243,7 +243,7 @@ def test_a_set_of_choices_is_edited_as_a_list(tmp_path):
             browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
             page = browser.new_page(viewport={"width": 1400, "height": 900})
             errors = []
-            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.on("pageerror", lambda e, errors=errors: errors.append(str(e)))
             page.goto(url)
             page.wait_for_selector("#preview[data-seq]")
             row = '[data-key="e0.streaks_count"]'

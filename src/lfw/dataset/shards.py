@@ -110,6 +110,7 @@ def write_shard(template, shard: Shard, options, size=None) -> ShardResult:
                 for (_, payload), role in zip(sample_payloads(Path("."), files, rendered, options),
                                                  [r for r in files if r != "input"] + ["input"]):
                     data = payload() if callable(payload) else payload
+                    assert not isinstance(data, Streamed)  # a sample's files are bytes or their encoders
                     _add(tar, members[role], bytes(data))
                 _add(tar, f"{record['key']}.json", json.dumps(record, sort_keys=True).encode("utf-8"))
                 result.records.append(record)
@@ -124,8 +125,13 @@ def write_shard(template, shard: Shard, options, size=None) -> ShardResult:
 
 def shard_records(path: Path) -> list[dict]:
     """The sample records (``<key>.json`` members) of a shard, in order."""
+    records = []
     with tarfile.open(path) as tar:
-        return [json.loads(tar.extractfile(m).read()) for m in tar if m.name.endswith(".json")]
+        for member in tar:
+            f = tar.extractfile(member) if member.name.endswith(".json") else None
+            if f is not None:
+                records.append(json.loads(f.read()))
+    return records
 
 
 def _dask_shard(template, shard: Shard, options, size) -> ShardResult:

@@ -147,3 +147,18 @@ def test_the_library_writes_the_same_shards_as_the_cli(tmp_path):
     assert report.written == 3
     for name in ("shard-000000.tar", "shard-000001.tar"):
         assert (tmp_path / "lib" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
+
+
+@pytest.mark.slow
+def test_a_dask_cluster_writes_the_same_shards(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    args = ["gen", "-s", "4", "--layout", "webdataset", "--shard-size", "2", *ARGS]
+    assert main([*args, "-o", str(tmp_path / "here"), "--workers", "1"]) == 0
+    cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp",
+                                       host="127.0.0.1", scheduler_port=0, dashboard_address=None)
+    try:
+        assert main([*args, "-o", str(tmp_path / "dask"), "--scheduler", cluster.scheduler_address]) == 0
+    finally:
+        cluster.close()
+    for shard in sorted((tmp_path / "here").glob("shard-*.tar")):
+        assert shard.read_bytes() == (tmp_path / "dask" / shard.name).read_bytes()

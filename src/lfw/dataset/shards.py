@@ -152,7 +152,7 @@ def _run_shards(template, shards, options, size, workers, scheduler):
         try:
             remote = client.scatter(template, broadcast=True, hash=False)
             futures = [client.submit(_dask_shard, remote, s, options, size, pure=False) for s in shards]
-            for fut in as_completed(futures):
+            for fut in as_completed(futures, loop=client.loop):
                 yield fut.result()
         finally:
             client.close()

@@ -19,6 +19,7 @@ lfw — Lens Flare Wizard: lens-flare training data without Blender.
   lfw preview -lf vintage_lens -n 16 -o sheet.jpg    a contact sheet of a spec's variety
   lfw validate -lf my_flare.json                     check a spec, see every problem at once
   lfw setup -lf my_flare.json                        compose a flare in the browser editor
+  lfw demo tour/                                     files to try these with (photos, a flare, a spec)
 
 every command has its own --help.
 """

@@ -15,7 +15,7 @@ import json
 import math
 from pathlib import Path
 
-from lfw.imageio import read_rgb8
+from lfw.io.images import read_rgb8
 from lfw.lamps import find_lamps
 
 

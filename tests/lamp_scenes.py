@@ -9,7 +9,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from lfw.colorspace import encode_srgb8
+from lfw.color.encode import encode_srgb8
 
 W, H = 320, 240
 SKIN = (0.50, 0.30, 0.22)

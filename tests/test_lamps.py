@@ -16,6 +16,7 @@ from lfw.color.srgb import srgb_to_linear
 from lfw.io.images import write_image
 from lfw.lamps import find_lamps
 from lfw.lights import find_lights
+from tests import lamp_scenes
 
 W, H = 256, 192
 WHITE = (1.0, 1.0, 1.0)
@@ -318,3 +319,39 @@ def test_resuming_with_another_color_mode_renders_again(tmp_path):
     assert len(lines) == 1
     second = json.loads(lines[0])
     assert second["run"] != first["run"] and second["specs"][0]["color"] == second["lamps"][0]["color"]
+
+
+# --- daylight glints, foliage highlights, heavy glare, a white LED before leaves (tests/lamp_scenes.py)
+
+@pytest.mark.parametrize("scene", sorted(lamp_scenes.GLINT_SCENES))
+@pytest.mark.parametrize("seed", range(4))
+def test_daylight_glints_and_leaf_highlights_are_never_lamps(scene, seed):
+    image, _ = lamp_scenes.GLINT_SCENES[scene](seed)
+    assert find_lamps(image, 3) == []
+
+
+def test_a_far_small_lamp_at_night_is_still_a_lamp_where_a_glint_of_its_size_is_not():
+    lin = night(2)
+    lamp_scenes.lamp_glow(lin, 60.5, 50.5, 1.5)              # a 3 px lamp with its glow
+    lin[120:122, 180:182] = 3.0                              # a glint of the same size, no glow
+    lamps = find_lamps(u8(lin), 3)
+    assert len(lamps) == 1 and np.hypot(lamps[0].x - 60.5, lamps[0].y - 50.5) < 1.0
+
+
+@pytest.mark.parametrize("gain, veil", [(6.0, 0.25), (40.0, 0.8), (120.0, 1.2)])
+def test_a_lamp_inside_heavy_glare_is_found_at_its_core_not_on_the_lit_pole_beside_it(gain, veil):
+    image, (x, y) = lamp_scenes.heavy_glare_with_pole(0, gain=gain, veil=veil)
+    clipped = (image.min(axis=2) >= 250).sum()
+    lamps = find_lamps(image, 1)
+    assert lamps, f"no lamp in glare clipping {clipped} px"
+    assert np.hypot(lamps[0].x - x, lamps[0].y - y) < 2.0
+    assert lamps[0].radius < 60
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_color_auto_keeps_a_white_led_before_lit_leaves_white(seed):
+    image, (x, y) = lamp_scenes.led_before_leaves(seed)
+    lamps = find_lamps(image, 1)
+    assert lamps and np.hypot(lamps[0].x - x, lamps[0].y - y) < 1.5
+    r, g, b = lamps[0].color
+    assert min(r, g, b) > 0.9, lamps[0].color                # not green: the leaves are the LED's surface

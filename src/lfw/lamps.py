@@ -85,7 +85,7 @@ SMALL_LAMP_BACKGROUND = 0.04
 SMALL_LEAF_GREEN = 1.4
 LEAF_GREEN = 1.8
 #: A blob larger than ``MAX_AREA_FRACTION`` still counts when it is this compact and has a
-#: full halo: the clipped disc of a lamp in heavy glare, not a wall or the sky.
+#: halo (``GLINT_HALO``): the clipped disc of a lamp in heavy glare, not a wall or the sky.
 GLARE_COMPACTNESS = 0.7
 #: Core / far-ring ratio that counts as full contrast.
 FULL_CONTRAST = 10.0
@@ -266,7 +266,10 @@ def _candidates(img, peak8, core, factor) -> _Candidates | None:
     r90 = _percentile_by_label(lab, dist, n, 0.9)
     compact = np.clip(blocks / (np.pi * (r90 + 0.25) ** 2), 0.0, 1.0)
     integral = cv2.integral(w_mean.astype(np.float64))
-    edges = [radius * (2.0 ** k) + 2.0 * (2.0 ** k - 1.0) for k in range(5)]  # r, 2r+2, 4r+6, 8r+14, 16r+30
+    # rings around the core's body: a thin spur (a lit pole or a streak touching the core)
+    # does not push them out
+    body = np.minimum(radius, 1.25 * r90 + 1.0)
+    edges = [body * (2.0 ** k) + 2.0 * (2.0 ** k - 1.0) for k in range(5)]  # r, 2r+2, 4r+6, 8r+14, 16r+30
     rings = np.stack([_ring_mean(integral, cx, cy, edges[k], edges[k + 1]) for k in range(4)])
     ring_px = np.stack([_ring_area(integral, cx, cy, edges[k], edges[k + 1]) for k in range(4)])
     rings = np.where(ring_px > 0, rings, np.nan)
@@ -294,7 +297,7 @@ def _candidates(img, peak8, core, factor) -> _Candidates | None:
     score = lampness * np.log2(1.0 + flux) * np.sqrt(np.log2(2.0 + area))
     keep = np.arange(1, n)
     max_blocks = MAX_AREA_FRACTION * w_core.size
-    glare_disc = (compact >= GLARE_COMPACTNESS) & (halo >= FULL_HALO)
+    glare_disc = (compact >= GLARE_COMPACTNESS) & (halo >= GLINT_HALO)
     keep = keep[((blocks[keep] <= max_blocks) | glare_disc[keep]) & (area[keep] > 0)]
     if keep.size == 0:
         return None

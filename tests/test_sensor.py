@@ -192,3 +192,32 @@ def test_no_contour_rings_after_an_eight_times_gain_on_smooth_glare():
             yy, xx = np.mgrid[100:300, 100:300] + 0.5
             circle = np.abs(np.hypot(xx - 200, yy - 200) - 90) < 0.5
             assert len(np.unique(ring[circle])) >= 6
+
+
+def test_smartphone_night_glare_shows_no_contour_rings_after_an_eight_times_gain():
+    from lfw.pipeline import SampleOptions
+    from lfw.spec import load_spec
+    template = load_spec("smartphone_night")
+    bg = np.full((256, 256, 3), 6, np.uint8)
+    runs = {}
+    for sensor in (0, 1):
+        template.globals["sensor"] = sensor
+        sample = draw_sample(template, 4, 256, 256, SampleOptions(origin=(128.0, 128.0)), clean=bg)
+        image = render_sample(sample, bg).image
+        gained = np.clip(image[:, :, 1].astype(np.int64) * 8, 0, 255)
+        lengths = []
+        for line in (gained[128, :], gained[:, 128], gained[128, ::-1], gained[::-1, 128]):
+            unclipped = line[line < 255]                      # the glare's tail, beyond the clipped part
+            lengths.append(_longest_run(unclipped[len(unclipped) // 2:]))
+        runs[sensor] = max(lengths)
+    assert runs[0] >= 8 and runs[1] <= 5, runs
+
+
+def test_float_backgrounds_get_the_same_noise_in_float():
+    sensor = Sensor()
+    bg8 = np.random.default_rng(2).integers(30, 200, (32, 40, 3), dtype=np.uint8)
+    flare = np.full((32, 40, 3), 0.05, np.float32)
+    gt8, im8 = expose_images(sensor, 7, bg8, flare)
+    gtf, imf = expose_images(sensor, 7, bg8.astype(np.float32) / 255.0, flare)
+    assert gtf.dtype == imf.dtype == np.float32
+    assert np.abs(np.rint(gtf * 255) - gt8).max() <= 1 and np.abs(np.rint(imf * 255) - im8).max() <= 1

@@ -4,6 +4,7 @@ import json
 import cv2
 import numpy as np
 
+from lfw.color.encode import decode_srgb8, encode_srgb8
 from lfw.cli.main import main
 from lfw.lights import find_lights, light_mask
 
@@ -18,13 +19,17 @@ def spot_image(spots, base=60):
 
 
 def test_find_lights_ranks_blobs_and_ignores_dim_or_huge():
-    img = spot_image([(70, 15, 4), (20, 40, 2)])
+    img = spot_image([(70, 15, 4), (20, 28, 2)])
+    # the small light glows all round (a 2 px dot without a glow is a glint: lfw.lamps)
+    yy, xx = np.mgrid[0:H, 0:W]
+    d = np.maximum(np.hypot(xx - 20, yy - 28) - 2, 0)
+    img = encode_srgb8(decode_srgb8(img) + (0.8 * (1 + (d / 2.6) ** 2) ** -1.2)[..., None].astype(np.float32))
     img[50:64, 0:96] = 200  # bright-ish but not near saturation
     found = find_lights(img, max_lights=3)
     assert len(found) == 2
     (x0, y0), (x1, y1) = found
-    assert abs(x0 - 70.5) < 1 and abs(y0 - 15.5) < 1  # larger blob first, centroid in px centres
-    assert abs(x1 - 20.5) < 1 and abs(y1 - 40.5) < 1
+    assert abs(x0 - 20.5) < 1 and abs(y0 - 28.5) < 1  # the glowing lamp first, centroid in px centres
+    assert abs(x1 - 70.5) < 1 and abs(y1 - 15.5) < 1  # then the larger hard-edged disc
     assert find_lights(np.full((H, W, 3), 255, np.uint8)) == []  # an all-white frame is not a light
     assert find_lights(np.full((H, W, 3), 100, np.uint8)) == []
 

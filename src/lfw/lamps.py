@@ -76,9 +76,9 @@ SMALL_LAMP_HALO = 0.1
 #: Glow (linear, above the surround's floor) a small core needs in every eighth of its second
 #: ring: a lamp's glow reaches that far on every side, a glint's blur does not.
 SMALL_LAMP_GLOW = 0.01
-#: Level (linear, brightest channel; sRGB code ~56) that the darker fifth of a core's
+#: Level (linear, brightest channel; sRGB code ~63) that the darker fifth of a core's
 #: surround (second to fourth ring) exceeds where it is lit: a glint on a surface, not a lamp.
-SMALL_LAMP_BACKGROUND = 0.04
+SMALL_LAMP_BACKGROUND = 0.05
 #: A small core whose first ring is greener than this times its red and its blue sits on a
 #: leaf; a larger core without a halo needs a greener ring (a lamp's own light, mixed into
 #: the leaves it lights, makes them less green).

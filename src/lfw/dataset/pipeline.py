@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 import dataclasses
+import threading
 import time
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from lfw.dataset.metadata import LOG_NAME, MetadataLog, read_log, write_log
 from lfw.dataset.lock import OutputLock
+from lfw.dataset.metadata import LOG_NAME, MetadataLog, read_log, write_log
 from lfw.dataset.outputs import make_folders, sample_files
 from lfw.dataset.resume import prepare_resume, run_fingerprint
 from lfw.dataset.runner import run_samples
@@ -24,7 +25,8 @@ class RunStopped(OSError):
 
 @dataclass
 class GenReport:
-    """What a run did: images ``written`` now, ``kept`` from before, ``skipped`` sources;
+    """What a run did: images ``written`` now, ``kept`` from before, ``skipped`` sources,
+    ``faded``: images written whose every light the border fade put out (no flare);
     ``stale_lock``: the lock record of a killed run whose folder this run took over."""
 
     output: Path
@@ -34,6 +36,7 @@ class GenReport:
     kept: int = 0
     skipped: list[str] = field(default_factory=list)
     elapsed: float = 0.0
+    faded: int = 0
     stale_lock: dict | None = None
 
     @property
@@ -72,35 +75,23 @@ def run_generation(template, samples: list, options, size=None, workers: int | N
 
 
 def _run_locked(template, samples, options, size, workers, scheduler, progress, output) -> GenReport:
+    if options.output_layout.sharded:
+        return _run_sharded(template, samples, options, size, workers, scheduler, progress)
     if samples:
         make_folders(output, sample_files(samples[0], options))
     fingerprint = run_fingerprint(template, options, size)
-    todo, kept = prepare_resume(output, samples, options, fingerprint)
+    options = dataclasses.replace(options, run=fingerprint)  # logged by the workers with every sample
+    todo, _ = prepare_resume(output, samples, options, fingerprint)
     report = GenReport(output=output, seed=options.seed, total=len(samples),
                        kept=len(samples) - len(todo))
     bar = progress(len(samples), report.kept) if progress else None
     start = time.perf_counter()
-    stop = None
     try:
         with MetadataLog(output / LOG_NAME) as log:
-            results = run_samples(template, todo, options, size, workers, scheduler)
+            halt = threading.Event()  # set at the first failure: samples already rendering still get logged
+            results = run_samples(template, todo, options, size, workers, scheduler, halt)
             try:
-                for result in results:
-                    if result.ok:
-                        result.record["run"] = fingerprint
-                        try:
-                            log.append(result.record)
-                        except OSError as exc:
-                            stop = f"cannot write {log.path}: {exc.strerror or exc}"
-                            break
-                        report.written += 1
-                    elif result.error == "unreadable":
-                        report.skipped.append(result.message)
-                    else:
-                        stop = result.message
-                        break
-                    if bar is not None:
-                        bar.update(1)
+                stop = _log_results(results, log, report, bar, halt)
             except BrokenProcessPool:
                 stop = ("a worker process died (out of memory? in a script, call lfw from under "
                         "`if __name__ == \"__main__\":`)")
@@ -113,6 +104,55 @@ def _run_locked(template, samples, options, size, workers, scheduler, progress, 
     if stop:
         raise RunStopped(stop, report)
     _sort_log(output / LOG_NAME)
+    return report
+
+
+def _log_results(results, log: MetadataLog, report: GenReport, bar, halt: threading.Event) -> str | None:
+    """Log each written sample and count it in ``report``; -> why the run must stop, or None.
+
+    At the first failure ``halt`` is set (no new sample starts) and the samples already
+    rendering are still logged, so every finished sample on disk has its log line."""
+    stop, log_broken = None, False
+    for result in results:
+        if result.ok:
+            if log_broken:
+                continue
+            try:
+                log.append(result.record)
+            except OSError as exc:
+                stop = stop or f"cannot write {log.path}: {exc.strerror or exc}"
+                log_broken = True
+                halt.set()
+                continue
+            report.written += 1
+            report.faded += faded(result.record)
+        elif result.error == "unreadable":
+            report.skipped.append(result.message)
+        else:
+            stop = stop or result.message
+            halt.set()
+            continue
+        if bar is not None:
+            bar.update(1)
+    return stop
+
+
+def faded(record: dict) -> bool:
+    """True when every light of a logged sample was put out by the border fade (no flare)."""
+    fades = record.get("fades")
+    return bool(fades) and not any(fades)
+
+
+def _run_sharded(template, samples, options, size, workers, scheduler, progress) -> GenReport:
+    """:func:`run_generation` for a layout of tar shards (:mod:`lfw.dataset.shards`)."""
+    from lfw.dataset.shards import run_shard_generation
+    fingerprint = run_fingerprint(template, options, size)
+    options = dataclasses.replace(options, run=fingerprint)
+    report = GenReport(output=Path(options.output), seed=options.seed, total=len(samples))
+    stop = run_shard_generation(template, samples, options, size, workers, scheduler, fingerprint, report,
+                                progress)
+    if stop:
+        raise RunStopped(stop, report)
     return report
 
 

@@ -6,40 +6,46 @@ only inside its bounding box. The last step (upsample to full resolution, add
 the patches, and optionally composite or encode) is one pass per output row
 (:func:`lfw.render.canvas_pass.canvas_pass`), only over the rows and columns the
 flare reaches.
+
+Memory is bounded by design: once the full-resolution patches of the
+elements already drawn hold more than :data:`PATCH_BUDGET_BYTES`, they are
+cut to the box of their non-zero pixels (adding zero changes nothing: same
+bytes), and if that is not enough they are added, in order, into one
+full-frame accumulation patch. So a canvas holds at most the budget plus one
+frame plus the patches of the element being drawn, whatever the number of
+elements. (Only a flare whose patches overlap past the budget can differ,
+by float rounding, from adding every patch at the end.)
 """
 from __future__ import annotations
 
 import math
 
-import cv2
 import numpy as np
 
 from lfw.bufferpool import scratch
-from lfw.render.canvas_pass import canvas_pass
+from lfw.render.backend import CPU
 from lfw.render.frame import Frame
+from lfw.render.levels import LEVELS, Region
+from lfw.render.protocol import Backend
 
-LEVELS = (1, 2, 4, 8)
-
-
-class Region:
-    """A window of one buffer level: ``pixels`` (a view to add into) and the
-    full-resolution pixel coordinates of its sample centres (``xs`` columns,
-    ``ys`` rows, 1-D)."""
-
-    def __init__(self, pixels: np.ndarray, xs: np.ndarray, ys: np.ndarray, factor: int):
-        self.pixels, self.xs, self.ys, self.factor = pixels, xs, ys, factor
-
-    @property
-    def empty(self) -> bool:
-        return self.pixels.size == 0
+#: Bytes of full-resolution patches a canvas keeps before trimming, then folding them.
+PATCH_BUDGET_BYTES = 64 * 2 ** 20
 
 
 class Canvas:
-    def __init__(self, frame: Frame):
+    """The buffers of one render, and the backend (:class:`lfw.render.protocol.Backend`)
+    every pixel operation on them goes through."""
+
+    def __init__(self, frame: Frame, backend: Backend = CPU):
         self.frame = frame
+        self.backend = backend
         self._buffers: dict[int, np.ndarray] = {}
         self._patches: list[tuple[int, int, np.ndarray]] = []  # full-resolution (row, col, pixels)
         self._boxes: dict[int, list[int]] = {}  # level -> [i0, i1, j0, j1] touched (level pixels)
+        self._drawn = 0  # patches [0, _drawn) belong to elements whose drawing has ended
+        self._patch_bytes = 0
+        self._folded: np.ndarray | None = None  # the full-frame accumulation patch, once made
+        self.budget_bytes = PATCH_BUDGET_BYTES
 
     def _buffer(self, factor: int) -> np.ndarray:
         buf = self._buffers.get(factor)
@@ -76,10 +82,10 @@ class Canvas:
         xs = (np.arange(j0, j1, dtype=np.float32) + 0.5) * factor
         ys = (np.arange(i0, i1, dtype=np.float32) + 0.5) * factor
         if j1 == j0 or i1 == i0:  # off the frame: no level is made, so the others' pixels stay as they are
-            return Region(np.zeros((i1 - i0, j1 - j0, 3), np.float32), xs, ys, factor)
+            return Region(np.zeros((i1 - i0, j1 - j0, 3), np.float32), xs, ys, factor, self.backend)
         box = self._boxes.setdefault(factor, [i0, i1, j0, j1])
         box[:] = min(box[0], i0), max(box[1], i1), min(box[2], j0), max(box[3], j1)
-        return Region(self._buffer(factor)[i0:i1, j0:j1], xs, ys, factor)
+        return Region(self._buffer(factor)[i0:i1, j0:j1], xs, ys, factor, self.backend)
 
     def _patch(self, x0, y0, x1, y1) -> Region:
         W, H = self.frame.width, self.frame.height
@@ -89,9 +95,56 @@ class Canvas:
         pixels = np.zeros((i1 - i0, j1 - j0, 3), np.float32)
         if pixels.size:
             self._patches.append((i0, j0, pixels))
+            self._patch_bytes += pixels.nbytes
         xs = np.arange(j0, j1, dtype=np.float32) + 0.5
         ys = np.arange(i0, i1, dtype=np.float32) + 0.5
-        return Region(pixels, xs, ys, 1)
+        return Region(pixels, xs, ys, 1, self.backend)
+
+    def element_done(self) -> None:
+        """The element drawing into this canvas has finished: its patches may now be
+        trimmed or folded (see the module's note on memory)."""
+        self._drawn = len(self._patches)
+        if self._patch_bytes > self.budget_bytes:
+            self._trim()
+        if self._patch_bytes > self.budget_bytes:
+            self._fold()
+
+    def patch_bytes(self) -> int:
+        """Bytes the full-resolution patches hold now."""
+        return self._patch_bytes
+
+    def _trim(self) -> None:
+        """Cut each finished patch to the box of its non-zero pixels (dropping all-zero ones)."""
+        kept = []
+        for n, (i0, j0, pixels) in enumerate(self._patches):
+            if n >= self._drawn or pixels is self._folded:
+                kept.append((i0, j0, pixels))
+                continue
+            lit = pixels.any(axis=2)
+            rows, cols = np.flatnonzero(lit.any(axis=1)), np.flatnonzero(lit.any(axis=0))
+            if rows.size == 0:
+                continue
+            r0, r1, c0, c1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+            if (r1 - r0, c1 - c0) != pixels.shape[:2]:
+                pixels = pixels[r0:r1, c0:c1].copy()
+            kept.append((i0 + int(r0), j0 + int(c0), pixels))
+        self._patches = kept
+        self._drawn = len(kept)
+        self._patch_bytes = sum(p.nbytes for _, _, p in kept)
+
+    def _fold(self) -> None:
+        """Add the finished patches, in order, into the full-frame accumulation patch
+        (which stays first: the final pass adds it before the later patches)."""
+        if self._folded is None:
+            self._folded = np.zeros((self.frame.height, self.frame.width, 3), np.float32)
+        acc = self._folded
+        for i0, j0, pixels in self._patches[:self._drawn]:
+            if pixels is not acc:
+                h, w = pixels.shape[:2]
+                np.add(acc[i0:i0 + h, j0:j0 + w], pixels, out=acc[i0:i0 + h, j0:j0 + w])
+        self._patches = [(0, 0, acc)] + self._patches[self._drawn:]
+        self._drawn = 1
+        self._patch_bytes = sum(p.nbytes for _, _, p in self._patches)
 
     def whole(self, factor: int) -> Region:
         return self.region(factor, 0, 0, self.frame.width, self.frame.height)
@@ -132,7 +185,8 @@ class Canvas:
 
     def _final_pass(self, mode: str, target: np.ndarray | None = None) -> np.ndarray:
         coarse, factor, box, patches = self.pass_inputs()
-        return canvas_pass(coarse, factor, box, patches, self.frame.width, self.frame.height, mode, target)
+        return self.backend.canvas_pass(coarse, factor, box, patches, self.frame.width, self.frame.height, mode,
+                                        target)
 
     def _coarse_sum(self) -> tuple[np.ndarray | None, int]:
         """All coarse levels added into the finest one present, and its factor
@@ -142,7 +196,7 @@ class Canvas:
             buf = self._buffers[factor]
             if acc is not None:
                 up = self._upsample(acc, acc_factor, factor)
-                acc = cv2.add(up, buf, dst=scratch(f"sum{factor}", buf.shape, np.float32))
+                acc = self.backend.add(up, buf, dst=scratch(f"sum{factor}", buf.shape, np.float32))
             else:
                 acc = buf
             acc_factor = factor
@@ -166,5 +220,5 @@ class Canvas:
         w = math.ceil(self.frame.width / dst)
         r = src // dst
         up = scratch(f"up{dst}", (acc.shape[0] * r, acc.shape[1] * r, 3), np.float32)
-        cv2.resize(acc, (acc.shape[1] * r, acc.shape[0] * r), dst=up, interpolation=cv2.INTER_LINEAR)
+        self.backend.resize(acc, acc.shape[1] * r, acc.shape[0] * r, dst=up)
         return up if up.shape[:2] == (h, w) else up[:h, :w]

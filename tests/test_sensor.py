@@ -195,14 +195,14 @@ def test_no_contour_rings_after_an_eight_times_gain_on_smooth_glare():
 
 
 def test_smartphone_night_glare_shows_no_contour_rings_after_an_eight_times_gain():
-    from lfw.pipeline import SampleOptions
+    from lfw.options import FlareOptions
     from lfw.spec import load_spec
     template = load_spec("smartphone_night")
     bg = np.full((256, 256, 3), 6, np.uint8)
     runs = {}
     for sensor in (0, 1):
         template.globals["sensor"] = sensor
-        sample = draw_sample(template, 4, 256, 256, SampleOptions(origin=(128.0, 128.0)), clean=bg)
+        sample = draw_sample(template, 4, 256, 256, FlareOptions(origin=(128.0, 128.0)), clean=bg)
         image = render_sample(sample, bg).image
         gained = np.clip(image[:, :, 1].astype(np.int64) * 8, 0, 255)
         lengths = []

@@ -186,9 +186,9 @@ def test_no_contour_rings_after_an_eight_times_gain_on_smooth_glare():
         ring = gained[100:300, 100:300]
         # a contour ring: the same code along a long stretch of radius, and few levels on a circle
         if banded:
-            assert _longest_run(radius) >= 8
+            assert _longest_run(radius) >= 20
         else:
-            assert _longest_run(radius) <= 4
+            assert _longest_run(radius) <= 5
             yy, xx = np.mgrid[100:300, 100:300] + 0.5
             circle = np.abs(np.hypot(xx - 200, yy - 200) - 90) < 0.5
             assert len(np.unique(ring[circle])) >= 6

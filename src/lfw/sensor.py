@@ -23,7 +23,7 @@ noise is exactly ``sigma(scene + flare)`` in distribution, and
 off, only the flare's shot noise is added: gt/ is the source unchanged (real
 photos already carry their own noise).
 
-The fields are standard normal, float32, drawn from the named streams
+The fields are standard normal, float32 (looked up from 16 random bits each), drawn from the named streams
 ``sensor.scene`` and ``sensor.flare`` of the sample seed
 (:func:`noise_fields`): the same for any worker count. Everything else here
 is a pure function.
@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import numbers
 from dataclasses import asdict, dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -118,12 +119,32 @@ def sensor_from_values(values: dict) -> Sensor | None:
                   scene_noise=bool(get["sensor_scene_noise"]))
 
 
+#: Resolution of the noise fields: a standard-normal value is the inverse normal CDF at
+#: the centre of one of this many equal-probability bins (|z| <= 4.3), looked up from
+#: 16 random bits: a table look-up instead of drawing Gaussians, the same distribution
+#: to 1 part in 65536.
+FIELD_LEVELS = 1 << 16
+
+
+@lru_cache(maxsize=1)
+def _normal_table() -> np.ndarray:
+    """float32 inverse normal CDF at (k + 0.5) / FIELD_LEVELS, k = 0 .. FIELD_LEVELS - 1."""
+    from statistics import NormalDist
+    inv = NormalDist().inv_cdf
+    return np.array([inv((k + 0.5) / FIELD_LEVELS) for k in range(FIELD_LEVELS)], np.float32)
+
+
+def _field(name: str, seed: int, shape: tuple[int, int, int]) -> np.ndarray:
+    bits = stream(name, seed).integers(0, FIELD_LEVELS, shape, dtype=np.uint16)
+    return _normal_table()[bits]
+
+
 def noise_fields(seed: int, height: int, width: int, scene: bool = True) -> tuple[np.ndarray | None, np.ndarray]:
     """(scene field or None, flare field): standard-normal float32 (H, W, 3) fields of
-    sample ``seed`` (streams ``sensor.scene`` and ``sensor.flare``)."""
+    sample ``seed`` (streams ``sensor.scene`` and ``sensor.flare``; see :data:`FIELD_LEVELS`)."""
     shape = (int(height), int(width), 3)
-    z_flare = stream("sensor.flare", seed).standard_normal(shape, dtype=np.float32)
-    z_scene = stream("sensor.scene", seed).standard_normal(shape, dtype=np.float32) if scene else None
+    z_flare = _field("sensor.flare", seed, shape)
+    z_scene = _field("sensor.scene", seed, shape) if scene else None
     return z_scene, z_flare
 
 
@@ -136,11 +157,23 @@ def expose(sensor: Sensor, scene: np.ndarray, flare: np.ndarray, z_scene: np.nda
     or the sensor has ``scene_noise`` off); ``input = gt + flare + shot_sigma(flare) z_flare``.
     """
     scene = np.asarray(scene, np.float32)
+    light = np.asarray(flare, np.float32)
+    per = np.float32(1.0 / (sensor.electrons * sensor.frames))      # variance per unit of light
     gt = scene
     if sensor.scene_noise and z_scene is not None:
-        gt = scene + np.sqrt(sensor.variance(scene)) * z_scene
-    light = np.asarray(flare, np.float32)
-    return gt, gt + light + sensor.shot_sigma(light) * z_flare
+        gt = np.maximum(scene, np.float32(0.0))                       # in place from here: 1080p
+        gt *= per                                                     # frames are 25 MB a plane
+        gt += np.float32((sensor.read_noise / sensor.electrons) ** 2 / sensor.frames)
+        np.sqrt(gt, out=gt)
+        gt *= z_scene
+        gt += scene
+    image = np.maximum(light, np.float32(0.0))
+    image *= per
+    np.sqrt(image, out=image)
+    image *= z_flare
+    image += light
+    image += gt
+    return gt, image
 
 
 def expose_images(sensor: Sensor, seed: int, background: np.ndarray | None, flare: np.ndarray,

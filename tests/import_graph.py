@@ -84,7 +84,7 @@ def packages(graph: dict[str, set[str]]) -> dict[str, set[str]]:
 #: modules are listed where they stood, for measuring an older tree.
 LAYERS = (
     ("lfw.jit", "lfw.errors", "lfw.streams", "lfw.noise", "lfw.suggest", "lfw.tempdirs", "lfw.origins",
-     "lfw.presets", "lfw.bufferpool", "lfw.version"),
+     "lfw.presets", "lfw.bufferpool", "lfw.version", "lfw.workspace"),
     ("lfw.io", "lfw.atomicio", "lfw.imagelimits", "lfw.imageio", "lfw.pngstore", "lfw.pngruns", "lfw.exr"),
     ("lfw.color", "lfw.colorspace", "lfw.composite"),
     ("lfw.optics", "lfw.textures"),

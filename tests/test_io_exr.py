@@ -1,11 +1,12 @@
-"""lfw.io.exr: float RGB OpenEXR files written and read without an OpenEXR library."""
+"""lfw.io.exr: float RGB OpenEXR files written without an OpenEXR library, read back exactly."""
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from lfw.io.exr import NO_COMPRESSION, ZIP_COMPRESSION, ExrError, decode_exr, encode_exr
+from lfw.io.exr import NO_COMPRESSION, ZIP_COMPRESSION, encode_exr
+from tests.exr_reader import decode_exr, read_with_openexr
 
 FLOATS = st.floats(-2.0**100, 2.0**100, allow_nan=False, allow_infinity=False, width=32, exclude_min=False)
 
@@ -27,25 +28,15 @@ def test_zip_compresses_a_smooth_image_and_stays_exact():
     assert np.array_equal(decode_exr(zipped), img)
 
 
-@settings(max_examples=150, deadline=None)
-@given(st.data())
-def test_damaged_files_raise_exr_error_only(data):
-    img = np.linspace(0, 5, 6 * 7 * 3, dtype=np.float32).reshape(6, 7, 3)
-    good = bytearray(encode_exr(img, data.draw(st.sampled_from([NO_COMPRESSION, ZIP_COMPRESSION]))))
-    cut = data.draw(st.integers(0, len(good)))
-    damaged = good[:cut] if data.draw(st.booleans()) else good
-    for _ in range(data.draw(st.integers(0, 4))):
-        if damaged:
-            damaged[data.draw(st.integers(0, len(damaged) - 1))] = data.draw(st.integers(0, 255))
-    try:
-        out = decode_exr(bytes(damaged))
-    except ExrError:
-        return
-    assert out.dtype == np.float32 and out.ndim == 3
+def test_the_openexr_library_reads_the_same_pixels(tmp_path):
+    pytest.importorskip("OpenEXR")
+    img = np.linspace(-3, 70, 9 * 11 * 3, dtype=np.float32).reshape(9, 11, 3)
+    for compression in (NO_COMPRESSION, ZIP_COMPRESSION):
+        path = tmp_path / f"f{compression}.exr"
+        path.write_bytes(encode_exr(img, compression))
+        assert np.array_equal(read_with_openexr(path), img)
 
 
 def test_bad_arrays_are_refused():
     with pytest.raises(ValueError, match=r"\(H, W, 3\)"):
         encode_exr(np.zeros((4, 4), np.float32))
-    with pytest.raises(ExrError, match="not an OpenEXR file"):
-        decode_exr(b"\x89PNG\r\n\x1a\n")

@@ -174,7 +174,8 @@ def plan_black(count: int, fmt: str, pairs: bool = False) -> list[Sample]:
 
 
 def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int, height: int,
-                  seed: int, options: GenOptions, keep_flare: bool = True, source_file: bytes | None = None) -> Rendered:
+                  seed: int, options: GenOptions, keep_flare: bool = True, source_file: bytes | None = None,
+                  workspace=None) -> Rendered:
     """Render one sample from an already-loaded source (or None for black), through
     :mod:`lfw.pipeline`, with the products the run's layout needs.
 
@@ -183,12 +184,13 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
     same bytes, without the float layer; with pairs that pass also makes the
     flare/ codes and mask/ (``flare16``).
     ``source_file``: the bytes ``clean`` was decoded from (pairs copy them to
-    gt/ where they can stand for it).
+    gt/ where they can stand for it). ``workspace``: see :func:`lfw.pipeline.render_sample`.
     """
     sample = draw_sample(template, seed, width, height, options.sampling(), clean, layered=options.layered)
     out = render_drawn(sample, clean, options.mode, image=options.layout != "flare7k",
                        gt_light=options.gt_light, keep_flare=keep_flare,
-                       flare16=("stored" if options.png_level == 0 else "array") if options.pairs else None)
+                       flare16=("stored" if options.png_level == 0 else "array") if options.pairs else None,
+                       workspace=workspace)
     record = sample.record()
     tail = {k: record.pop(k) for k in ("lamps", "layered") if k in record}
     record["composite"] = options.mode if clean is not None else None
@@ -201,9 +203,11 @@ def render_arrays(template: FlareTemplate, clean: np.ndarray | None, width: int,
                     clean=clean, record=record, gt_file=gt_file, flare16=out.flare16)
 
 
-def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> Rendered:
+def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None,
+                  workspace=None) -> Rendered:
     """Render one sample (reads its source). ``size`` (w, h) is for samples on
-    black; folder samples take the source's own size."""
+    black; folder samples take the source's own size. ``workspace``: see
+    :func:`lfw.pipeline.render_sample`."""
     seed = sample_seed(options.seed, sample.key)
     clean = data = None
     if sample.source is not None:  # read once: decoded, and copied to gt/ where it can be
@@ -212,7 +216,7 @@ def render_sample(template: FlareTemplate, sample: Sample, options: GenOptions, 
     else:
         w, h = size or (options.res_x, options.res_y)
     return render_arrays(template, clean, w, h, seed, options, keep_flare=options.layout == "flare7k" or options.hdr,
-                         source_file=data)
+                         source_file=data, workspace=workspace)
 
 
 def same_folder(a: Path, b: Path) -> bool:

@@ -19,7 +19,7 @@ import sys
 
 import numpy as np
 
-from lfw import bufferpool, jit
+from lfw import jit
 from lfw.color.codes import srgb16_code_tables
 from lfw.color.composite import composite_linear
 from lfw.color.encode import code16_args, encode_srgb8, encode_srgb16
@@ -28,6 +28,7 @@ from lfw.io.pngstore import adler32, fill_rows, layout, uint16_view
 from lfw.lights import light_mask
 from lfw.render.canvas import Canvas
 from lfw.render.canvas_pass import canvas_pass_numpy, pass_rows, patch_arrays, trim_level
+from lfw.workspace import Workspace, empty
 
 
 def _load():
@@ -51,7 +52,8 @@ def pair_files_onto(canvas: Canvas, target_u8: np.ndarray | None, png=None, limi
         raise ValueError(f"target {target_u8.shape[1]}x{target_u8.shape[0]} does not match "
                          f"the {frame.width}x{frame.height} canvas")
     coarse, factor, box, patches = canvas.pass_inputs()
-    return canvas_pair_pass(coarse, factor, box, patches, frame.width, frame.height, target_u8, png, limit)
+    return canvas_pair_pass(coarse, factor, box, patches, frame.width, frame.height, target_u8, png, limit,
+                            canvas.workspace)
 
 
 def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.ndarray | int, np.ndarray]:
@@ -90,7 +92,8 @@ def flare16_mask(flare: np.ndarray, png=None, limit: float = 1.0) -> tuple[np.nd
 
 
 def canvas_pair_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, height: int,
-                     target: np.ndarray | None = None, png=None, limit: float = 1.0):
+                     target: np.ndarray | None = None, png=None, limit: float = 1.0,
+                     workspace: Workspace | None = None):
     """What ``--pairs`` needs of a canvas, in one pass and without the float
     layer: -> (image, codes_or_adler, mask), equal byte for byte to
     ``composite_linear(target, layer)`` (``encode_srgb8`` of it on black, when
@@ -99,7 +102,7 @@ def canvas_pair_pass(coarse: np.ndarray | None, r: int, box, patches, width: int
     ``png``: as :func:`flare16_mask`.
     """
     H, W = int(height), int(width)
-    wide, rows, box = pass_rows(coarse, r, box, W, H)
+    wide, rows, box = pass_rows(coarse, r, box, W, H, workspace)
     k, tables = compiled(), srgb16_code_tables()
     if k is None or tables is None or sys.byteorder != "little":
         layer = canvas_pass_numpy(wide, rows, box, patches, W, H, "layer", None)
@@ -108,14 +111,14 @@ def canvas_pair_pass(coarse: np.ndarray | None, r: int, box, patches, width: int
     data, index = patch_arrays(patches)
     onto = target is not None
     target2 = np.ascontiguousarray(target).reshape(H, W * 3) if onto else np.zeros((1, 3), np.uint8)
-    image = bufferpool.empty((H, W * 3), np.uint8)  # every value written
-    mask = bufferpool.empty((H, W), np.uint8)
+    image = empty(workspace, "pairs.image", (H, W * 3), np.uint8)  # every value written
+    mask = empty(workspace, "pairs.mask", (H, W), np.uint8)
     if png is not None:
         out, offsets = uint16_view(png)
         png_bytes = png.buffer
         codes = None
     else:
-        codes = bufferpool.empty((H, W, 3), np.uint16)
+        codes = empty(workspace, "pairs.codes", (H, W, 3), np.uint16)
         out, offsets = codes.reshape(-1), np.arange(H, dtype=np.int64) * (W * 3)
         png_bytes = np.zeros(1, np.uint8)
     level = np.float32(min(pair_trim_level(), trim_level()))

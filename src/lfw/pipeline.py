@@ -231,7 +231,7 @@ def render_flare_of(sample: FlareSample, layered: bool = False):
 
 def render_sample(sample: FlareSample, background: np.ndarray | None = None, mode: str = "linear", *,
                   layers: bool | None = None, image: bool = True, gt_light: bool = False,
-                  keep_flare: bool = True, flare16: str | None = None) -> RenderedSample:
+                  keep_flare: bool = True, flare16: str | None = None, workspace=None) -> RenderedSample:
     """Render ``sample``: its flare, the layers asked for and the composite.
 
     ``background``: uint8 or float32 (0..1 sRGB) RGB of the sample's size, or
@@ -245,7 +245,9 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
     (made in that same pass when the image is; :func:`lfw.pairs_pass.flare16_mask`).
     With a ``sample.sensor``, ``image`` and ``gt`` carry its noise
     (:func:`lfw.sensor.expose_images`; linear composite only); ``flare``, the layers
-    and ``flare16`` stay the clean flare.
+    and ``flare16`` stay the clean flare. ``workspace`` (:class:`lfw.workspace.Workspace`,
+    a dataset worker's): the fused pass's outputs and work arrays come from it, valid
+    until its next sample; None (library use): fresh arrays.
     """
     from lfw.color.composite import composite_image
     from lfw.color.encode import encode_srgb8
@@ -262,9 +264,9 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
     if flare16 not in (None, "array", "stored"):
         raise ValueError(f"flare16 must be None, 'array' or 'stored', got {flare16!r}")
     if fused:
-        canvas = render_canvas(sample.flares, sample.width, sample.height)
+        canvas = render_canvas(sample.flares, sample.width, sample.height, workspace)
         if flare16:
-            png = _flare16_layout(flare16, sample.width, sample.height)
+            png = _flare16_layout(flare16, sample.width, sample.height, workspace)
             composed, codes, mask = pair_files_onto(canvas, background, png)
             return RenderedSample(sample=sample, flare=None, image=composed, gt=background,
                                   flare16=_flare16_result(png, codes, mask))
@@ -287,19 +289,19 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None, mod
     return out
 
 
-def flare16_of(flare: np.ndarray, kind: str = "array") -> tuple:
+def flare16_of(flare: np.ndarray, kind: str = "array", workspace=None) -> tuple:
     """:attr:`RenderedSample.flare16` of a float32 linear layer (``kind``
     ``"array"`` or ``"stored"``, as :func:`render_sample`'s ``flare16``)."""
     from lfw.pairs_pass import flare16_mask
-    png = _flare16_layout(kind, flare.shape[1], flare.shape[0])
+    png = _flare16_layout(kind, flare.shape[1], flare.shape[0], workspace)
     return _flare16_result(png, *flare16_mask(flare, png))
 
 
-def _flare16_layout(kind: str, width: int, height: int):
+def _flare16_layout(kind: str, width: int, height: int, workspace=None):
     """The uncompressed 16-bit PNG to write the codes into (``"stored"``; None
     where rows are too long for it, or for ``"array"``)."""
     from lfw.io.pngstore import layout
-    return layout(height, width, 3, np.uint16) if kind == "stored" else None
+    return layout(height, width, 3, np.uint16, workspace, "png.flare") if kind == "stored" else None
 
 
 def _flare16_result(png, codes_or_adler, mask) -> tuple:

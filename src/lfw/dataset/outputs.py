@@ -22,8 +22,8 @@ Paired layout (``--pairs``), one file per folder with the same stem:
   up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
 * ``mask/<stem>.png``    8-bit single-channel light-core mask, 255 where the
   flare alone saturates (linear luminance >= 1), else 0; always compressed
-  (its runs deflated, :mod:`lfw.io.pngruns`; zlib at :data:`MASK_PNG_LEVEL`
-  where it has too many);
+  (stored as a 2-bit grey PNG by zlib, :mod:`lfw.io.maskpng`: every decoder
+  reads 0 and 255 as uint8);
 * ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
   float32 RGB OpenEXR;
 * ``light/``, ``scatter/``, ``reflect/`` ``<stem>.png`` (``--components``)
@@ -95,15 +95,16 @@ def make_folders(output: Path, files: dict[str, str]) -> None:
         (output / rel).parent.mkdir(parents=True, exist_ok=True)
 
 
-def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, object]]:
+def sample_payloads(output: Path, files: dict[str, str], rendered, options, workspace=None) -> list[tuple[Path, object]]:
     """(path, payload) for every file of a sample (every role of ``files``), ``input`` last.
 
     A payload is the file's bytes (gt/ copied from the source) or a function
     returning them: each layer is encoded once, when its file is written. A
     new layer joins the set by adding its role to :func:`sample_files` and
-    its encoder to :func:`_encoders`.
+    its encoder to :func:`_encoders`. ``workspace``: where stored PNGs are laid
+    out (:mod:`lfw.workspace`; the payloads are valid until its next use).
     """
-    encoders = _encoders(rendered, options)
+    encoders = _encoders(rendered, options, workspace)
     roles = [r for r in files if r != "input"] + ["input"]
     return [(output / files[role], encoders[role](Path(files[role]).suffix)) for role in roles]
 
@@ -112,41 +113,41 @@ def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> l
 MASK_PNG_LEVEL = 1
 
 
-def _encoders(rendered, options) -> dict:
+def _encoders(rendered, options, workspace=None) -> dict:
     """Role -> (suffix -> payload: the file's bytes, or a function returning them)."""
     from lfw.io.exr import encode_exr
 
     level = options.png_level
 
-    def image(get_rgb, quality=95, png_level=level):
-        return lambda suffix: (lambda: encode_rgb(get_rgb(), suffix, quality, png_level))
+    def image(get_rgb, quality=95, png_level=level, name="png"):
+        return lambda suffix: (lambda: encode_rgb(get_rgb(), suffix, quality, png_level, workspace=workspace, name=name))
 
     layers = rendered.layers
     if options.layout == "flare7k":  # 8-bit sRGB on black; compound + reflective = the flare
-        return {"input": image(lambda: encode_srgb8(layers["source"] + layers["scattering"])),
-                "light": image(lambda: encode_srgb8(layers["source"])),
-                "reflect": image(lambda: encode_srgb8(layers["reflective"]))}
+        return {"input": image(lambda: encode_srgb8(layers["source"] + layers["scattering"]), name="png.input"),
+                "light": image(lambda: encode_srgb8(layers["source"]), name="png.light"),
+                "reflect": image(lambda: encode_srgb8(layers["reflective"]), name="png.reflect")}
 
     flare_files = []  # flare/ and mask/ files, made in one pass when the first is written
 
     def flare_file(index):
         def encode():
             if not flare_files:
-                flare_files.extend(_flare_and_mask_files(rendered, level))
+                flare_files.extend(_flare_and_mask_files(rendered, level, workspace))
             return flare_files[index]
         return lambda suffix: encode
 
-    encoders = {"input": image(lambda: rendered.image, options.quality),
-                "gt": _gt_encoder(rendered, level),
+    encoders = {"input": image(lambda: rendered.image, options.quality, name="png.input"),
+                "gt": _gt_encoder(rendered, level, workspace),
                 "flare": flare_file(0),
                 "mask": flare_file(1),
                 HDR_FOLDER: lambda suffix: (lambda: encode_exr(rendered.flare))}
     for folder, component in COMPONENT_FOLDERS.items():
-        encoders[folder] = image(lambda c=component: encode_srgb16(layers[c]))
+        encoders[folder] = image(lambda c=component: encode_srgb16(layers[c]), name=f"png.{folder}")
     return encoders
 
 
-def _flare_and_mask_files(rendered, level: int) -> tuple:
+def _flare_and_mask_files(rendered, level: int, workspace=None) -> tuple:
     """(flare/ file, mask/ file): the 16-bit sRGB PNG at ``level`` (0: the
     stored file the render wrote the codes into) and the 8-bit mask PNG, from
     ``rendered.flare16`` (made with the composite), else from the float layer."""
@@ -154,21 +155,19 @@ def _flare_and_mask_files(rendered, level: int) -> tuple:
         codes_or_file, mask = rendered.flare16
     else:
         from lfw.pipeline import flare16_of
-        codes_or_file, mask = flare16_of(rendered.flare, "stored" if level == 0 else "array")
+        codes_or_file, mask = flare16_of(rendered.flare, "stored" if level == 0 else "array", workspace)
     flare_file = (encode_bgr(codes_or_file, ".png", png_level=level) if isinstance(codes_or_file, np.ndarray)
                   else codes_or_file)
     return flare_file, _mask_file(mask)
 
 
 def _mask_file(mask: np.ndarray):
-    """mask/: its runs deflated (:mod:`lfw.io.pngruns`: ~1.5 ms and ~15 kB at
-    1080p, against ~5 ms and ~5 kB for zlib), zlib where it is not run-shaped."""
-    from lfw.io.pngruns import encode_runs_png
-    data = encode_runs_png(mask)
-    return data if data is not None else encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
+    """mask/: a standard 2-bit grey PNG (:func:`lfw.io.maskpng.encode_mask_png`)."""
+    from lfw.io.maskpng import encode_mask_png
+    return encode_mask_png(mask)
 
 
-def _gt_encoder(rendered, level: int):
+def _gt_encoder(rendered, level: int, workspace=None):
     """gt/: the source file's own bytes where they stand for its pixels; the
     target encoded as PNG at ``level`` otherwise; black (no source) compressed
     once per size and reused: the same few kB for every sample."""
@@ -176,7 +175,8 @@ def _gt_encoder(rendered, level: int):
         data = rendered.gt_file[1]
         return lambda suffix: data
     if rendered.gt is not None:
-        return lambda suffix: (lambda: encode_rgb(rendered.gt, suffix, png_level=level))
+        return lambda suffix: (lambda: encode_rgb(rendered.gt, suffix, png_level=level, workspace=workspace,
+                                                  name="png.gt"))
     h, w = rendered.image.shape[:2]
     return lambda suffix: (lambda: _black_png(w, h))
 
@@ -186,13 +186,14 @@ def _black_png(width: int, height: int) -> bytes:
     return encode_bgr(np.zeros((height, width, 3), np.uint8), ".png", png_level=MASK_PNG_LEVEL).tobytes()
 
 
-def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:
-    """Write a sample's files as one atomic set: all present, or none.
+def write_sample(output: Path, files: dict[str, str], rendered, options, workspace=None) -> None:
+    """Write a sample's files as one atomic set: all present, or none (stored PNGs
+    laid out in ``workspace``, :mod:`lfw.workspace`, when given).
 
     Raises :class:`~lfw.io.atomic.FileWriteError` (an OSError) naming the
     file whose write failed; nothing of the sample is left behind.
     """
-    write_file_set(sample_payloads(Path(output), files, rendered, options))
+    write_file_set(sample_payloads(Path(output), files, rendered, options, workspace))
 
 
 def record_files(record: dict) -> list:

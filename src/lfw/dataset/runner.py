@@ -20,7 +20,6 @@ from collections.abc import Iterator
 from lfw import jit, pairs_pass, render  # noqa: F401 - imported: their kernels are registered for jit.warm()
 from lfw.dataset.orphans import guard_worker
 from lfw.dataset.worker import SampleResult, process_sample
-from lfw.io import pngruns  # noqa: F401 - (the mask's kernel)
 
 #: Seconds to wait for a Dask scheduler before giving up.
 DASK_CONNECT_TIMEOUT = 5.0

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -9,6 +10,7 @@ from lfw.dataset.outputs import sample_files, write_sample
 from lfw.generate import GenOptions, Sample, render_sample
 from lfw.io.images import ImageReadError
 from lfw.spec import FlareTemplate
+from lfw.workspace import Workspace
 
 
 @dataclass
@@ -26,6 +28,18 @@ class SampleResult:
     error: str | None = None
 
 
+_LOCAL = threading.local()
+
+
+def worker_workspace() -> Workspace:
+    """This thread's workspace: a worker thread renders and writes one sample at a
+    time, so its arrays are free again when the next sample starts."""
+    workspace = getattr(_LOCAL, "workspace", None)
+    if workspace is None:
+        workspace = _LOCAL.workspace = Workspace()
+    return workspace
+
+
 def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions, size=None) -> SampleResult:
     """Render and write one sample's files; never raises for bad input or a full disk.
 
@@ -35,14 +49,15 @@ def process_sample(template: FlareTemplate, sample: Sample, options: GenOptions,
     from lfw.version import __version__
     from lfw.io.limits import pixel_limit
 
+    workspace = worker_workspace()  # its arrays are this sample's until it returns
     try:
         with pixel_limit(options.max_pixels):
-            rendered = render_sample(template, sample, options, size)
+            rendered = render_sample(template, sample, options, size, workspace)
     except ImageReadError as exc:
         return SampleResult(sample, False, str(exc), error="unreadable")
     files = sample_files(sample, options, rendered.gt_file[0] if rendered.gt_file else ".png")
     try:
-        write_sample(Path(options.output), files, rendered, options)
+        write_sample(Path(options.output), files, rendered, options, workspace)
     except OSError as exc:  # FileWriteError names the file that failed
         where = getattr(exc, "filename", None) or Path(options.output) / files["input"]
         return SampleResult(sample, False, f"cannot write {where}: {exc.strerror or exc}", error="write")

@@ -10,6 +10,7 @@ import numpy as np
 
 from lfw.io.atomic import atomic_write_bytes  # noqa: F401 - the shared writer, re-exported
 from lfw.io.limits import ImageReadError, ImageTooLarge, check_image_bytes, read_image_bytes  # noqa: F401
+from lfw.workspace import Workspace
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
 
@@ -89,12 +90,14 @@ def encode_image(rgb: np.ndarray, suffix: str, quality: int = 95, png_level: int
     return encode_rgb(rgb, suffix, quality, png_level).tobytes()
 
 
-def encode_rgb(rgb: np.ndarray, suffix: str, quality: int = 95, png_level: int = 1) -> memoryview:
+def encode_rgb(rgb: np.ndarray, suffix: str, quality: int = 95, png_level: int = 1, *,
+               workspace: Workspace | None = None, name: str = "png") -> memoryview:
     """As :func:`encode_image`, as a read-only buffer (no copy of the file).
-    PNG level 0 is written by :mod:`lfw.io.pngstore` (RGB as it is: no conversion)."""
+    PNG level 0 is written by :mod:`lfw.io.pngstore` (RGB as it is: no conversion),
+    into ``workspace``'s array ``name`` when given."""
     if suffix.lower() == ".png" and int(png_level) == 0:
         from lfw.io.pngstore import encode_stored_png
-        stored = encode_stored_png(rgb)
+        stored = encode_stored_png(rgb, workspace, name)
         if stored is not None:
             return stored
     bgr = cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR) if rgb.ndim == 3 else rgb

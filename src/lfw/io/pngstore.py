@@ -23,7 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lfw import bufferpool, jit
+from lfw import jit
+from lfw.workspace import Workspace, empty
 
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
 MAX_BLOCK = 65535  # bytes of data in one stored deflate block
@@ -47,7 +48,8 @@ class StoredPng:
     dtype: np.dtype
 
 
-def layout(height: int, width: int, channels: int, dtype) -> StoredPng | None:
+def layout(height: int, width: int, channels: int, dtype, workspace: Workspace | None = None,
+           name: str = "png") -> StoredPng | None:
     """The file for an image of this size (uint8 or uint16, 1 or 3 channels),
     with everything but the pixel bytes and checksums written; None when a
     row is too long for a stored block.
@@ -55,7 +57,8 @@ def layout(height: int, width: int, channels: int, dtype) -> StoredPng | None:
     8-bit rows are packed as many to a block as fit; 16-bit ones get a block
     each, so that every row's pixels start at an even offset (after an empty
     first block where the header would leave them odd): a compiled kernel
-    can then store whole 16-bit values (:func:`uint16_view`).
+    can then store whole 16-bit values (:func:`uint16_view`). The file's
+    buffer is ``workspace``'s array ``name`` (a fresh one without a workspace).
     """
     dtype = np.dtype(dtype)
     if channels not in _COLOUR_TYPE or dtype not in (np.uint8, np.uint16) or height < 1 or width < 1:
@@ -69,11 +72,11 @@ def layout(height: int, width: int, channels: int, dtype) -> StoredPng | None:
     pad = dtype.itemsize == 2 and (head_size + 5 + 1) % 2 == 1  # an empty stored block aligns the rows
     data = 2 + 5 * (n_blocks + pad) + row * height + 4  # zlib header, block headers, rows, Adler-32
     ihdr = struct.pack(">IIBBBBB", width, height, 8 * dtype.itemsize, _COLOUR_TYPE[channels], 0, 0, 0)
-    head = SIGNATURE + _chunk(b"IHDR", ihdr) + struct.pack(">I", data) + b"IDAT" + b"\x78\x01"
+    head = SIGNATURE + chunk(b"IHDR", ihdr) + struct.pack(">I", data) + b"IDAT" + b"\x78\x01"
     if pad:
         head += struct.pack("<BHH", 0, 0, 0xFFFF)
     total = len(head) + n_blocks * 5 + row * height + 4 + 4 + len(_IEND)
-    buf = bufferpool.empty(total, np.uint8)  # reused once the last file of this size is gone
+    buf = empty(workspace, name, total, np.uint8)
     buf[:len(head)] = np.frombuffer(head, np.uint8)
     rows = np.minimum(per_block, height - np.arange(n_blocks, dtype=np.int64) * per_block)
     sizes = rows * row
@@ -162,17 +165,19 @@ def finish(png: StoredPng, adler: int | None = None) -> memoryview:
     return memoryview(buf).toreadonly()
 
 
-def encode_stored_png(pixels: np.ndarray) -> memoryview | None:
+def encode_stored_png(pixels: np.ndarray, workspace: Workspace | None = None, name: str = "png") -> memoryview | None:
     """uint8/uint16 grey (H, W) or RGB (H, W, 3) -> an uncompressed PNG file
-    (None when a row is too long; see the module docstring)."""
+    (None when a row is too long; see the module docstring), in ``workspace``'s
+    array ``name`` (see :func:`layout`)."""
     pixels = np.asarray(pixels)
     h, w = pixels.shape[:2]
-    png = layout(h, w, 1 if pixels.ndim == 2 else pixels.shape[2], pixels.dtype)
+    png = layout(h, w, 1 if pixels.ndim == 2 else pixels.shape[2], pixels.dtype, workspace, name)
     if png is None:
         return None
     fill_rows(png, pixels)
     return finish(png)
 
 
-def _chunk(kind: bytes, data: bytes) -> bytes:
+def chunk(kind: bytes, data: bytes) -> bytes:
+    """A PNG chunk: length, type, data, CRC."""
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))

@@ -13,20 +13,22 @@ import math
 
 import numpy as np
 
-from lfw.bufferpool import scratch
 from lfw.render.backend import CPU
 from lfw.render.frame import Frame
 from lfw.render.levels import LEVELS, Region
 from lfw.render.protocol import Backend
+from lfw.workspace import Workspace, empty
 
 
 class Canvas:
     """The buffers of one render, and the backend (:class:`lfw.render.protocol.Backend`)
-    every pixel operation on them goes through."""
+    every pixel operation on them goes through. ``workspace``: where the final
+    passes take their work arrays (and the ``--pairs`` pass its outputs); None: fresh ones."""
 
-    def __init__(self, frame: Frame, backend: Backend = CPU):
+    def __init__(self, frame: Frame, backend: Backend = CPU, workspace: Workspace | None = None):
         self.frame = frame
         self.backend = backend
+        self.workspace = workspace
         self._buffers: dict[int, np.ndarray] = {}
         self._patches: list[tuple[int, int, np.ndarray]] = []  # full-resolution (row, col, pixels)
         self._boxes: dict[int, list[int]] = {}  # level -> [i0, i1, j0, j1] touched (level pixels)
@@ -116,24 +118,24 @@ class Canvas:
     def pass_inputs(self) -> tuple:
         """What a final pass reads: (the coarse levels summed into the finest one
         present, or None; its factor; the full-resolution box outside which it
-        upsamples to 0; the full-resolution patches). Work arrays: call once per pass."""
+        upsamples to 0; the full-resolution patches). In the workspace's arrays: call once per pass."""
         coarse, factor = self._coarse_sum()
         return coarse, factor, self._coarse_box(), self._patches
 
     def _final_pass(self, mode: str, target: np.ndarray | None = None) -> np.ndarray:
         coarse, factor, box, patches = self.pass_inputs()
         return self.backend.canvas_pass(coarse, factor, box, patches, self.frame.width, self.frame.height, mode,
-                                        target)
+                                        target, self.workspace)
 
     def _coarse_sum(self) -> tuple[np.ndarray | None, int]:
         """All coarse levels added into the finest one present, and its factor
-        (in reused work arrays: call once per pass)."""
+        (in the workspace's arrays: call once per pass)."""
         acc, acc_factor = None, 1
         for factor in sorted(self._buffers, reverse=True):
             buf = self._buffers[factor]
             if acc is not None:
                 up = self._upsample(acc, acc_factor, factor)
-                acc = self.backend.add(up, buf, dst=scratch(f"sum{factor}", buf.shape, np.float32))
+                acc = self.backend.add(up, buf, dst=empty(self.workspace, f"canvas.sum{factor}", buf.shape, np.float32))
             else:
                 acc = buf
             acc_factor = factor
@@ -156,6 +158,6 @@ class Canvas:
         h = math.ceil(self.frame.height / dst)
         w = math.ceil(self.frame.width / dst)
         r = src // dst
-        up = scratch(f"up{dst}", (acc.shape[0] * r, acc.shape[1] * r, 3), np.float32)
+        up = empty(self.workspace, f"canvas.up{dst}", (acc.shape[0] * r, acc.shape[1] * r, 3), np.float32)
         self.backend.resize(acc, acc.shape[1] * r, acc.shape[0] * r, dst=up)
         return up if up.shape[:2] == (h, w) else up[:h, :w]

@@ -12,9 +12,10 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from lfw import bufferpool, jit
+from lfw import jit
 from lfw.color.composite import NO_VISIBLE_CHANGE, composite_linear
 from lfw.color.encode import BAND_VALUES, encode_srgb8
+from lfw.workspace import Workspace, empty
 
 
 def _load():
@@ -45,7 +46,7 @@ MODES = ("layer", "composite", "encode")
 
 
 def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, height: int,
-                mode: str = "layer", target: np.ndarray | None = None) -> np.ndarray:
+                mode: str = "layer", target: np.ndarray | None = None, workspace: Workspace | None = None) -> np.ndarray:
     """Full-resolution flare from a coarse level and patches, in one pass.
 
     ``coarse``: (h, w, 3) float32 at ``r`` times coarser (None: none),
@@ -59,7 +60,7 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     if mode not in MODES:
         raise ValueError(f"unknown canvas pass {mode!r}")
     H, W = int(height), int(width)
-    wide, rows, box = pass_rows(coarse, r, box, W, H)
+    wide, rows, box = pass_rows(coarse, r, box, W, H, workspace)
     k = compiled()
     if k is None:
         return canvas_pass_numpy(wide, rows, box, patches, W, H, mode, target)
@@ -77,7 +78,7 @@ def canvas_pass(coarse: np.ndarray | None, r: int, box, patches, width: int, hei
     return (out_f if mode == "layer" else out_u8).reshape(H, W, 3)
 
 
-def pass_rows(coarse, r, box, W, H):
+def pass_rows(coarse, r, box, W, H, workspace: Workspace | None = None):
     """(the coarse level upsampled across, 2-D; the two rows and weights of each
     output row; the box clipped to the frame, all 0 when empty) for a pass."""
     y0, y1, x0, x1 = (int(v) for v in box) if coarse is not None else (0, 0, 0, 0)
@@ -86,7 +87,7 @@ def pass_rows(coarse, r, box, W, H):
         y0 = y1 = x0 = x1 = 0
     if y1 > y0:
         h, w = coarse.shape[:2]
-        wide = bufferpool.scratch("wide", (h, w * r, 3), np.float32)
+        wide = empty(workspace, "canvas.wide", (h, w * r, 3), np.float32)
         cv2.resize(coarse, (w * r, h), dst=wide, interpolation=cv2.INTER_LINEAR)
         wide = wide.reshape(h, -1)  # (h, >= W * 3)
         rows = upsample_weights(H, coarse.shape[0], r)

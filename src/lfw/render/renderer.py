@@ -14,6 +14,7 @@ from lfw.render.context import FlareContext, border_fade
 from lfw.render.elements import COMPONENTS, ELEMENT_COMPONENTS, ELEMENT_RENDERERS
 from lfw.render.frame import Frame
 from lfw.render.protocol import ConcreteSpec
+from lfw.workspace import Workspace
 
 
 def render_flare(spec: ConcreteSpec, width: int, height: int, light_px: tuple[float, float]) -> np.ndarray:
@@ -41,15 +42,17 @@ def render_flares(flares: Sequence[tuple[ConcreteSpec, tuple[float, float]]], wi
     return out
 
 
-def render_canvas(flares: Sequence[tuple[ConcreteSpec, tuple[float, float]]], width: int, height: int) -> Canvas:
+def render_canvas(flares: Sequence[tuple[ConcreteSpec, tuple[float, float]]], width: int, height: int,
+                  workspace: Workspace | None = None) -> Canvas:
     """The flares drawn into a :class:`Canvas`, before the last pass: then
-    ``result()`` (float32 layer), ``composite_onto(image)`` or ``encode_srgb8()``.
+    ``result()`` (float32 layer), ``composite_onto(image)`` or ``encode_srgb8()``
+    (their work arrays from ``workspace``, see :mod:`lfw.workspace`).
     SpecError (naming the element) when any level holds NaN or infinity."""
     if width <= 0 or height <= 0:
         raise ValueError(f"image size must be positive, got {width}x{height}")
     check_output_size(width, height)
     frame = Frame(int(width), int(height))
-    canvas = Canvas(frame)
+    canvas = Canvas(frame, workspace=workspace)
     for spec, light_px in flares:
         if not all(math.isfinite(float(v)) for v in light_px[:2]):
             raise ValueError(f"light position must be two finite pixel coordinates, got {tuple(light_px)}")

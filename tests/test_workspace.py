@@ -2,7 +2,7 @@
 import numpy as np
 
 from lfw.dataset.worker import worker_workspace
-from lfw.pipeline import render_sample
+from lfw.pipeline import RenderRequest, render_sample
 from lfw.render import render_canvas
 from lfw.spec import load_spec, sample_spec
 from lfw.workspace import Workspace, empty
@@ -59,11 +59,12 @@ def test_each_worker_thread_has_its_own_workspace():
 def test_render_sample_with_a_workspace_writes_the_stored_flare_file_into_it():
     ws = Workspace()
     sample = _sample()
-    out = render_sample(sample, None, keep_flare=False, flare16="stored", workspace=ws)
-    again = render_sample(sample, None, keep_flare=False, flare16="stored")
+    request = RenderRequest(keep_flare=False, flare16="stored")
+    out = render_sample(sample, None, request, ws)
+    again = render_sample(sample, None, request)
     assert bytes(out.flare16[0]) == bytes(again.flare16[0]) and "png.flare" in ws.names()
 
 
 def _sample():
-    from lfw.pipeline import SampleOptions, draw_sample, load_template
-    return draw_sample(load_template("lf_spark"), 3, 96, 64, SampleOptions())
+    from lfw.pipeline import draw_sample, load_template
+    return draw_sample(load_template("lf_spark"), 3, 96, 64)

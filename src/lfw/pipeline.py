@@ -137,11 +137,14 @@ def light_seed(seed: int, j: int) -> int:
 
 
 def plan_light_sources(seed: int, options: FlareOptions, width: int, height: int,
-                       clean: np.ndarray | None = None) -> list[tuple[int, tuple[float, float], object]]:
+                       clean: np.ndarray | None = None,
+                       fade=None) -> list[tuple[int, tuple[float, float], object]]:
     """(light seed, origin px, the :class:`~lfw.lamps.Lamp` it sits on or None) per light.
 
     With ``origin_mode="auto"`` light j goes on the j-th best lamp of ``clean``;
     lights beyond the lamps found (or with no source) get random origins.
+    ``fade(light_seed, origin)``: with ``options.visible``, a random origin
+    where it is 0 is drawn again (see :data:`MAX_REDRAWS`).
     """
     count = light_count(seed, options.lights)
     placed: list[tuple[tuple[float, float], object]] = []
@@ -159,9 +162,26 @@ def plan_light_sources(seed: int, options: FlareOptions, width: int, height: int
         elif j == 0 and mode == "center":
             origin, lamp = centre_origin(stream("origin", ls), width, height), None
         else:
-            origin, lamp = random_origin(stream("origin", ls), width, height, options.outside_image), None
+            rng = stream("origin", ls)
+            origin, lamp = random_origin(rng, width, height, options.outside_image), None
+            if options.visible and fade is not None:
+                origin = _visible_origin(rng, origin, lambda o, ls=ls: fade(ls, o), width, height, options.outside_image)
         out.append((ls, origin, lamp))
     return out
+
+
+#: ``visible``: redraws of a random origin before one inside the frame is taken
+MAX_REDRAWS = 64
+
+
+def _visible_origin(rng, origin, fade, width: int, height: int, outside: float) -> tuple[float, float]:
+    """``origin``, or the next draw of ``rng`` whose ``fade`` is above 0 (after
+    :data:`MAX_REDRAWS` draws, one inside the frame, where nothing fades)."""
+    for _ in range(MAX_REDRAWS):
+        if fade(origin) > 0:
+            return origin
+        origin = random_origin(rng, width, height, outside)
+    return origin if fade(origin) > 0 else random_origin(rng, width, height, 0.0)
 
 
 def light_spec(template: FlareTemplate, seed: int, lamp, color_mode: str = "spec") -> FlareSpec:
@@ -182,7 +202,15 @@ def draw_sample(template: FlareTemplate, seed: int, width: int, height: int,
     """
     from lfw.sensor import sensor_from_values
     from lfw.spec.sample import sample_sensor_values
-    lights = plan_light_sources(seed, options, width, height, clean)
+    fade_specs: dict[int, FlareSpec] = {}
+
+    def fade(ls: int, origin) -> float:
+        from lfw.render.renderer import light_fade
+        if ls not in fade_specs:
+            fade_specs[ls] = light_spec(template, ls, None)
+        return light_fade(fade_specs[ls], width, height, origin)
+
+    lights = plan_light_sources(seed, options, width, height, clean, fade)
     return FlareSample(seed=int(seed), width=int(width), height=int(height),
                        light_seeds=[ls for ls, _, _ in lights], origins=[o for _, o, _ in lights],
                        specs=[light_spec(template, ls, lamp, options.color_mode) for ls, _, lamp in lights],
@@ -234,7 +262,9 @@ class RenderRequest:
     comes from the canvas in one fused pass and ``flare`` is None: the same
     bytes, faster. ``flare16``: ``"array"`` or ``"stored"`` adds
     :attr:`RenderedSample.flare16` (made in that same pass when the image is;
-    :func:`lfw.pairs_pass.flare16_mask`).
+    :func:`lfw.pairs_pass.flare16_mask`). With a ``sample.sensor``, ``image``
+    and ``gt`` carry its noise (:func:`lfw.sensor.expose_images`; linear
+    composite only); ``flare``, the layers and ``flare16`` stay the clean flare.
     """
 
     mode: str = "linear"

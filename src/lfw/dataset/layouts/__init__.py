@@ -4,7 +4,7 @@ Adding a layout is one module in this package and one line in :data:`LAYOUTS`.
 """
 from __future__ import annotations
 
-from lfw.dataset.layouts import flare7k, pairs, paper
+from lfw.dataset.layouts import flare7k, pairs, paper, webdataset
 from lfw.dataset.layouts._base import EXTRAS, Layout, Payload, image_payload
 from lfw.options import parse_choice
 
@@ -15,6 +15,7 @@ LAYOUTS: dict[str, Layout] = {
     "paper": paper.LAYOUT,
     "pairs": pairs.LAYOUT,
     "flare7k": flare7k.LAYOUT,
+    "webdataset": webdataset.LAYOUT,
 }
 assert all(name == layout.name for name, layout in LAYOUTS.items()), LAYOUTS
 DEFAULT_LAYOUT = next(iter(LAYOUTS))

@@ -42,7 +42,9 @@ class Layout:
     * ``from_folder``: whether it can flare a folder of sources (else only N on black);
     * ``extras``: which of :data:`EXTRAS` it takes;
     * ``folders``: every folder it may write files in (cleaned of killed writes on resume);
-    * ``unnamed``: its records and fingerprint name no layout (``paper``: they predate the setting).
+    * ``unnamed``: its records and fingerprint name no layout (``paper``: they predate the setting);
+    * ``transfers``: the 8-bit curves it can write (:mod:`lfw.color.transfer`), the first the default;
+    * ``sharded``: it writes tar shards of ``shard_size`` samples (:mod:`lfw.dataset.shards`), not files.
     """
 
     name: ClassVar[str]
@@ -54,6 +56,8 @@ class Layout:
     extras: ClassVar[tuple[str, ...]] = ()
     folders: ClassVar[tuple[str, ...]] = ()
     unnamed: ClassVar[bool] = False
+    transfers: ClassVar[tuple[str, ...]] = ("srgb",)
+    sharded: ClassVar[bool] = False
 
     def check(self, options, source: PurePath | None = None) -> None:
         """:class:`~lfw.options.OptionError` when ``options`` do not fit this layout
@@ -66,6 +70,14 @@ class Layout:
         if options.fmt not in self.formats:
             raise OptionError("layout", f"{self.name} writes {' or '.join(f.upper() for f in self.formats)} "
                                         f"files; drop {{fmt}} {options.fmt}")
+        if options.transfer not in self.transfers:
+            raise OptionError("transfer", f"{options.transfer} sets the curve of a flare library: use it with "
+                                          "{layout} flare7k")
+        if options.shard_size is not None and not self.sharded:
+            raise OptionError("shard_size", "sets the samples per tar shard: use it with {layout} webdataset")
+        if options.shard_size is not None and (isinstance(options.shard_size, bool) or
+                                               not isinstance(options.shard_size, int) or options.shard_size < 1):
+            raise OptionError("shard_size", f"must be a positive integer, got {options.shard_size!r}")
         if source is not None and not self.from_folder:
             raise OptionError("layout", f"{self.name} makes images on black: give {{source}} N (a number "
                                         f"of images), not the folder {source}")

@@ -12,11 +12,9 @@ pytest.importorskip("numba")
 SCRIPT = """
 import numpy as np
 from lfw.color import encode
-from lfw.io import pngruns
+from lfw.io import pngstore
 assert encode.compiled() is not None and encode.compiled() is not None
-pngruns_compiled = getattr(pngruns, "compiled", None)
-if pngruns_compiled:
-    pngruns_compiled()
+pngstore.adler32_blocks(np.zeros(4, np.uint8), np.array([[0, 4]], np.int64))  # a second compiled half
 encode.encode_srgb8(np.zeros((2, 2, 3), np.float32))
 """
 

@@ -31,6 +31,7 @@ from lfw.origins import centre_origin, random_origin
 from lfw.sensor import Sensor
 from lfw.spec import FlareSpec, FlareTemplate, sample_seed, sample_spec
 from lfw.streams import stream
+from lfw.workspace import Workspace
 
 DEFAULT_OPTIONS = FlareOptions()
 
@@ -288,27 +289,29 @@ class RenderRequest:
 
 
 def render_sample(sample: FlareSample, background: np.ndarray | None = None,
-                  request: RenderRequest = RenderRequest()) -> RenderedSample:
+                  request: RenderRequest = RenderRequest(), workspace: Workspace | None = None) -> RenderedSample:
     """Render ``sample``: its flare and what ``request`` asks for.
 
     ``background``: uint8 or float32 (0..1 sRGB) RGB of the sample's size, or
     None (the image is the flare encoded on black). With a ``sample.sensor``,
     ``image`` and ``gt`` carry its noise (:func:`lfw.sensor.expose_images`; linear
     composite only); ``flare``, the layers and ``flare16`` stay the clean flare.
+    ``workspace`` (a dataset worker's, :mod:`lfw.workspace`): the fused pass's outputs
+    and work arrays come from it, valid until its next sample; None (library use): fresh arrays.
     """
     sensor = sample.sensor if request.image else None  # its noise goes on the image and gt
     if sensor is not None and request.mode != "linear":
         raise ValueError("the sensor model adds light in linear light: it needs the linear composite, "
                          f"not {request.mode!r}")
     if request.fused(sample, background):
-        return _render_fused(sample, background, request)
+        return _render_fused(sample, background, request, workspace)
     from lfw.color.composite import composite_image
     from lfw.color.encode import encode_srgb8
 
     flare, parts = render_flare_of(sample, request.layered(sample))
     out = RenderedSample(sample=sample, flare=flare, layers=parts, gt=background)
     if request.flare16:
-        out.flare16 = flare16_of(flare, request.flare16)
+        out.flare16 = flare16_of(flare, request.flare16, workspace)
     if sensor is not None:
         from lfw.sensor import expose_images
         out.gt, out.image = expose_images(sensor, sample.seed, background, flare,
@@ -322,14 +325,15 @@ def render_sample(sample: FlareSample, background: np.ndarray | None = None,
     return out
 
 
-def _render_fused(sample: FlareSample, background: np.ndarray | None, request: RenderRequest) -> RenderedSample:
+def _render_fused(sample: FlareSample, background: np.ndarray | None, request: RenderRequest,
+                  workspace: Workspace | None = None) -> RenderedSample:
     """The image (and the flare16 files) straight from the canvas, without the float layer."""
     from lfw.pairs_pass import pair_files_onto
     from lfw.render import render_canvas
 
-    canvas = render_canvas(sample.flares, sample.width, sample.height)
+    canvas = render_canvas(sample.flares, sample.width, sample.height, workspace)
     if request.flare16:
-        png = _flare16_layout(request.flare16, sample.width, sample.height)
+        png = _flare16_layout(request.flare16, sample.width, sample.height, workspace)
         composed, codes, mask = pair_files_onto(canvas, background, png)
         return RenderedSample(sample=sample, flare=None, image=composed, gt=background,
                               flare16=_flare16_result(png, codes, mask))
@@ -337,19 +341,19 @@ def _render_fused(sample: FlareSample, background: np.ndarray | None, request: R
     return RenderedSample(sample=sample, flare=None, image=composed, gt=background)
 
 
-def flare16_of(flare: np.ndarray, kind: str = "array") -> tuple:
+def flare16_of(flare: np.ndarray, kind: str = "array", workspace: Workspace | None = None) -> tuple:
     """:attr:`RenderedSample.flare16` of a float32 linear layer (``kind``
     ``"array"`` or ``"stored"``, as :func:`render_sample`'s ``flare16``)."""
     from lfw.pairs_pass import flare16_mask
-    png = _flare16_layout(kind, flare.shape[1], flare.shape[0])
+    png = _flare16_layout(kind, flare.shape[1], flare.shape[0], workspace)
     return _flare16_result(png, *flare16_mask(flare, png))
 
 
-def _flare16_layout(kind: str, width: int, height: int):
+def _flare16_layout(kind: str, width: int, height: int, workspace: Workspace | None = None):
     """The uncompressed 16-bit PNG to write the codes into (``"stored"``; None
     where rows are too long for it, or for ``"array"``)."""
     from lfw.io.pngstore import layout
-    return layout(height, width, 3, np.uint16) if kind == "stored" else None
+    return layout(height, width, 3, np.uint16, workspace, "png.flare") if kind == "stored" else None
 
 
 def _flare16_result(png, codes_or_adler, mask) -> tuple:

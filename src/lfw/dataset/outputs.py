@@ -10,6 +10,7 @@ from pathlib import Path
 
 from lfw.io.atomic import Payload, write_file_set
 from lfw.dataset.layouts import ALL_FOLDERS
+from lfw.workspace import Workspace
 
 __all__ = ["ALL_FOLDERS", "files_present", "make_folders", "record_files", "sample_files", "sample_payloads",
            "write_sample"]
@@ -31,24 +32,28 @@ def make_folders(output: Path, files: dict[str, str]) -> None:
         (output / rel).parent.mkdir(parents=True, exist_ok=True)
 
 
-def sample_payloads(output: Path, files: dict[str, str], rendered, options) -> list[tuple[Path, Payload]]:
+def sample_payloads(output: Path, files: dict[str, str], rendered, options,
+                    workspace: Workspace | None = None) -> list[tuple[Path, Payload]]:
     """(path, payload) for every file of a sample (every role of ``files``), ``input`` last.
 
     A payload is the file's bytes (gt/ copied from the source) or a function
     returning them: each layer is encoded once, when its file is written.
+    ``workspace``: where stored PNGs are laid out (:mod:`lfw.workspace`; the
+    payloads are then valid until its next use).
     """
-    payloads = options.output_layout.payloads(rendered, options, files)
+    payloads = options.output_layout.payloads(rendered, options, files, workspace)
     roles = [r for r in files if r != "input"] + ["input"]
     return [(output / files[role], payloads[role]) for role in roles]
 
 
-def write_sample(output: Path, files: dict[str, str], rendered, options) -> None:
-    """Write a sample's files as one atomic set: all present, or none.
+def write_sample(output: Path, files: dict[str, str], rendered, options, workspace: Workspace | None = None) -> None:
+    """Write a sample's files as one atomic set: all present, or none (stored PNGs
+    laid out in ``workspace`` when given).
 
     Raises :class:`~lfw.io.atomic.FileWriteError` (an OSError) naming the
     file whose write failed; nothing of the sample is left behind.
     """
-    write_file_set(sample_payloads(Path(output), files, rendered, options))
+    write_file_set(sample_payloads(Path(output), files, rendered, options, workspace))
 
 
 def record_files(record: dict) -> list:

@@ -31,11 +31,13 @@ class ElementParams(Mapping):
     type: str
 
     def __getitem__(self, key: str) -> Any:
-        if key in _field_names(type(self)):
-            value = getattr(self, key)
-            if not (key in LABELS and value is None):
-                return value
-        raise KeyError(f"{self.type} has no property {key!r}")
+        try:
+            value = self.__dict__[key]  # the fields, and only they (a dataclass's instance dict)
+        except KeyError:
+            raise KeyError(f"{self.type} has no property {key!r}") from None
+        if value is None and key in LABELS:
+            raise KeyError(f"{self.type} has no property {key!r}")
+        return value
 
     def __iter__(self) -> Iterator[str]:
         for name in _field_names(type(self)):
@@ -48,8 +50,9 @@ class ElementParams(Mapping):
     def get(self, key: str, default: Any = None) -> Any:
         """The value of ``key``, or ``default`` for a label not given or a property
         of another type; a name no element type has raises ``KeyError``."""
-        if key in self:
-            return self[key]
+        value = self.__dict__.get(key)
+        if value is not None:
+            return value
         if key not in _ANY_NAME:
             raise KeyError(f"{self.type} has no property {key!r} (nor has any element type)")
         return default

@@ -7,6 +7,8 @@ another, never changes the draws of the rest.
 from __future__ import annotations
 
 import zlib
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -52,7 +54,7 @@ def sample_spec(template: FlareTemplate, seed: int) -> FlareSpec:
     for name, prop in GLOBAL.items():
         value = template.globals.get(name)
         g[name] = _default(prop) if value is None else _concrete(value, seed, _GLOBAL_SLOT, name)
-    elements = []
+    elements: list[Mapping[str, Any]] = []
     for index, element in enumerate(template.elements):
         props = element_props(element.type)
         out = {"type": element.type}

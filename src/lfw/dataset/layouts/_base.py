@@ -7,6 +7,7 @@ from typing import ClassVar
 
 from lfw.io.atomic import Payload  # a file's contents: its bytes, or a function returning them
 from lfw.io.images import encode_rgb
+from lfw.workspace import Workspace
 from lfw.options import OptionError
 from lfw.pipeline import RenderRequest
 
@@ -104,8 +105,10 @@ class Layout:
         """(suffix, bytes) of a source file that stands as a file of the sample, or None."""
         return None
 
-    def payloads(self, rendered, options, files: dict[str, str]) -> dict[str, Payload]:
-        """Role -> payload (:data:`Payload`) for every role of ``files``."""
+    def payloads(self, rendered, options, files: dict[str, str],
+                 workspace: Workspace | None = None) -> dict[str, Payload]:
+        """Role -> payload (:data:`Payload`) for every role of ``files``; stored PNGs are
+        laid out in ``workspace`` (:mod:`lfw.workspace`) when given."""
         raise NotImplementedError
 
     def writes_png(self, options) -> bool:
@@ -122,9 +125,11 @@ class Layout:
         return {} if self.unnamed else {"layout": self.name}
 
 
-def image_payload(get_rgb: Callable, suffix: str, quality: int = 95, png_level: int = 1) -> Payload:
-    """A payload encoding the uint8 RGB image ``get_rgb()`` as ``suffix`` (.png/.jpg), when written."""
-    return lambda: encode_rgb(get_rgb(), suffix, quality, png_level)
+def image_payload(get_rgb: Callable, suffix: str, quality: int = 95, png_level: int = 1,
+                  workspace: Workspace | None = None, name: str = "png") -> Payload:
+    """A payload encoding the uint8 RGB image ``get_rgb()`` as ``suffix`` (.png/.jpg), when written
+    (a stored PNG in ``workspace``'s array ``name``)."""
+    return lambda: encode_rgb(get_rgb(), suffix, quality, png_level, workspace=workspace, name=name)
 
 
 def suffix_of(path: str) -> str:

@@ -36,12 +36,14 @@ class Flare7k(Layout):
     def files(self, out_name, options, gt_suffix=".png"):
         return {role: f"{folder}/{out_name}" for role, folder in FLARE7K_FOLDERS.items()}
 
-    def payloads(self, rendered, options, files):
+    def payloads(self, rendered, options, files, workspace=None):
         layers, level, curve = rendered.out.layers, options.png_level, options.transfer
         return {"input": image_payload(lambda: encode8(layers["source"] + layers["scattering"], curve), ".png",
-                                       png_level=level),
-                "light": image_payload(lambda: encode8(layers["source"], curve), ".png", png_level=level),
-                "reflect": image_payload(lambda: encode8(layers["reflective"], curve), ".png", png_level=level)}
+                                       png_level=level, workspace=workspace, name="png.input"),
+                "light": image_payload(lambda: encode8(layers["source"], curve), ".png", png_level=level,
+                                       workspace=workspace, name="png.light"),
+                "reflect": image_payload(lambda: encode8(layers["reflective"], curve), ".png", png_level=level,
+                                         workspace=workspace, name="png.reflect")}
 
     def log_fields(self, options):
         return {} if options.transfer == self.transfers[0] else {"transfer": options.transfer}

@@ -15,10 +15,10 @@
   ``--composite linear``,
   ``input == encode_srgb8(decode_srgb8(gt) + srgb_to_linear(flare / 65535))``
   up to rounding (clipping the layer at 1 loses nothing: the sum clips too);
-* ``mask/<stem>.png`` 8-bit single-channel light-core mask, 255 where the
+* ``mask/<stem>.png`` single-channel light-core mask, 255 where the
   flare alone saturates (linear luminance >= 1), else 0; always compressed
-  (its runs deflated, :mod:`lfw.io.pngruns`; zlib at :data:`MASK_PNG_LEVEL`
-  where it has too many);
+  (a 2-bit grey PNG by zlib, :mod:`lfw.io.maskpng`: every decoder reads
+  0 and 255 as uint8);
 * ``flare_hdr/<stem>.exr`` (``--hdr``) the flare in linear light, unclipped,
   float32 RGB OpenEXR;
 * ``light/``, ``scatter/``, ``reflect/`` ``<stem>.png`` (``--components``)
@@ -46,8 +46,8 @@ PAIR_FOLDERS = ("input", "gt", "flare", "mask")
 HDR_FOLDER = "flare_hdr"
 #: ``--components`` folder -> renderer component
 COMPONENT_FOLDERS = {"light": "source", "scatter": "scattering", "reflect": "reflective"}
-#: Mask files are compressed whatever ``--png-level`` (mostly zeros): this zlib level where they are not run-shaped.
-MASK_PNG_LEVEL = 1
+#: zlib level of the black gt/ file (on black: one PNG per size, made once).
+BLACK_PNG_LEVEL = 1
 
 
 class Pairs(Layout):
@@ -83,7 +83,7 @@ class Pairs(Layout):
         suffix = exact_copy_suffix(source_file)
         return (suffix, source_file) if suffix else None
 
-    def payloads(self, rendered, options, files):
+    def payloads(self, rendered, options, files, workspace=None):
         from lfw.io.exr import encode_exr
 
         out, level = rendered.out, options.png_level
@@ -92,19 +92,20 @@ class Pairs(Layout):
         def flare_file(index):
             def encode():
                 if not flare_files:
-                    flare_files.extend(_flare_and_mask_files(out, level))
+                    flare_files.extend(_flare_and_mask_files(out, level, workspace))
                 return flare_files[index]
             return encode
 
-        payloads = {"input": image_payload(lambda: out.image, suffix_of(files["input"]), options.quality, level),
-                    "gt": _gt_payload(rendered, suffix_of(files["gt"]), level),
+        payloads = {"input": image_payload(lambda: out.image, suffix_of(files["input"]), options.quality, level,
+                                           workspace, "png.input"),
+                    "gt": _gt_payload(rendered, suffix_of(files["gt"]), level, workspace),
                     "flare": flare_file(0), "mask": flare_file(1)}
         if "flare_hdr" in files:
             payloads["flare_hdr"] = lambda: encode_exr(out.flare)
         for folder, component in COMPONENT_FOLDERS.items():
             if folder in files:
                 payloads[folder] = image_payload(lambda c=component: encode_srgb16(out.layers[c]), ".png",
-                                                 png_level=level)
+                                                 png_level=level, workspace=workspace, name=f"png.{folder}")
         return payloads
 
     def writes_png(self, options):
@@ -118,7 +119,7 @@ class Pairs(Layout):
         return {"pairs": True, "gt_format": "source"}
 
 
-def _flare_and_mask_files(out, level: int) -> tuple:
+def _flare_and_mask_files(out, level: int, workspace=None) -> tuple:
     """(flare/ file, mask/ file): the 16-bit sRGB PNG at ``level`` (0: the
     stored file the render wrote the codes into) and the 8-bit mask PNG, from
     ``out.flare16`` (made with the composite), else from the float layer."""
@@ -126,20 +127,19 @@ def _flare_and_mask_files(out, level: int) -> tuple:
         codes_or_file, mask = out.flare16
     else:
         from lfw.pipeline import flare16_of
-        codes_or_file, mask = flare16_of(out.flare, "stored" if level == 0 else "array")
+        codes_or_file, mask = flare16_of(out.flare, "stored" if level == 0 else "array", workspace)
     flare_file = (encode_bgr(codes_or_file, ".png", png_level=level) if isinstance(codes_or_file, np.ndarray)
                   else codes_or_file)
     return flare_file, _mask_file(mask)
 
 
 def _mask_file(mask: np.ndarray):
-    """mask/: its runs deflated (:mod:`lfw.io.pngruns`), zlib where it is not run-shaped."""
-    from lfw.io.pngruns import encode_runs_png
-    data = encode_runs_png(mask)
-    return data if data is not None else encode_bgr(mask, ".png", png_level=MASK_PNG_LEVEL)
+    """mask/: a standard 2-bit grey PNG (:func:`lfw.io.maskpng.encode_mask_png`)."""
+    from lfw.io.maskpng import encode_mask_png
+    return encode_mask_png(mask)
 
 
-def _gt_payload(rendered, suffix: str, level: int):
+def _gt_payload(rendered, suffix: str, level: int, workspace=None):
     """gt/: the source file's own bytes where they stand for its pixels; the
     target encoded as PNG at ``level`` otherwise; black (no source) compressed
     once per size and reused: the same few kB for every sample."""
@@ -147,14 +147,14 @@ def _gt_payload(rendered, suffix: str, level: int):
         return rendered.gt_file[1]
     gt = rendered.out.gt
     if gt is not None:
-        return image_payload(lambda: gt, suffix, png_level=level)
+        return image_payload(lambda: gt, suffix, png_level=level, workspace=workspace, name="png.gt")
     h, w = rendered.out.image.shape[:2]
     return lambda: _black_png(w, h)
 
 
 @lru_cache(maxsize=4)
 def _black_png(width: int, height: int) -> bytes:
-    return encode_bgr(np.zeros((height, width, 3), np.uint8), ".png", png_level=MASK_PNG_LEVEL).tobytes()
+    return encode_bgr(np.zeros((height, width, 3), np.uint8), ".png", png_level=BLACK_PNG_LEVEL).tobytes()
 
 
 LAYOUT = Pairs()

@@ -15,9 +15,9 @@ class Paper(Layout):
     def files(self, out_name, options, gt_suffix=".png"):
         return {"input": out_name}
 
-    def payloads(self, rendered, options, files):
+    def payloads(self, rendered, options, files, workspace=None):
         return {"input": image_payload(lambda: rendered.out.image, suffix_of(files["input"]), options.quality,
-                                       options.png_level)}
+                                       options.png_level, workspace, "png.input")}
 
 
 LAYOUT = Paper()

@@ -205,12 +205,12 @@ def parse_options(args, output: Path, folder: Path | None, seed: int):
 
 
 def light_warnings(template, options, spec_name) -> list[str]:
-    """Warnings for a run whose light-source output would be black: ``--layout flare7k``
-    or ``--gt-light`` with a spec that has no LIGHT_SOURCE element."""
+    """Warnings for a run whose light-source output would be black (the layout's
+    ``no_light``, or ``--gt-light``) with a spec that has no LIGHT_SOURCE element."""
     if any(element.type == "LIGHT_SOURCE" for element in template.elements):
         return []
-    if options.layout == "flare7k":
-        what = "Scattering_Flare/Light_Source/ will be all black and the Flare7K++ loader's gt gets no lamp"
+    if options.output_layout.no_light:
+        what = options.output_layout.no_light
     elif options.gt_light:
         what = "--gt-light adds nothing: the target will be the source alone"
     else:

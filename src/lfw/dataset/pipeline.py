@@ -139,7 +139,7 @@ def _log_results(results, log: MetadataLog, report: GenReport, bar, halt: thread
 
 def faded(record: dict) -> bool:
     """True when every light of a logged sample was put out by the border fade (no flare)."""
-    fades = record.get("fades")
+    fades = record.get("fades") or []
     return bool(fades) and not any(fades)
 
 

@@ -9,6 +9,7 @@ smaller ones the NumPy twins, which give the same bytes without loading Numba.
 """
 from __future__ import annotations
 
+import itertools
 import multiprocessing
 import os
 import sys
@@ -130,30 +131,31 @@ def _pool_results(template, samples, options, size, workers, stop):
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
                                initargs=(template, options, size, not forked, small,
                                          None if ctx.get_start_method() == "forkserver" else os.getpid()))
-    pending = set()
     todo = iter(samples)
+    pending = {pool.submit(_pool_task, sample) for sample in itertools.islice(todo, window)}
     try:
-        for sample in todo:
-            pending.add(pool.submit(_pool_task, sample))
-            if len(pending) >= window:
-                break
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             for fut in done:
                 if fut.cancelled():
                     continue
                 yield fut.result()
-                if stop.is_set():  # let what is running finish; start nothing new
-                    for queued in pending:
-                        queued.cancel()
-                    continue
-                nxt = next(todo, None)
-                if nxt is not None:
-                    pending.add(pool.submit(_pool_task, nxt))
+                pending |= _next_task(pool, todo, pending, stop)
     finally:
         for fut in pending:
             fut.cancel()
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _next_task(pool, todo, pending: set, stop) -> set:
+    """The next sample's future (none left: none); once ``stop`` is set, none, and
+    what is queued is cancelled (what is running finishes)."""
+    if stop.is_set():
+        for queued in pending:
+            queued.cancel()
+        return set()
+    nxt = next(todo, None)
+    return set() if nxt is None else {pool.submit(_pool_task, nxt)}
 
 
 def _dask_task(template, options, size, sample) -> SampleResult:

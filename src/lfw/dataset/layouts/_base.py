@@ -43,7 +43,8 @@ class Layout:
     * ``folders``: every folder it may write files in (cleaned of killed writes on resume);
     * ``unnamed``: its records and fingerprint name no layout (``paper``: they predate the setting);
     * ``transfers``: the 8-bit curves it can write (:mod:`lfw.color.transfer`), the first the default;
-    * ``sharded``: it writes tar shards of ``shard_size`` samples (:mod:`lfw.dataset.shards`), not files.
+    * ``sharded``: it writes tar shards of ``shard_size`` samples (:mod:`lfw.dataset.shards`), not files;
+    * ``no_light``: what comes out black when the spec has no LIGHT_SOURCE element (None: nothing).
     """
 
     name: ClassVar[str]
@@ -57,6 +58,7 @@ class Layout:
     unnamed: ClassVar[bool] = False
     transfers: ClassVar[tuple[str, ...]] = ("srgb",)
     sharded: ClassVar[bool] = False
+    no_light: ClassVar[str | None] = None
 
     def check(self, options, source: PurePath | None = None) -> None:
         """:class:`~lfw.options.OptionError` when ``options`` do not fit this layout

@@ -25,6 +25,7 @@ class Flare7k(Layout):
     formats = ("png",)
     from_folder = False
     folders = tuple(FLARE7K_FOLDERS.values())
+    no_light = "Scattering_Flare/Light_Source/ will be all black and the Flare7K++ loader's gt gets no lamp"
     transfers = TRANSFERS
 
     def layered(self, options):

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lfw.io.atomic import Payload, write_file_set
-from lfw.dataset.layouts import ALL_FOLDERS
+from lfw.dataset.layouts import ALL_FOLDERS, Payload
+from lfw.io.atomic import write_file_set
 
 __all__ = ["ALL_FOLDERS", "files_present", "make_folders", "record_files", "sample_files", "sample_payloads",
            "write_sample"]

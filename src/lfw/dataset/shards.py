@@ -125,7 +125,13 @@ def write_shard(template, shard: Shard, options, size=None) -> ShardResult:
 def shard_records(path: Path) -> list[dict]:
     """The sample records (``<key>.json`` members) of a shard, in order."""
     with tarfile.open(path) as tar:
-        return [json.loads(tar.extractfile(m).read()) for m in tar if m.name.endswith(".json")]
+        return [json.loads(_member_bytes(tar, m)) for m in tar if m.name.endswith(".json")]
+
+
+def _member_bytes(tar: tarfile.TarFile, member: tarfile.TarInfo) -> bytes:
+    """A regular member's bytes (b"" for a member that holds none, such as a folder)."""
+    f = tar.extractfile(member)
+    return f.read() if f is not None else b""
 
 
 def _dask_shard(template, shard: Shard, options, size) -> ShardResult:

@@ -5,11 +5,13 @@ from collections.abc import Callable
 from pathlib import PurePath
 from typing import ClassVar
 
-from lfw.io.atomic import Payload  # a file's contents: its bytes, or a function returning them
 from lfw.io.images import encode_rgb
 from lfw.options import OptionError
 from lfw.pipeline import RenderRequest
 
+
+#: a file's whole contents: its bytes, or a function returning them (called when it is written)
+Payload = bytes | bytearray | memoryview | Callable[[], bytes | bytearray | memoryview]
 
 #: options that add files to a layout that takes them (``--hdr``, ``--components``, ``--gt-light``)
 EXTRAS = ("hdr", "components", "gt_light")

@@ -127,11 +127,13 @@ def shard_records(path: Path) -> list[dict]:
     """The sample records (``<key>.json`` members) of a shard, in order."""
     records = []
     with tarfile.open(path) as tar:
-        for member in tar:
-            f = tar.extractfile(member) if member.name.endswith(".json") else None
-            if f is not None:
-                records.append(json.loads(f.read()))
-    return records
+        return [json.loads(_member_bytes(tar, m)) for m in tar if m.name.endswith(".json")]
+
+
+def _member_bytes(tar: tarfile.TarFile, member: tarfile.TarInfo) -> bytes:
+    """A regular member's bytes (b"" for a member that holds none, such as a folder)."""
+    f = tar.extractfile(member)
+    return f.read() if f is not None else b""
 
 
 def _dask_shard(template, shard: Shard, options, size) -> ShardResult:

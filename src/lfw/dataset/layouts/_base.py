@@ -5,12 +5,14 @@ from collections.abc import Callable
 from pathlib import PurePath
 from typing import ClassVar
 
-from lfw.io.atomic import Payload  # a file's contents: its bytes, or a function returning them
 from lfw.io.images import encode_rgb
 from lfw.workspace import Workspace
 from lfw.options import OptionError
 from lfw.pipeline import RenderRequest
 
+
+#: a file's whole contents: its bytes, or a function returning them (called when it is written)
+Payload = bytes | bytearray | memoryview | Callable[[], bytes | bytearray | memoryview]
 
 #: options that add files to a layout that takes them (``--hdr``, ``--components``, ``--gt-light``)
 EXTRAS = ("hdr", "components", "gt_light")
@@ -44,7 +46,8 @@ class Layout:
     * ``folders``: every folder it may write files in (cleaned of killed writes on resume);
     * ``unnamed``: its records and fingerprint name no layout (``paper``: they predate the setting);
     * ``transfers``: the 8-bit curves it can write (:mod:`lfw.color.transfer`), the first the default;
-    * ``sharded``: it writes tar shards of ``shard_size`` samples (:mod:`lfw.dataset.shards`), not files.
+    * ``sharded``: it writes tar shards of ``shard_size`` samples (:mod:`lfw.dataset.shards`), not files;
+    * ``no_light``: what comes out black when the spec has no LIGHT_SOURCE element (None: nothing).
     """
 
     name: ClassVar[str]
@@ -58,6 +61,7 @@ class Layout:
     unnamed: ClassVar[bool] = False
     transfers: ClassVar[tuple[str, ...]] = ("srgb",)
     sharded: ClassVar[bool] = False
+    no_light: ClassVar[str | None] = None
 
     def check(self, options, source: PurePath | None = None) -> None:
         """:class:`~lfw.options.OptionError` when ``options`` do not fit this layout

@@ -7,8 +7,8 @@ Part 1, per element type (from the registry): random extreme cases (as
 patch memory one element leaves in the canvas when nothing is trimmed or
 folded (what every element kept until the final pass before the canvas had
 a budget) and what it leaves with the budget.
-Part 2: ``--copies`` copies of the case that left the most, plus the 256-element
-SCATTER_STREAK spec of issue 16, each rendered in a fresh child process
+Part 2: ``--copies`` copies of the case that left the most, and half as many of
+issue 16's SCATTER_STREAK (``--issue-spec``: the whole 256-element spec), each rendered in a fresh child process
 (``--src``: the ``src`` folder of the lfw to measure, e.g. another checkout's,
 to compare before and after); prints its peak RSS (the child's own ``ru_maxrss``).
 """
@@ -70,6 +70,8 @@ def main() -> None:
     ap.add_argument("--copies", type=int, default=16)
     ap.add_argument("--src", default=str(Path(__file__).resolve().parents[1] / "src"))
     ap.add_argument("--skip-types", action="store_true", help="only part 2")
+    ap.add_argument("--issue-spec", action="store_true",
+                    help="also render issue 16's 256-element spec (minutes; tens of GB before the budget)")
     ap.add_argument("types", nargs="*", default=list(ELEMENT_TYPES))
     args = ap.parse_args()
     rng = random.Random(2)
@@ -94,8 +96,12 @@ def main() -> None:
     mb, el, scale, light = worst
     cases = {f"{args.copies} x the worst {el['type']}": ({"scale": scale, "detect_borders": 0,
                                                           "elements": [el] * args.copies}, light),
-             "issue 16's 256 x SCATTER_STREAK": ({"scale": 100, "detect_borders": 0, "elements": [
-                 dict(SCATTER, streak_seed=k) for k in range(256)]}, (700.0, 400.0))}
+             f"{args.copies // 2} x issue 16's SCATTER_STREAK": (
+                 {"scale": 100, "detect_borders": 0,
+                  "elements": [dict(SCATTER, streak_seed=k) for k in range(args.copies // 2)]}, (700.0, 400.0))}
+    if args.issue_spec:
+        cases["issue 16's 256 x SCATTER_STREAK"] = ({"scale": 100, "detect_borders": 0, "elements": [
+            dict(SCATTER, streak_seed=k) for k in range(256)]}, (700.0, 400.0))
     print(f"part 2 (lfw at {args.src}):")
     for name, (spec, where) in cases.items():
         print(f"  {name}: {child_peak(spec, where, args.src)}", flush=True)

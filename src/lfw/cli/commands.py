@@ -62,7 +62,8 @@ def register(sub) -> None:
 def run_render(args) -> int:
     from lfw.io.images import read_rgb8, write_image
     from lfw.origins import parse_origin
-    from lfw.pipeline import SampleOptions, draw_sample, render_sample, resolve_template
+    from lfw.options import FlareOptions
+    from lfw.pipeline import RenderRequest, draw_sample, render_sample, resolve_template
     from lfw.render.frame import Frame
 
     if args.quality is not None and not 1 <= args.quality <= 100:
@@ -78,8 +79,8 @@ def run_render(args) -> int:
     check_budget(template, w, h)
     origin = parse_origin(args.origin) if args.origin else Frame(w, h).to_px(2.0, 2.0)
     warn_if_faded_out(template, origin, w, h, "--origin")
-    sample = draw_sample(template, args.seed, w, h, SampleOptions(origin_mode="fixed", origin=origin))
-    image = render_sample(sample, background, args.composite, keep_flare=False).image
+    sample = draw_sample(template, args.seed, w, h, FlareOptions(origin_mode="fixed", origin=origin))
+    image = render_sample(sample, background, RenderRequest(mode=args.composite, keep_flare=False)).image
     write_image(args.output, image, args.quality or 95)
     print(f"wrote {args.output} ({w}x{h}, light at {origin[0]:.1f},{origin[1]:.1f})")
     return 0
@@ -89,7 +90,7 @@ def _render_from_metadata(args) -> int:
     """Re-render sample ``--index`` of a metadata.jsonl: the same pixels as the logged file."""
     from lfw.dataset.metadata import find_record
     from lfw.io.images import read_rgb8, write_image
-    from lfw.pipeline import FlareSample, render_sample
+    from lfw.pipeline import FlareSample, RenderRequest, render_sample
 
     if args.index is None:
         raise UsageError("--from-metadata needs --index K (the sample's index in the log)")
@@ -114,7 +115,8 @@ def _render_from_metadata(args) -> int:
         if clean.shape[:2] != (h, w):
             raise UsageError(f"source {rec['source']} is now {clean.shape[1]}x{clean.shape[0]}, "
                              f"the log says {w}x{h}; it has changed since the run")
-    image = render_sample(sample, clean, rec.get("composite") or "linear", keep_flare=False).image
+    request = RenderRequest(mode=rec.get("composite") or "linear", keep_flare=False)
+    image = render_sample(sample, clean, request).image
     write_image(args.output, image, args.quality or int(rec.get("quality", 95)))
     n = len(sample.specs)
     print(f"wrote {args.output} (sample {args.index}: {rec['file_name']}, {w}x{h}, {n} light"
@@ -143,7 +145,11 @@ def run_composite(args) -> int:
 
 
 def run_compare(args) -> int:
-    from lfw.compare import color_ssim, gray_ssim, psnr
+    try:
+        from lfw.compare import color_ssim, gray_ssim, psnr
+    except ImportError as exc:
+        raise UsageError(f"`lfw compare` needs the 'compare' extras ({exc.name} is missing): "
+                         "pip install 'lfw[compare]'") from None
     from lfw.io.images import read_rgb8
     a, b = read_rgb8(args.a), read_rgb8(args.b)
     if a.shape != b.shape:
@@ -180,7 +186,7 @@ def run_convert(args) -> int:
 
 
 def run_validate(args) -> int:
-    from lfw.render.budget import check
+    from lfw.budget import check
     template = load_template(args.lf_params, args.strict)  # its warnings on stderr
     cost = check(template, args.res_x, args.res_y)  # SpecError over the budget: exit 2 with the estimate
     kinds = ", ".join(e.type for e in template.elements) or "no elements"

@@ -8,8 +8,8 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from lfw.dataset.lock import OutputLock
 from lfw.dataset.metadata import LOG_NAME, MetadataLog, read_log, write_log
+from lfw.dataset.lock import OutputLock
 from lfw.dataset.outputs import make_folders, sample_files
 from lfw.dataset.resume import prepare_resume, run_fingerprint
 from lfw.dataset.runner import run_samples
@@ -76,38 +76,18 @@ def _run_locked(template, samples, options, size, workers, scheduler, progress, 
     if samples:
         make_folders(output, sample_files(samples[0], options))
     fingerprint = run_fingerprint(template, options, size)
-    todo, kept = prepare_resume(output, samples, options, fingerprint)
+    options = dataclasses.replace(options, run=fingerprint)  # logged by the workers with every sample
+    todo, _ = prepare_resume(output, samples, options, fingerprint)
     report = GenReport(output=output, seed=options.seed, total=len(samples),
                        kept=len(samples) - len(todo))
     bar = progress(len(samples), report.kept) if progress else None
     start = time.perf_counter()
-    stop, log_broken = None, False
     try:
         with MetadataLog(output / LOG_NAME) as log:
             halt = threading.Event()  # set at the first failure: samples already rendering still get logged
             results = run_samples(template, todo, options, size, workers, scheduler, halt)
             try:
-                for result in results:
-                    if result.ok:
-                        if log_broken:
-                            continue
-                        result.record["run"] = fingerprint
-                        try:
-                            log.append(result.record)
-                        except OSError as exc:
-                            stop = stop or f"cannot write {log.path}: {exc.strerror or exc}"
-                            log_broken = True
-                            halt.set()
-                            continue
-                        report.written += 1
-                    elif result.error == "unreadable":
-                        report.skipped.append(result.message)
-                    else:
-                        stop = stop or result.message
-                        halt.set()
-                        continue
-                    if bar is not None:
-                        bar.update(1)
+                stop = _log_results(results, log, report, bar, halt)
             except BrokenProcessPool:
                 stop = ("a worker process died (out of memory? in a script, call lfw from under "
                         "`if __name__ == \"__main__\":`)")
@@ -121,6 +101,35 @@ def _run_locked(template, samples, options, size, workers, scheduler, progress, 
         raise RunStopped(stop, report)
     _sort_log(output / LOG_NAME)
     return report
+
+
+def _log_results(results, log: MetadataLog, report: GenReport, bar, halt: threading.Event) -> str | None:
+    """Log each written sample and count it in ``report``; -> why the run must stop, or None.
+
+    At the first failure ``halt`` is set (nothing new starts) and the samples
+    other workers are finishing are still logged and counted, so every file
+    left on disk has its log line and the count is exact."""
+    stop, log_broken = None, False
+    for result in results:
+        if result.ok:
+            if log_broken:
+                continue
+            try:
+                log.append(result.record)
+            except OSError as exc:
+                stop, log_broken = stop or f"cannot write {log.path}: {exc.strerror or exc}", True
+                halt.set()
+                continue
+            report.written += 1
+        elif result.error == "unreadable":
+            report.skipped.append(result.message)
+        else:
+            stop = stop or result.message
+            halt.set()
+            continue
+        if bar is not None:
+            bar.update(1)
+    return stop
 
 
 def _sort_log(path: Path) -> None:

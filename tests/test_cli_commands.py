@@ -199,3 +199,29 @@ def test_an_origin_whose_flare_fades_out_warns_that_images_have_no_flare(tmp_pat
     assert main([a if a != "5000,5000" else "60,40" for a in args]
                 + (["-s", "1", "--seed", "2", "-o", str(tmp_path / "b")] if command == "gen" else [])) == 0
     assert "lies outside" not in capsys.readouterr().err
+
+
+def test_convert_writes_the_shortest_decimal_of_each_float32_value(tmp_path):
+    import re
+
+    import numpy as np
+    from lfw.spec import load_spec, template_to_json
+    out = tmp_path / "delta.json"
+    assert main(["convert", "-lf", "lf_delta", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert "0.4000000059604645" not in text and '"scale_y": 0.4,' in text
+    assert not re.search(r"\d\.\d{10,}", text), "float32 noise left in the file"  # float32: <= 9 digits
+
+    def floats(data):
+        if isinstance(data, float):
+            yield data
+        elif isinstance(data, list):
+            for v in data:
+                yield from floats(v)
+        elif isinstance(data, dict):
+            for v in data.values():
+                yield from floats(v)
+    before = list(floats(template_to_json(load_spec("lf_delta"))))
+    after = list(floats(json.loads(text)))
+    assert len(before) == len(after)
+    assert all(np.float32(a) == np.float32(b) for a, b in zip(before, after))  # the add-on's float32 values

@@ -66,7 +66,7 @@ def warn_if_faded_out(template, origin, width: int, height: int, what: str, draw
     ``detect_borders`` fades every flare to nothing (tried over ``draws`` range draws)."""
     from lfw.options import FlareOptions
     from lfw.pipeline import draw_sample
-    options = FlareOptions(origin_mode="fixed", origin=tuple(origin))
+    options = FlareOptions(origin_mode="fixed", origin=origin)
     for seed in range(draws):
         if any(f > 0 for f in draw_sample(template, seed, width, height, options).fades()):
             return
@@ -75,12 +75,8 @@ def warn_if_faded_out(template, origin, width: int, height: int, what: str, draw
          "(black on black, the source unchanged otherwise); move the light into the frame or set detect_borders to 0")
 
 
-def check_budget(template, width: int, height: int, check_size: bool = True) -> None:
+def check_budget(template, width: int, height: int) -> None:
     """SpecError (exit 2, with the estimate) when one render at ``width`` x ``height`` is over
-    the per-spec budget (:mod:`lfw.budget`); ``check_size``: the pixel limit's own
-    message first (OutputTooLarge)."""
-    from lfw.io.limits import check_output_size
-    from lfw.budget import check
-    if check_size:
-        check_output_size(width, height)
+    the per-spec budget (:mod:`lfw.spec.budget`)."""
+    from lfw.spec.budget import check
     check(template, width, height)

@@ -35,7 +35,8 @@ def default_workers() -> int:
 
 
 def run_samples(template, samples: list, options, size=None, workers: int | None = None,
-                scheduler: str | None = None, stop: threading.Event | None = None) -> Generator[SampleResult, None, None]:
+                scheduler: str | None = None,
+                stop: threading.Event | None = None) -> Generator[SampleResult, None, None]:
     """Render and write ``samples``; yields results as they complete.
 
     ``scheduler``: a Dask scheduler address (e.g. ``tcp://10.0.0.5:8786``);

@@ -23,8 +23,17 @@ import stat
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-#: What to write: the bytes themselves, or a function returning them (called once).
-Payload = bytes | bytearray | memoryview | Callable[[], bytes | bytearray | memoryview]
+class Streamed:
+    """A payload written in pieces (a file too large to hold in memory):
+    ``write(f)`` writes it into the open temporary file ``f``."""
+
+    def __init__(self, write: Callable[[object], None]):
+        self.write = write
+
+
+#: What to write: the bytes themselves, a function returning them (called once),
+#: or a :class:`Streamed` writer.
+Payload = bytes | bytearray | memoryview | Callable[[], bytes | bytearray | memoryview] | Streamed
 
 
 class FileWriteError(OSError):
@@ -53,7 +62,10 @@ def _temp_name(path: Path) -> Path:
 def fill(f, data: Payload, path: Path) -> None:
     """Write the payload into ``f``, the open temporary file for ``path`` (the
     one place where lfw's output bytes hit the disk)."""
-    f.write(data() if callable(data) else data)
+    if isinstance(data, Streamed):
+        data.write(f)
+    else:
+        f.write(data() if callable(data) else data)
 
 
 def write_temp(path: Path, data: Payload) -> Path:

@@ -9,7 +9,7 @@ import pytest
 from lfw import SpecError, sample_spec
 from lfw.cli.main import main
 from lfw.render import canvas as canvas_module
-from lfw.budget import MEMORY_BUDGET_BYTES, TIME_BUDGET_S, estimate
+from lfw.spec.budget import MEMORY_BUDGET_BYTES, TIME_BUDGET_S, estimate
 from lfw.render.renderer import render_canvas
 from lfw.spec import parse_spec
 from tests.conftest import lfw_env
@@ -101,7 +101,7 @@ def test_trimming_patches_keeps_the_bytes(monkeypatch):
 CHILD = """
 import json, resource, sys
 from lfw import sample_spec, render_flare
-from lfw.budget import check
+from lfw.spec.budget import check
 from lfw.spec import parse_spec
 template = parse_spec(json.loads(sys.argv[1]))
 print(check(template, 1920, 1080).peak_bytes)

@@ -436,6 +436,10 @@ def test_disk_full_with_workers_logs_every_sample_left_on_disk_and_counts_it(tmp
         real(f, data, path)
 
     monkeypatch.setattr(atomicio, "fill", disk_full)
+    import multiprocessing
+
+    from lfw.dataset import runner  # forked workers inherit the patched writer, whatever threads run here
+    monkeypatch.setattr(runner, "_mp_context", lambda: multiprocessing.get_context("fork"))
     out = tmp_path / "out"
     assert main(["gen", "-s", "12", "-o", str(out), "-rx", "48", "-ry", "32", "--seed", "1",
                  "--workers", "2"]) == 2

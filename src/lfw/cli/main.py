@@ -19,6 +19,7 @@ lfw — Lens Flare Wizard: lens-flare training data without Blender.
   lfw preview -lf vintage_lens -n 16 -o sheet.jpg    a contact sheet of a spec's variety
   lfw validate -lf my_flare.json                     check a spec, see every problem at once
   lfw setup -lf my_flare.json                        compose a flare in the browser editor
+  lfw demo tour/                                     files to try these with (photos, a flare, a spec)
 
 every command has its own --help.
 """
@@ -33,6 +34,10 @@ def build_parser() -> argparse.ArgumentParser:
     commands.register(sub)
     preview_cmd.register(sub)
     setup_cmd.register(sub)
+    for action in sub._choices_actions:  # `lfw CMD --help` opens with the one line `lfw --help` lists
+        command = sub.choices[action.dest]
+        if not (command.description or "").startswith(action.help):
+            command.description = action.help + (f"\n\n{command.description}" if command.description else "")
     return parser
 
 

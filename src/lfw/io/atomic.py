@@ -10,6 +10,9 @@ killed) and renamed over the target. The temporary file is created with
 temporary names first, then all renamed; if any write or rename fails, the
 temporaries and the members already renamed are removed, so the set is
 complete or absent. The error names the file that failed.
+
+A target that is a symbolic link is written through: the file it points to
+is replaced (its temporary made in that file's folder) and the link stays.
 """
 from __future__ import annotations
 
@@ -20,8 +23,17 @@ import stat
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-#: What to write: the bytes themselves, or a function returning them (called once).
-Payload = bytes | bytearray | memoryview | Callable[[], bytes]
+class Streamed:
+    """A payload written in pieces (a file too large to hold in memory):
+    ``write(f)`` writes it into the open temporary file ``f``."""
+
+    def __init__(self, write: Callable[[object], None]):
+        self.write = write
+
+
+#: What to write: the bytes themselves, a function returning them (called once),
+#: or a :class:`Streamed` writer.
+Payload = bytes | bytearray | memoryview | Callable[[], bytes | bytearray | memoryview] | Streamed
 
 
 class FileWriteError(OSError):
@@ -50,7 +62,10 @@ def _temp_name(path: Path) -> Path:
 def fill(f, data: Payload, path: Path) -> None:
     """Write the payload into ``f``, the open temporary file for ``path`` (the
     one place where lfw's output bytes hit the disk)."""
-    f.write(data() if callable(data) else data)
+    if isinstance(data, Streamed):
+        data.write(f)
+    else:
+        f.write(data() if callable(data) else data)
 
 
 def write_temp(path: Path, data: Payload) -> Path:
@@ -98,7 +113,7 @@ def write_file_set(items: Iterable[tuple[str | os.PathLike, Payload]]) -> None:
     temporary and every member already renamed into place is removed, and
     :class:`FileWriteError` names the file whose write failed.
     """
-    items = [(Path(p), d) for p, d in items]
+    items = [(_through_links(Path(p)), d) for p, d in items]
     temps: list[tuple[Path, Path]] = []
     placed: list[Path] = []
     try:
@@ -117,6 +132,11 @@ def write_file_set(items: Iterable[tuple[str | os.PathLike, Payload]]) -> None:
             for path in placed:
                 _unlink(path)
         raise
+
+
+def _through_links(path: Path) -> Path:
+    """``path``, or where it points when it is a symbolic link (followed to the end, dangling too)."""
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
 
 
 def _unlink(path: Path) -> None:

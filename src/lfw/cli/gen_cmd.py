@@ -178,7 +178,8 @@ def parse_options(args, output: Path, folder: Path | None, seed: int):
         options = gen_options(output, layout=args.layout, pairs=args.pairs, size=run_size(args, folder),
                               fmt=args.format, quality=args.quality, png_level=args.png_level, hdr=args.hdr,
                               components=args.components, gt_light=args.gt_light, origin=args.origin,
-                              lights=FlareOptions.lights if args.lights is None else args.lights, color=args.color, mode=args.composite,
+                              lights=FlareOptions.lights if args.lights is None else args.lights,
+                              color=args.color, mode=args.composite,
                               outside_image=args.outside_image, seed=seed, max_pixels=max_pixels(), source=folder)
     except OptionError as exc:
         raise usage_error(exc) from None

@@ -5,6 +5,7 @@ import json
 import os
 from itertools import islice
 from pathlib import Path
+from typing import Any
 
 from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
 from lfw.io.textfiles import read_text_file
@@ -92,7 +93,7 @@ def template_to_json(template: FlareTemplate, *, legacy: bool = False):
             raise SpecError([f"global settings ({', '.join(template.globals)}) cannot be written "
                              "in the legacy list form; save the object form instead"], template.source)
         return elements
-    out = {"format": FORMAT_TAG}
+    out: dict[str, Any] = {"format": FORMAT_TAG}
     for key in template.global_order or list(template.globals):
         out[key] = to_json(template.globals[key])
     out["elements"] = elements

@@ -227,6 +227,7 @@ def _number(raw, prop, path, problems):
     if isinstance(raw, int) and abs(raw) > 2 ** 64:  # an integer literal beyond any bound (float() overflows)
         problems.add(path, f"out of range: an integer of {len(str(abs(raw)))} digits")
         return None
+    value: int | float
     if kind in ("int", "bool", "enum"):
         if isinstance(raw, float) and not raw.is_integer():
             problems.add(path, f"expected an integer, got {raw}")

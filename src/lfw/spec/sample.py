@@ -7,6 +7,8 @@ another, never changes the draws of the rest.
 from __future__ import annotations
 
 import zlib
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -52,7 +54,7 @@ def sample_spec(template: FlareTemplate, seed: int) -> FlareSpec:
     for name, prop in GLOBAL.items():
         value = template.globals.get(name)
         g[name] = _default(prop) if value is None else _concrete(value, seed, _GLOBAL_SLOT, name)
-    elements = []
+    elements: list[Mapping[str, Any]] = []
     for index, element in enumerate(template.elements):
         props = element_props(element.type)
         out = {"type": element.type}
@@ -117,9 +119,9 @@ def _resolved(table: dict, key: tuple, base_dir) -> str | None:
     return table[key]
 
 
-def _path_values(template: FlareTemplate) -> set:
+def _path_values(template: FlareTemplate) -> set[tuple[str, str]]:
     """(kind, string) of every texture / lens value an element of ``template`` may take."""
-    out = set()
+    out: set[tuple[str, str]] = set()
     for element in template.elements:
         props = element_props(element.type)
         for name, value in element.values.items():

@@ -26,6 +26,8 @@ class _Range:
     """A ``lo``..``hi`` range, written as ``{KEY: [lo, hi]}``."""
 
     KEY: ClassVar[str]
+    lo: float  # declared by each subclass (a dataclass field there)
+    hi: float
 
     def to_json(self):
         return {self.KEY: [self.lo, self.hi]}
@@ -97,16 +99,17 @@ def is_random(value) -> bool:
     return False
 
 
-def sample_value(value, rng: np.random.Generator):
-    """Draw one concrete value from a template value."""
+def sample_value(value, rng: np.random.Generator | None):
+    """Draw one concrete value from a template value (``rng`` may be None
+    for a value with no randomness in it, such as a fixed HSV colour)."""
     if isinstance(value, Uniform):
         if value.lo == value.hi:
             return float(value.lo)
-        return float(rng.uniform(value.lo, value.hi))
+        return float(_needs(rng).uniform(value.lo, value.hi))
     if isinstance(value, RandInt):
-        return int(rng.integers(value.lo, value.hi, endpoint=True))
+        return int(_needs(rng).integers(value.lo, value.hi, endpoint=True))
     if isinstance(value, Choice):
-        return sample_value(value.options[int(rng.integers(len(value.options)))], rng)
+        return sample_value(value.options[int(_needs(rng).integers(len(value.options)))], rng)
     if isinstance(value, RGB):
         return tuple(float(sample_value(c, rng)) for c in value.components[:3])
     if isinstance(value, HSV):
@@ -117,11 +120,18 @@ def sample_value(value, rng: np.random.Generator):
     return value  # fixed: a number, a name or a tuple
 
 
+def _needs(rng: np.random.Generator | None) -> np.random.Generator:
+    """The generator a random value draws from (None is only for values without randomness)."""
+    if rng is None:
+        raise TypeError("a random template value needs a generator to draw from")
+    return rng
+
+
 def _sample_hue(h, rng) -> float:
     """Hue in degrees; a range with lo > hi wraps through 360 (330..30)."""
     if isinstance(h, Uniform):
         lo, hi = h.lo, h.hi
         if hi < lo:
             hi += 360.0
-        return float(rng.uniform(lo, hi)) % 360.0
+        return float(_needs(rng).uniform(lo, hi)) % 360.0
     return float(sample_value(h, rng))

@@ -89,11 +89,11 @@ def day_scene(width=768, height=512, seed=0) -> np.ndarray:
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
-def lamp_spec(name, seed, colour=None, intensity=None):
+def lamp_spec(name, seed, color=None, intensity=None):
     spec = sample_spec(load_spec(name), seed)
     g = dict(spec.globals)
-    if colour is not None:
-        g["color"] = colour
+    if color is not None:
+        g["color"] = color
     if intensity is not None:
         g["intensity"] = intensity
     return replace(spec, globals=g)
@@ -113,7 +113,7 @@ def on_photo(name, seed, w=768, h=512) -> np.ndarray:
     lamp = (int(0.39 * w), int(0.37 * h))
     flares = [(lamp_spec(name, seed), lamp)]
     if name != "double_gauss_street":  # a second, far sodium lamp down the street
-        flares.append((lamp_spec(name, seed + 100, colour=sodium, intensity=0.08), (0.2 * w, 0.6 * h)))
+        flares.append((lamp_spec(name, seed + 100, color=sodium, intensity=0.08), (0.2 * w, 0.6 * h)))
     return label(composite(night_street(w, h, lamp, seed), render_flares(flares, w, h), "linear"), name)
 
 

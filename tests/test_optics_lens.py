@@ -180,29 +180,29 @@ def test_ghost_count_is_pairs_of_reflecting_surfaces(lens):
     assert lens.stop_surface not in reflecting_surfaces(lens)  # flat stop in air
     lay = layout_ghosts(lens, (0.05, 0.0))
     assert len(lay.pairs) == math.comb(k, 2)
-    assert lay.centres.shape == (math.comb(k, 2), 3, 2)
+    assert lay.centers.shape == (math.comb(k, 2), 3, 2)
     assert lay.radii.shape == lay.energies.shape == (math.comb(k, 2), 3)
     assert np.all(lay.pairs[:, 0] < lay.pairs[:, 1])
-    assert lay.centres.dtype == np.float32
+    assert lay.centers.dtype == np.float32
 
 
 def test_on_axis_light_centres_every_ghost(lens):
     lay = layout_ghosts(lens, (0.0, 0.0))
-    assert np.all(lay.centres == 0.0)
+    assert np.all(lay.centers == 0.0)
     assert np.all(lay.radii > 0.0) and np.all(lay.energies > 0.0)
 
 
 def test_ghosts_lie_on_the_line_through_centre_and_light(lens):
     angle = np.array([0.06, -0.035])
-    c = layout_ghosts(lens, angle).centres.astype(np.float64)
+    c = layout_ghosts(lens, angle).centers.astype(np.float64)
     light = np.tan(angle)  # direction of the light's direct image from the centre
     cross = c[..., 0] * light[1] - c[..., 1] * light[0]
     assert np.max(np.abs(cross)) <= 1e-5 * np.max(np.abs(c)) * np.linalg.norm(light)
 
 
 def test_ghost_offset_is_linear_and_on_both_sides(lens):
-    one = layout_ghosts(lens, (0.01, 0.0)).centres[..., 0].astype(np.float64)
-    two = layout_ghosts(lens, (0.02, 0.0)).centres[..., 0].astype(np.float64)
+    one = layout_ghosts(lens, (0.01, 0.0)).centers[..., 0].astype(np.float64)
+    two = layout_ghosts(lens, (0.02, 0.0)).centers[..., 0].astype(np.float64)
     np.testing.assert_allclose(two, 2.0 * one, rtol=1e-3)
     ratio = one / (effective_focal_length(lens) * math.tan(0.01))  # direct image = 1
     assert np.any(ratio > 0.05) and np.any(ratio < -0.05)
@@ -210,7 +210,7 @@ def test_ghost_offset_is_linear_and_on_both_sides(lens):
 
 def test_ghost_colours_shift_with_wavelength(lens):
     lay = layout_ghosts(lens, (0.05, 0.0), wavelengths=(650.0, 450.0))
-    spread = np.abs(lay.centres[:, 0, 0] - lay.centres[:, 1, 0])
+    spread = np.abs(lay.centers[:, 0, 0] - lay.centers[:, 1, 0])
     assert np.max(spread) > 1e-3  # mm: dispersion separates the colours
 
 

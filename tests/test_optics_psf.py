@@ -6,7 +6,7 @@ import pytest
 from scipy.ndimage import map_coordinates, spline_filter
 
 from lfw.optics import (ApertureSpec, add_dust, add_scratches, airy_first_zero_px,
-                        aperture_mask, band_colours, blackbody, cie_xyz_cmf, lamp_spectrum,
+                        aperture_mask, band_colors, blackbody, cie_xyz_cmf, lamp_spectrum,
                         make_pupil, psf_mono, psf_spectral, psf_stack, pupil_diameter_px,
                         pupil_radius_px, spectrum_to_linear_srgb)
 
@@ -159,7 +159,7 @@ def test_luminous_efficiency_peaks_near_555_nm():
 def test_white_spectrum_is_neutral_and_spectral_colours_have_hue():
     wl = np.arange(380.0, 781.0, 2.0)
     np.testing.assert_allclose(spectrum_to_linear_srgb(wl, 1.0).sum(axis=0), 1.0, atol=0.02)
-    np.testing.assert_allclose(band_colours(np.linspace(400, 700, 16)).sum(axis=0), 1.0,
+    np.testing.assert_allclose(band_colors(np.linspace(400, 700, 16)).sum(axis=0), 1.0,
                                rtol=1e-4)
     rgb = spectrum_to_linear_srgb([450.0, 530.0, 620.0], 1.0)
     assert np.argmax(rgb[0]) == 2 and np.argmax(rgb[1]) == 1 and np.argmax(rgb[2]) == 0
@@ -172,6 +172,6 @@ def test_blackbody_wien_peak_and_colour_temperature():
         peak = wl[np.argmax(blackbody(wl, t))]
         assert peak == pytest.approx(2.8977719e6 / t, abs=2.0)
     wl = np.linspace(400, 700, 16)
-    warm = band_colours(wl, "tungsten").sum(axis=0)
-    cool = band_colours(wl, "d65").sum(axis=0)
+    warm = band_colors(wl, "tungsten").sum(axis=0)
+    cool = band_colors(wl, "d65").sum(axis=0)
     assert warm[2] / warm[0] < cool[2] / cool[0]

@@ -17,7 +17,7 @@ _APERTURE = (
     "pupil_radius_px"
 )
 _CIE = (
-    "LAMP_NAMES", "XYZ_TO_LINEAR_SRGB", "band_colours", "blackbody", "cie_xyz_cmf", "lamp_spectrum", "rgb_cmf",
+    "LAMP_NAMES", "XYZ_TO_LINEAR_SRGB", "band_colors", "blackbody", "cie_xyz_cmf", "lamp_spectrum", "rgb_cmf",
     "spectrum_to_linear_srgb", "xyz_to_linear_srgb"
 )
 _GHOSTS = (

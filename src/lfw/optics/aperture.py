@@ -118,10 +118,10 @@ def add_dust(mask: np.ndarray, rng: np.random.Generator, count: int,
     out = np.array(mask, dtype=np.float32, copy=True)
     size = out.shape[0]
     pr = pupil_radius_px(size, fill)
-    centres = _random_in_disk(rng, count, pr)
+    centers = _random_in_disk(rng, count, pr)
     radii = rng.uniform(*radius_range, count) * pr
     opac = rng.uniform(*opacity_range, count)
-    for (cx, cy), rad, op in zip(centres, radii, opac):
+    for (cx, cy), rad, op in zip(centers, radii, opac):
         win, x, y = _window(size, cx, cy, rad + 1.0)
         cov = _coverage(np.hypot(x - cx, y - cy) - rad)
         out[win] *= (1.0 - op * cov).astype(np.float32)
@@ -140,11 +140,11 @@ def add_scratches(mask: np.ndarray, rng: np.random.Generator, count: int,
     out = np.array(mask, dtype=np.float32, copy=True)
     size = out.shape[0]
     pr = pupil_radius_px(size, fill)
-    centres = _random_in_disk(rng, count, pr)
+    centers = _random_in_disk(rng, count, pr)
     angles = rng.uniform(0.0, np.pi, count)
     halves = 0.5 * rng.uniform(0.3, 1.5, count) * pr
     half_w = 0.5 * width * pr
-    for (cx, cy), ang, hl in zip(centres, angles, halves):
+    for (cx, cy), ang, hl in zip(centers, angles, halves):
         win, x, y = _window(size, cx, cy, hl + half_w + 1.0)
         ux, uy = np.cos(ang), np.sin(ang)
         t = np.clip((x - cx) * ux + (y - cy) * uy, -hl, hl)

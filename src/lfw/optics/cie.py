@@ -157,7 +157,7 @@ def lamp_spectrum(name: str, wavelengths_nm) -> np.ndarray:
     return fn(np.atleast_1d(np.asarray(wavelengths_nm, dtype=np.float64)))
 
 
-def band_colours(wavelengths_nm, spectrum="white", step_nm: float = 1.0) -> np.ndarray:
+def band_colors(wavelengths_nm, spectrum="white", step_nm: float = 1.0) -> np.ndarray:
     """Linear-sRGB colour (n, 3) float32 of each wavelength sample's band.
 
     The visible range 380-780 nm is cut into bands at the midpoints between

@@ -57,7 +57,7 @@ class GhostLayout(NamedTuple):
 
     pairs: np.ndarray
     wavelengths: np.ndarray
-    centres: np.ndarray
+    centers: np.ndarray
     radii: np.ndarray
     energies: np.ndarray
     limits: np.ndarray
@@ -323,7 +323,7 @@ def layout_ghosts(lens: Lens, field_angle_xy, f_number: float | None = None,
     return GhostLayout(
         pairs=pairs,
         wavelengths=wls,
-        centres=(gain[:, :, None] * u).astype(np.float32),
+        centers=(gain[:, :, None] * u).astype(np.float32),
         radii=(np.abs(big_a) * rho).astype(np.float32),
         energies=(rt * (rho / rho_main) ** 2).astype(np.float32),
         limits=np.take_along_axis(surf, idx, axis=1),

@@ -17,7 +17,7 @@ import cv2
 import numpy as np
 
 from .aperture import ApertureSpec, defocus_phase, make_pupil, pupil_radius_px
-from .cie import SRGB_LUMINANCE, band_colours, spectrum_to_linear_srgb
+from .cie import SRGB_LUMINANCE, band_colors, spectrum_to_linear_srgb
 
 DEFAULT_WAVELENGTHS = tuple(float(w) for w in np.linspace(400.0, 700.0, 16))
 
@@ -123,11 +123,11 @@ def psf_stack(spec: ApertureSpec, wavelengths=DEFAULT_WAVELENGTHS, out_size: int
 def _psf_spectral(spec, wavelengths, spectrum, out_size, pad_factor, reference_nm):
     stack = _psf_stack(spec, wavelengths, out_size, pad_factor, reference_nm)
     if isinstance(spectrum, str):
-        colours = band_colours(wavelengths, spectrum)
+        colors = band_colors(wavelengths, spectrum)
     else:
-        colours = spectrum_to_linear_srgb(wavelengths, spectrum)
+        colors = spectrum_to_linear_srgb(wavelengths, spectrum)
     n, h, w = stack.shape
-    img = (stack.reshape(n, h * w).T @ colours.astype(np.float32)).reshape(h, w, 3)
+    img = (stack.reshape(n, h * w).T @ colors.astype(np.float32)).reshape(h, w, 3)
     lum = float(np.sum(img.astype(np.float64) @ SRGB_LUMINANCE))
     if lum <= 0.0 and stack.any():
         raise ValueError("spectrum has no visible energy at these wavelengths")
@@ -143,7 +143,7 @@ def psf_spectral(spec: ApertureSpec, wavelengths=DEFAULT_WAVELENGTHS, spectrum="
     """Colour PSF (out_size, out_size, 3) float32 linear sRGB, read-only.
 
     `spectrum`: a lamp name (see cie.lamp_spectrum; each wavelength gets the
-    colour of its band, see cie.band_colours) or a sequence of spectral
+    colour of its band, see cie.band_colors) or a sequence of spectral
     power densities at `wavelengths`.  Normalised to unit total luminance
     (sum of 0.2126 R + 0.7152 G + 0.0722 B over the image = 1); the colour
     of the light is kept (white balance: equal energy -> grey).  Cached:

@@ -22,7 +22,7 @@ from typing import Any
 from lfw import sensor as _sensor
 from lfw.render.elements import COMPONENTS, ELEMENT_MODULES
 from lfw.render.elements._declare import (  # noqa: F401  (re-exported: the spec's limits)
-    CURVES, FLOAT_LIMIT, INT_MAX, INT_MIN, POSITION_LIMIT, SEED_MAX, Prop, choice, colour, flag, number, offset,
+    CURVES, FLOAT_LIMIT, INT_MAX, INT_MIN, POSITION_LIMIT, SEED_MAX, Prop, choice, color, flag, number, offset,
 )
 
 MAX_ELEMENTS = 256  # elements in one spec
@@ -31,7 +31,7 @@ WHITE = (1.0, 1.0, 1.0, 1.0)
 
 COMMON = {
     "intensity": number(1.0, 0.0, 10000.0, "brightness (linear light)", ui=(0.0, 5.0)),
-    "color": colour(WHITE, "element colour, linear RGB(A) 0..1"),
+    "color": color(WHITE, "element colour, linear RGB(A) 0..1"),
     "use_global_color": number(1.0, 0.0, 1.0, "mix factor towards the flare's global colour"),
     "light_falloff": number(1.0, 0.0, 100.0, "power of the brightness decrease", ui=(0.0, 10.0)),
     "interpolation": choice(0, CURVES, "falloff curve"),
@@ -58,7 +58,7 @@ RENDERER_HONOURS = ("hide",)
 LABELS = ("name", "ui_name", "type", "flare")
 
 GLOBAL = {
-    "color": colour(WHITE, "global flare colour"),
+    "color": color(WHITE, "global flare colour"),
     "scale": number(1.0, 0.0, 100.0, "global scale", ui=(0.0, 5.0)),
     "intensity": number(1.0, 0.0, 10000.0, "global intensity", ui=(0.0, 5.0)),
     "detect_borders": flag(1, "fade the flare when the light leaves the frame"),

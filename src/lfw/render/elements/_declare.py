@@ -103,7 +103,7 @@ def choice(default: int, labels: tuple[str, ...], doc: str, *, needs=()) -> Prop
     return Prop("enum", int(default), 0, len(labels) - 1, doc, "", None, tuple(labels), needs)
 
 
-def colour(default, doc: str, *, needs=()) -> Prop:
+def color(default, doc: str, *, needs=()) -> Prop:
     """A linear RGB(A) colour, 0..1 per channel."""
     return Prop("color", tuple(float(c) for c in default), doc=doc, needs=needs)
 
@@ -123,7 +123,7 @@ CURVES = ("linear", "stepped", "smooth", "smoother")  # labels of lfw.render.con
 # Shared properties, grouped by the helper in lfw.render.context that reads them;
 # an element's HONOURS lists the groups (and single names) it really uses.
 GAIN = ("intensity", "proximity_trigger", "proximity_intensity")                # element_gain
-COLOURED = ("color", "use_global_color")                                      # element_color
+COLORED = ("color", "use_global_color")                                      # element_color
 PLACED = ("position", "location_x", "location_y", "lock_x", "lock_y")         # element_center
 TURNED = ("rotation", "track_target")                                         # element_rotation
 SIZED = ("scale_x", "scale_y")                                                # element_scale

@@ -20,10 +20,10 @@ LAMP = {
 
 @lru_cache(maxsize=64)
 def _spectrum_rgb(lamp: str, temperature: float) -> tuple[float, float, float]:
-    from lfw.optics.cie import band_colours, blackbody
+    from lfw.optics.cie import band_colors, blackbody
     wl = np.arange(380.0, 781.0, 5.0)
     spectrum = lamp if temperature <= 0 else (lambda w: blackbody(w, temperature))
-    rgb = band_colours(wl, spectrum).sum(axis=0).astype(np.float64)
+    rgb = band_colors(wl, spectrum).sum(axis=0).astype(np.float64)
     rgb = np.maximum(rgb, 0.0)
     return tuple(float(c) for c in rgb / max(float(rgb.max()), 1e-30))
 

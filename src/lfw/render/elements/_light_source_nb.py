@@ -26,7 +26,7 @@ def elliptic_radius(xs, ys, cx, cy, unit, c, s, sx, sy, out):
 elliptic_radius = njit(elliptic_radius)
 
 
-def lamp_add(pixels, r, rn, reach, inner_end, inner_span, outer, white, colour, coloured):
+def lamp_add(pixels, r, rn, reach, inner_end, inner_span, outer, white, color, colored):
     """LIGHT_SOURCE's profile added into ``pixels`` (float32, the order of
     ``light_source.profiles``, ``_inner_weight`` and two ``add_rgb``): core =
     1 / (1 + rn^2) and halo = 1 / (1 + rn) windowed by (1 - (r / reach)^2)^2,
@@ -54,11 +54,11 @@ def lamp_add(pixels, r, rn, reach, inner_end, inner_span, outer, white, colour, 
             for ch in range(3):
                 if white[ch] != 0:
                     prow[j, ch] += cw * white[ch]
-            if coloured:
+            if colored:
                 hw = halo * w
                 for ch in range(3):
-                    if colour[ch] != 0:
-                        prow[j, ch] += hw * colour[ch]
+                    if color[ch] != 0:
+                        prow[j, ch] += hw * color[ch]
 
 
 lamp_add = njit(lamp_add)

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lfw.render.context import placement, element_color, element_rotation, shape_curve
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, number
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, PROFILE, SIZED, TURNED, number
 from lfw.render.elements._grid import Placed, box_fields, offsets_px, placed_region, rotate
 from lfw.render.elements._spectrum import SPECTRUM, Tinted, add_tinted, spectrum_tint
 
@@ -30,7 +30,7 @@ PROPERTIES = {
     "caustic_thikness": number(0.1, 0.0, 1.0, "line width, fraction of the radius"),
     **SPECTRUM,
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + PROFILE
 DEFAULTS = {"scale_x": 0.05, "scale_y": 0.05, "position": 2.0}
 NOTES = {"scale_x": {"doc": "radius in x"}, "scale_y": {"doc": "radius in y"},
          "light_falloff": {"doc": "power of the fade across the line"}}

@@ -24,7 +24,7 @@ import numpy as np
 
 from lfw.color.srgb import luminance
 from lfw.render.context import placement, element_color, element_rotation
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._lamp import LAMP, LAMPS
 from lfw.render.protocol import Backend, Surface
 
@@ -48,7 +48,7 @@ PROPERTIES = {
     "source_size": number(0.0, 0.0, 5.0, "diameter of the light's disc; washes out Airy rings and speckle "
                                          "(0 = a point)", unit="units", ui=(0.0, 1.0)),
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED
 DEFAULTS = {"scale_x": 4.0, "scale_y": 4.0, "intensity": 400.0}
 NOTES = {"scale_x": {"doc": "PSF grid half width at f/8"}, "scale_y": {"doc": "PSF grid half height at f/8"},
          "intensity": {"doc": "peak of the core (linear light)", "ui": (0.0, 1000.0)},

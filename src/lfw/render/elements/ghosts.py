@@ -36,7 +36,7 @@ from lfw.render.context import (
     axis_point, element_color, element_gain, element_rotation, element_scale, reduce_angle,
 )
 from lfw.render.elements._declare import (
-    COLOURED, GAIN, PLACED, SIZED, TURNED, choice, colour, integer, number, offset, seed, texture,
+    COLORED, GAIN, PLACED, SIZED, TURNED, choice, color, integer, number, offset, seed, texture,
 )
 from lfw.render.sprite import SpriteLayout, draw_sprite, sprite_layout
 
@@ -52,8 +52,8 @@ PROPERTIES = {
     "ghosts_random_y": offset(0.0, "random y jitter", ui=(0.0, 2.0)),
     "ghosts_random_loc_seed": seed("seed of the position jitter", needs={"ghosts_random_distance": 0.5}),
     "ghosts_random_col_seed": seed("seed of each ghost's place on the colour ramp", needs=_RAMP),
-    "ghosts_color_a": colour((0.02, 0.98, 0.115, 1.0), "colour ramp start (with use_global_color < 1)", needs=_RAMP),
-    "ghosts_color_b": colour((0.002, 0.192, 1.0, 1.0), "colour ramp end (with use_global_color < 1)", needs=_RAMP),
+    "ghosts_color_a": color((0.02, 0.98, 0.115, 1.0), "colour ramp start (with use_global_color < 1)", needs=_RAMP),
+    "ghosts_color_b": color((0.002, 0.192, 1.0, 1.0), "colour ramp end (with use_global_color < 1)", needs=_RAMP),
     "ghosts_softness": number(0.0, 0.0, 1.0, "edge feather, fraction of the ghost's radius; up to the texture's own "
                                              "(smt1 0.18, smt2 0.5) = the texture's edge",
                               needs={"image": "Poly_circle_smt0.png"}),
@@ -71,7 +71,7 @@ PROPERTIES = {
     "random_scale": number(0.0, 0.0, 1.0, "random size of each ghost (0 all equal .. 1)"),
     "random_scale_seed": seed("seed of the random sizes", needs={"random_scale": 0.5}),
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED
 DEFAULTS = {"scale_x": 0.15, "scale_y": 0.15, "position": 1.25, "intensity": 0.1}
 NOTES = {"rotation": {"needs": _POLYGON}, "track_target": {"needs": _POLYGON},
          "position": {"doc": "axis position of the first ghost"}}

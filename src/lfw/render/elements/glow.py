@@ -15,11 +15,11 @@ import numpy as np
 from lfw.render.context import (
     placement, element_color, element_rotation, shape_curve,
 )
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, PROFILE, SIZED, TURNED
 from lfw.render.elements._grid import Placed, add_rgb, offsets_px, placed_region, rotate
 
 PROPERTIES = {}
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + PROFILE
 DEFAULTS = {"light_falloff": 2.0}
 NOTES = {"rotation": {"needs": {"scale_y": 0.5}}, "track_target": {"needs": {"scale_y": 0.5}}}
 

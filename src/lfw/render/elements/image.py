@@ -20,7 +20,7 @@ from functools import lru_cache
 import numpy as np
 
 from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number, texture
 from lfw.render.elements._grid import offsets_px
 from lfw.render.protocol import Backend, Surface
 from lfw.render.sprite import Textured, warp_texture
@@ -34,7 +34,7 @@ PROPERTIES = {
                             ui=(0.0, 10.0)),
     "feather": number(1.0, 0.0, 100.0, "edge blur, percent of the texture width", ui=(0.0, 10.0)),
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED
 DEFAULTS = {"scale_x": 0.5, "scale_y": 0.5}
 NOTES = {"rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL}}
 

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lfw.render.context import placement, element_color, element_rotation, shape_curve
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, integer, number
 from lfw.render.elements._grid import COMPLETION, Placed, arc_mask, box_fields, offsets_px, placed_region, rotate
 from lfw.render.elements._spectrum import SPECTRUM, Tinted, add_tinted, spectrum_tint
 
@@ -46,7 +46,7 @@ PROPERTIES = {
     **SPECTRUM,
     **COMPLETION,
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("interpolation",)
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + ("interpolation",)
 DEFAULTS = {"scale_x": 0.15, "scale_y": 0.15, "position": 1.3, "intensity": 0.1}
 NOTES = {"scale_x": {"doc": "circumradius in x"}, "scale_y": {"doc": "circumradius in y"},
          "interpolation": {"doc": "curve of the soft edge"}}

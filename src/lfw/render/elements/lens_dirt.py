@@ -22,7 +22,7 @@ from lfw.render.context import (
     element_center, element_color, element_gain, element_rotation, element_scale, shape_curve,
 )
 from lfw.render.elements._grid import rotate
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number, texture
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number, texture
 from lfw.render.levels import LEVELS, Region
 from lfw.render.protocol import Backend, Surface
 
@@ -33,7 +33,7 @@ PROPERTIES = {
                         ui=(0.0, 10.0)),
     "mask_feather": number(5.0, 0.0, 100.0, "soft fade beyond mask_size", unit="units", ui=(0.0, 20.0)),
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("interpolation",)
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + ("interpolation",)
 NOTES = {"scale_x": {"doc": "stretch of the mask in x"}, "scale_y": {"doc": "stretch of the mask in y"},
          "rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL},
          "interpolation": {"doc": "curve of the mask's fade (0 = smooth here)"}}

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lfw.render.context import element_color, element_gain
-from lfw.render.elements._declare import COLOURED, GAIN, choice, integer, lens, number, seed
+from lfw.render.elements._declare import COLORED, GAIN, choice, integer, lens, number, seed
 from lfw.render.sprite import SpriteLayout, draw_sprite, sprite_layout
 
 PROPERTIES = {
@@ -57,7 +57,7 @@ PROPERTIES = {
     "ghost_max_radius": number(40.0, 0.0, 100.0, "ghosts fade out from half this radius to it", unit="units",
                                probe=2.0),
 }
-HONOURS = GAIN + COLOURED + ("rotation", "scale_x")
+HONOURS = GAIN + COLORED + ("rotation", "scale_x")
 DEFAULTS = {"intensity": 1.0, "use_global_color": 1.0}
 NOTES = {"scale_x": {"doc": "size of every ghost (1 = the lens's)"}, "rotation": {"doc": "turns every ghost"}}
 
@@ -86,9 +86,9 @@ def lens_layout(el: dict, frame, light_px):
                            coating_design_nm=el["coating_design_nm"],
                            coating="multi" if el["coating_layers"] else "single",
                            coating_spread_nm=el["coating_spread_nm"], coating_seed=el["coating_seed"])
-    centres = sensor_mm_to_pixel(layout.centres, frame.width, frame.height, sensor)
+    centers = sensor_mm_to_pixel(layout.centers, frame.width, frame.height, sensor)
     radii = layout.radii * (frame.width / sensor)
-    return layout, centres, radii
+    return layout, centers, radii
 
 
 def ghost_softness(el: dict, r_units: float) -> float:
@@ -107,11 +107,11 @@ def size_fade(el: dict, r_units: np.ndarray) -> np.ndarray:
 CHANNEL_SAMPLES = {0: ((0.5, 0.5), (0.5, 1.0)), 1: ((0.5, 0.25), (0.5, -0.25)), 2: ((0.5, 0.5), (0.5, 1.0))}
 
 
-def _sub_image(centres, radii, ch: int, t: float):
+def _sub_image(centers, radii, ch: int, t: float):
     """Centre (px) and radius part of the way from the green image to channel ``ch``'s (green: t < 0 towards blue)."""
     other = ch if ch != 1 else (0 if t > 0 else 2)
     t = abs(t)
-    c = centres[1] * (1 - t) + centres[other] * t
+    c = centers[1] * (1 - t) + centers[other] * t
     r = radii[1] * (1 - t) + radii[other] * t
     return (float(c[0]), float(c[1])), float(r)
 
@@ -129,7 +129,7 @@ def layout(el: dict, ctx) -> LensGhostsLayout | None:
     if gain <= 0:
         return None
     frame = ctx.frame
-    layout, centres, radii = lens_layout(el, frame, ctx.light_px)
+    layout, centers, radii = lens_layout(el, frame, ctx.light_px)
     unit = frame.unit
     texture = ghost_texture(el["aperture_blades"], el["aperture_roundness"])
     tint = element_color(el, ctx)
@@ -149,11 +149,11 @@ def layout(el: dict, ctx) -> LensGhostsLayout | None:
             continue
         rotation = el["rotation"] + (math.pi if layout.flipped[g, 1 % n_wl] else 0.0)
         soft = ghost_softness(el, float(r_units.mean()))
-        spread = np.ptp(centres[g, :n_wl], axis=0).max() + np.ptp(radii[g, :n_wl])
+        spread = np.ptp(centers[g, :n_wl], axis=0).max() + np.ptp(radii[g, :n_wl])
         if keep.all() and spread < max(0.75, 0.02 * float(radii[g, :n_wl].mean())):  # colours coincide: one sprite
             rgb = np.zeros(3, np.float32)
             rgb[:n_wl] = values
-            cx, cy = centres[g, 1 % n_wl]
+            cx, cy = centers[g, 1 % n_wl]
             add((float(cx), float(cy)), float(r_units.mean()), rotation, rgb, soft)
             continue
         if el["edge_softness"] > 0:  # an edge at least as wide as the colour split, so the colours blend
@@ -162,11 +162,11 @@ def layout(el: dict, ctx) -> LensGhostsLayout | None:
             for ch in np.flatnonzero(keep):
                 rgb = np.zeros(3, np.float32)
                 rgb[ch] = values[ch]
-                add(tuple(map(float, centres[g, ch])), float(r_units[ch]), rotation, rgb, soft)
+                add(tuple(map(float, centers[g, ch])), float(r_units[ch]), rotation, rgb, soft)
             continue
         for ch in np.flatnonzero(keep & (values > 0)):
             for weight, t in CHANNEL_SAMPLES[ch]:
-                c, r = _sub_image(centres[g], r_units, ch, t)
+                c, r = _sub_image(centers[g], r_units, ch, t)
                 rgb = np.zeros(3, np.float32)
                 rgb[ch] = values[ch] * weight
                 add(c, r, rotation, rgb, soft)

@@ -28,7 +28,7 @@ import numpy as np
 from lfw import jit
 from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._grid import Placed, add_rgb, box_region, offsets_px, rotate
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 
 _OVAL = {"scale_y": 0.015}  # a round disc does not show its rotation
@@ -37,7 +37,7 @@ PROPERTIES = {
     "bloom": number(1.0, 0.0, 100.0, "brightness of the coloured bloom around the white core (fraction of the "
                                      "core's peak)", ui=(0.0, 5.0)),
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("light_falloff",)
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + ("light_falloff",)
 DEFAULTS = {"scale_x": 0.03, "scale_y": 0.03, "intensity": 30.0, "light_falloff": 3.0}
 NOTES = {"scale_x": {"doc": "radius of the source disc in x (its angular size)"},
          "scale_y": {"doc": "radius of the source disc in y"},
@@ -79,11 +79,11 @@ def _draw(region, lay, part) -> None:
     if region.empty:
         return
     if lamp_draw(region, lay.center, lay.unit, lay.radii[0], lay.radii[1], lay.rotation, lay.falloff,
-                 reach(lay.falloff), INNER, lay.white, lay.colour, part == "outer"):
+                 reach(lay.falloff), INNER, lay.white, lay.color, part == "outer"):
         return  # compiled: the same float32 operations as profile() and add_rgb, in one pass
     core, halo = profile(lay, *offsets_px(region, lay.center), part)
     add_rgb(region, core, lay.white)
-    add_rgb(region, halo, lay.colour)
+    add_rgb(region, halo, lay.color)
 
 
 def profile(lay, dx: np.ndarray, dy: np.ndarray, part: str = "all") -> tuple[np.ndarray, np.ndarray]:
@@ -111,7 +111,7 @@ class LightSourceLayout(Placed):
     reach: float                      # the drawn box, in disc radii
     falloff: float                    # power n of the bloom tail
     white: np.ndarray                 # the core's linear gain, float32 (3,)
-    colour: np.ndarray                # the bloom's linear gain x colour x lamp, float32 (3,); zeros: no bloom
+    color: np.ndarray                # the bloom's linear gain x colour x lamp, float32 (3,); zeros: no bloom
 
 
 def layout(el: dict, ctx) -> LightSourceLayout | None:
@@ -124,11 +124,11 @@ def layout(el: dict, ctx) -> LightSourceLayout | None:
     c, s = math.cos(rotation), math.sin(rotation)
     half_w = math.hypot(sx * c, sy * s) * unit
     half_h = math.hypot(sx * s, sy * c) * unit
-    colour = (element_color(el, ctx) * lamp_rgb(el) * np.float32(gain * el["bloom"]) if el["bloom"] > 0
+    color = (element_color(el, ctx) * lamp_rgb(el) * np.float32(gain * el["bloom"]) if el["bloom"] > 0
               else np.zeros(3, np.float32))
     return LightSourceLayout(center=center, half_extent=(half_w, half_h), reach=extent,
                              feature_px=min(sx, sy) * unit * INNER[0], unit=unit, radii=(sx, sy), rotation=rotation,
-                             falloff=el["light_falloff"], white=np.full(3, gain, np.float32), colour=colour)
+                             falloff=el["light_falloff"], white=np.full(3, gain, np.float32), color=color)
 
 
 def draw(lay: LightSourceLayout, canvas) -> None:
@@ -146,7 +146,7 @@ def _load():
 
 
 def lamp_draw(region, center_px, unit: float, sx: float, sy: float, rotation: float, falloff: float,
-              reach: float, inner: tuple[float, float], white, colour, outer: bool) -> bool:
+              reach: float, inner: tuple[float, float], white, color, outer: bool) -> bool:
     """LIGHT_SOURCE's disc and bloom added into ``region`` by the compiled kernels
     (:func:`_draw` is the NumPy twin: the same float32 operations in the
     same order, and the same NumPy ``r ** n``, so the same bytes); False, with
@@ -161,9 +161,9 @@ def lamp_draw(region, center_px, unit: float, sx: float, sy: float, rotation: fl
                       f32(math.sin(rotation)), f32(sx), f32(sy), r)
     with np.errstate(over="ignore"):  # r^n -> inf far out (steep falloffs): the profile is 0 there
         rn = r ** f32(max(falloff, 0.5))
-    coloured = colour is not None
+    colored = color is not None
     k.lamp_add(region.pixels, r, rn, f32(reach), f32(inner[1]), f32(inner[1] - inner[0]), bool(outer),
-               np.asarray(white, np.float32), np.asarray(colour if coloured else (0, 0, 0), np.float32), coloured)
+               np.asarray(white, np.float32), np.asarray(color if colored else (0, 0, 0), np.float32), colored)
     return True
 
 

@@ -20,7 +20,7 @@ from lfw.noise import cell_noise
 from lfw.render.context import (
     element_center, element_color, element_gain, element_rotation, element_scale, shape_curve,
 )
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._grid import COMPLETION, Placed, arc_mask, box_fields, offsets_px, placed_region, rotate
 from lfw.render.elements._spectrum import SPECTRUM, Tinted, add_tinted, spectrum_tint
 
@@ -39,7 +39,7 @@ PROPERTIES = {
     "use_spectrum": replace(SPECTRUM["use_spectrum"], default=1.0),
     **COMPLETION,
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + PROFILE
 DEFAULTS = {"scale_x": 0.3, "scale_y": 0.3}
 NOTES = {"scale_x": {"doc": "radius in x"}, "scale_y": {"doc": "radius in y"}}
 

@@ -37,7 +37,7 @@ import numpy as np
 
 from lfw.noise import cell_noise
 from lfw.render.context import element_color, element_rotation, placement
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 from lfw.render.protocol import Surface
 
@@ -58,7 +58,7 @@ PROPERTIES = {
     "streak_irregularity": number(0.0, 0.0, 1.0, "random brightness variation along each streak (fraction; the "
                                                  "width varies half as much)"),
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("light_falloff",)
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + ("light_falloff",)
 DEFAULTS = {"scale_x": 6.0, "scale_y": 0.015, "intensity": 1.0, "light_falloff": 1.0}
 NOTES = {"scale_x": {"doc": "half length of a streak"}, "scale_y": {"doc": "half width far from the light"},
          "light_falloff": {"doc": "power of the fade along the streak"},
@@ -153,16 +153,16 @@ def bands(cx: float, cy: float, angle: float, half_u: float, half_v: float, fact
     along_c, across_s = (c, s) if horizontal else (s, c)
     slope = across_s / along_c  # screen offset across per pixel along the main axis
     thick = half_v / abs(along_c)  # the strip's half thickness measured across the main axis
-    centre_main, centre_cross = (cx, cy) if horizontal else (cy, cx)
+    center_main, center_cross = (cx, cy) if horizontal else (cy, cx)
     reach = half_u * abs(along_c) + half_v * abs(across_s)
-    lo = math.floor((centre_main - reach) / factor) * factor
-    hi = math.ceil((centre_main + reach) / factor) * factor
+    lo = math.floor((center_main - reach) / factor) * factor
+    hi = math.ceil((center_main + reach) / factor) * factor
     step = max(factor, int(math.ceil(max(64.0, 4 * half_v) / factor)) * factor)
     boxes = []
     for m0 in range(int(lo), int(hi), step):
         m1 = min(m0 + step, int(hi))
         # direction (c, -s) on screen: the cross coordinate moves by -slope per unit along
-        k0, k1 = centre_cross - (m0 - centre_main) * slope, centre_cross - (m1 - centre_main) * slope
+        k0, k1 = center_cross - (m0 - center_main) * slope, center_cross - (m1 - center_main) * slope
         q0, q1 = min(k0, k1) - thick - factor, max(k0, k1) + thick + factor
         boxes.append((m0, q0, m1, q1) if horizontal else (q0, m0, q1, m1))
     return boxes

@@ -20,7 +20,7 @@ from lfw.noise import cell_noise
 from lfw.render.context import (
     element_center, element_color, element_gain, element_rotation, element_scale, shape_curve,
 )
-from lfw.render.elements._declare import COLOURED, CURVES, GAIN, PLACED, PROFILE, TURNED, choice, integer, number, seed
+from lfw.render.elements._declare import COLORED, CURVES, GAIN, PLACED, PROFILE, TURNED, choice, integer, number, seed
 from lfw.render.elements._grid import COMPLETION, add_rgb, arc_mask, box_region, offsets_px
 
 PROPERTIES = {
@@ -33,7 +33,7 @@ PROPERTIES = {
     "interpolation2": choice(0, CURVES, "ray profile curve across a ray"),
     **COMPLETION,
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + ("scale_x",) + PROFILE
+HONOURS = GAIN + COLORED + PLACED + TURNED + ("scale_x",) + PROFILE
 NOTES = {"scale_x": {"doc": "ray length"}}
 
 LAYER_GAINS = (1.0, 0.5)

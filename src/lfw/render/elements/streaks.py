@@ -23,7 +23,7 @@ from lfw.noise import cell_noise
 from lfw.render.context import (
     gain_and_scale, element_center, element_color, element_rotation, shape_curve,
 )
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._grid import add_rgb, box_region, offsets_px
 from lfw.render.protocol import Backend
 
@@ -34,7 +34,7 @@ PROPERTIES = {
     "random_scale": number(0.0, 0.0, 1.0, "random length of each streak (0 all equal .. 1)"),
     "random_scale_seed": seed("seed of the random lengths", needs={"random_scale": 0.5}),
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + PROFILE
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + PROFILE
 DEFAULTS = {"scale_x": 8.0, "scale_y": 0.4, "light_falloff": 2.0}
 NOTES = {"scale_x": {"doc": "ray length"}, "scale_y": {"doc": "ray width (relative to scale_x)"},
          "interpolation": {"doc": "curve of the ray's end fade (0 = smooth here)", "needs": {"scale_x": 2.0}}}

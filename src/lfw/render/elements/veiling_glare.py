@@ -19,7 +19,7 @@ import numpy as np
 
 from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._grid import offsets_px, rotate
-from lfw.render.elements._declare import COLOURED, GAIN, PLACED, SIZED, TURNED, number
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 
 _OVAL = {"scale_y": 0.1}  # a round glare does not show its rotation
@@ -27,7 +27,7 @@ PROPERTIES = {
     **LAMP,
     "chromatic_spread": number(0.1, 0.0, 0.9, "red tail wider, blue narrower: knee radius x (1 +/- spread)"),
 }
-HONOURS = GAIN + COLOURED + PLACED + TURNED + SIZED + ("light_falloff",)
+HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + ("light_falloff",)
 DEFAULTS = {"scale_x": 0.2, "scale_y": 0.2, "intensity": 1.0, "light_falloff": 2.5}
 NOTES = {"scale_x": {"doc": "knee radius r0 in x"}, "scale_y": {"doc": "knee radius r0 in y"},
          "light_falloff": {"doc": "power n of the tail (real lenses 2-3)"},

@@ -1,4 +1,5 @@
-"""``flare7k``: a Flare7K++ flare library, 8-bit sRGB PNGs on black.
+"""``flare7k``: a Flare7K++ flare library, 8-bit PNGs on black (sRGB, or with
+``--transfer gamma2.2`` the 2.2 power law the Flare7K++ loader decodes with).
 
 ``Scattering_Flare/Compound_Flare/<name>`` (source + scattering),
 ``Scattering_Flare/Light_Source/<name>`` (source alone) and
@@ -8,7 +9,7 @@ default, as the Flare7K++ loader expects (it crops around the light).
 """
 from __future__ import annotations
 
-from lfw.color.encode import encode_srgb8
+from lfw.color.transfer import TRANSFERS, encode8
 from lfw.dataset.layouts._base import Layout, image_payload
 from lfw.pipeline import RenderRequest
 
@@ -24,6 +25,7 @@ class Flare7k(Layout):
     formats = ("png",)
     from_folder = False
     folders = tuple(FLARE7K_FOLDERS.values())
+    transfers = TRANSFERS
 
     def layered(self, options):
         return True
@@ -35,11 +37,17 @@ class Flare7k(Layout):
         return {role: f"{folder}/{out_name}" for role, folder in FLARE7K_FOLDERS.items()}
 
     def payloads(self, rendered, options, files):
-        layers, level = rendered.out.layers, options.png_level
-        return {"input": image_payload(lambda: encode_srgb8(layers["source"] + layers["scattering"]), ".png",
+        layers, level, curve = rendered.out.layers, options.png_level, options.transfer
+        return {"input": image_payload(lambda: encode8(layers["source"] + layers["scattering"], curve), ".png",
                                        png_level=level),
-                "light": image_payload(lambda: encode_srgb8(layers["source"]), ".png", png_level=level),
-                "reflect": image_payload(lambda: encode_srgb8(layers["reflective"]), ".png", png_level=level)}
+                "light": image_payload(lambda: encode8(layers["source"], curve), ".png", png_level=level),
+                "reflect": image_payload(lambda: encode8(layers["reflective"], curve), ".png", png_level=level)}
+
+    def log_fields(self, options):
+        return {} if options.transfer == self.transfers[0] else {"transfer": options.transfer}
+
+    def fingerprint(self, options):
+        return {"layout": self.name, "transfer": options.transfer}
 
 
 LAYOUT = Flare7k()

@@ -11,7 +11,7 @@ so the same bad value reads the same everywhere.
 
 ``origin``: ``random`` (uniform over the frame enlarged by ``outside_image``
 percent, the paper), ``auto`` (the source's own lamps), ``center`` (light 0
-within :data:`lfw.origins.CENTRE_JITTER` of the frame size of the centre;
+within :data:`lfw.origins.CENTER_JITTER` of the frame size of the centre;
 ``centre`` is accepted for it), or ``X,Y`` / ``(x, y)`` pixels (column, row).
 """
 from __future__ import annotations

@@ -16,11 +16,11 @@ def random_origin(rng: np.random.Generator, width: int, height: int, outside_per
 
 
 #: ``centre`` origins lie within this fraction of the frame size of its centre
-CENTRE_JITTER = 0.1
+CENTER_JITTER = 0.1
 
 
-def centre_origin(rng: np.random.Generator, width: int, height: int,
-                  jitter: float = CENTRE_JITTER) -> tuple[float, float]:
+def center_origin(rng: np.random.Generator, width: int, height: int,
+                  jitter: float = CENTER_JITTER) -> tuple[float, float]:
     """Light position (continuous px) uniform within ``jitter`` x the frame size of its centre.
 
     Flare7K++-style flare libraries keep the light near the centre (the loader

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lfw.options import FlareOptions
-from lfw.origins import centre_origin, random_origin
+from lfw.origins import center_origin, random_origin
 from lfw.sensor import Sensor
 from lfw.spec import FlareSpec, FlareTemplate, sample_seed, sample_spec
 from lfw.streams import stream
@@ -160,7 +160,7 @@ def plan_light_sources(seed: int, options: FlareOptions, width: int, height: int
         if j < len(placed):
             origin, lamp = placed[j]
         elif j == 0 and mode == "center":
-            origin, lamp = centre_origin(stream("origin", ls), width, height), None
+            origin, lamp = center_origin(stream("origin", ls), width, height), None
         else:
             rng = stream("origin", ls)
             origin, lamp = random_origin(rng, width, height, options.outside_image), None

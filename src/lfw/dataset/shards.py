@@ -125,7 +125,6 @@ def write_shard(template, shard: Shard, options, size=None) -> ShardResult:
 
 def shard_records(path: Path) -> list[dict]:
     """The sample records (``<key>.json`` members) of a shard, in order."""
-    records = []
     with tarfile.open(path) as tar:
         return [json.loads(_member_bytes(tar, m)) for m in tar if m.name.endswith(".json")]
 

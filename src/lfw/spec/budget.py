@@ -114,10 +114,12 @@ def _texture_bytes(template) -> int:
                 if not isinstance(name, str) or is_builtin_texture(name) or name in seen:
                     continue
                 path = resolve_texture_path(name, template.base_dir)
-                try:
-                    with open(path, "rb") as f:
-                        size = image_size(f.read(1 << 16))
-                except (OSError, TypeError):
-                    size = None
+                size = None
+                if path is not None:  # no such file: validation names it
+                    try:
+                        with open(path, "rb") as f:
+                            size = image_size(f.read(1 << 16))
+                    except (OSError, TypeError):
+                        size = None
                 seen[name] = size[0] * size[1] * 16 if size else 0
     return sum(seen.values())

@@ -119,9 +119,9 @@ def _resolved(table: dict, key: tuple, base_dir) -> str | None:
     return table[key]
 
 
-def _path_values(template: FlareTemplate) -> set:
+def _path_values(template: FlareTemplate) -> set[tuple[str, str]]:
     """(kind, string) of every texture / lens value an element of ``template`` may take."""
-    out = set()
+    out: set[tuple[str, str]] = set()
     for element in template.elements:
         props = element_props(element.type)
         for name, value in element.values.items():

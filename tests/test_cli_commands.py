@@ -201,13 +201,13 @@ def test_an_origin_whose_flare_fades_out_warns_that_images_have_no_flare(tmp_pat
     assert "lies outside" not in capsys.readouterr().err
 
 
-def test_convert_writes_the_shortest_decimal_of_each_float32_value(tmp_path):
+def test_convert_short_writes_the_shortest_decimal_of_each_float32_value(tmp_path):
     import re
 
     import numpy as np
     from lfw.spec import load_spec, template_to_json
     out = tmp_path / "delta.json"
-    assert main(["convert", "-lf", "lf_delta", "-o", str(out)]) == 0
+    assert main(["convert", "-lf", "lf_delta", "-o", str(out), "--short"]) == 0
     text = out.read_text()
     assert "0.4000000059604645" not in text and '"scale_y": 0.4,' in text
     assert not re.search(r"\d\.\d{10,}", text), "float32 noise left in the file"  # float32: <= 9 digits
@@ -225,3 +225,9 @@ def test_convert_writes_the_shortest_decimal_of_each_float32_value(tmp_path):
     after = list(floats(json.loads(text)))
     assert len(before) == len(after)
     assert all(np.float32(a) == np.float32(b) for a, b in zip(before, after))  # the add-on's float32 values
+
+
+def test_convert_keeps_every_number_exactly_so_a_reload_renders_the_same_bytes(tmp_path):
+    out = tmp_path / "delta.json"
+    assert main(["convert", "-lf", "lf_delta", "-o", str(out)]) == 0
+    assert "0.4000000059604645" in out.read_text()  # the add-on's float32, as the paper's file has it

@@ -4,6 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from lfw.cli.common import (UsageError, add_pixel_limit_option, add_size_options, add_spec_option, check_budget,
+                            check_size,
                             load_template, positive_int, warn_if_faded_out)
 from lfw.color.composite import MODES
 
@@ -48,6 +49,9 @@ def register(sub) -> None:
     add_spec_option(p, required=True)
     p.add_argument("-o", "--output", required=True, help="output JSON file")
     p.add_argument("--legacy", action="store_true", help="write the paper's list form")
+    p.add_argument("--short", action="store_true",
+                   help="write the add-on's float32 numbers in their shortest spelling (0.4, not "
+                        "0.4000000059604645); the reloaded values then differ below float32 precision")
     p.set_defaults(func=run_convert)
 
     p = sub.add_parser("validate", help="check a spec, report its problems and its estimated cost")
@@ -85,6 +89,7 @@ def run_render(args) -> int:
     background = read_rgb8(args.ref_image) if args.ref_image else None
     w, h = (background.shape[1], background.shape[0]) if background is not None else (args.res_x, args.res_y)
     _check_output_suffix(args.output)
+    check_size(w, h)
     check_budget(template, w, h)
     origin = parse_origin(args.origin) if args.origin else Frame(w, h).to_px(2.0, 2.0)
     warn_if_faded_out(template, origin, w, h, "--origin")
@@ -189,7 +194,7 @@ def run_presets(args) -> int:
 def run_convert(args) -> int:
     from lfw.spec import save_spec
     template = load_template(args.lf_params, args.strict)
-    save_spec(template, args.output, legacy=args.legacy)
+    save_spec(template, args.output, legacy=args.legacy, short=args.short)
     print(f"wrote {args.output} ({'legacy list' if args.legacy else 'object'} form)")
     return 0
 

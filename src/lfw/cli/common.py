@@ -75,6 +75,16 @@ def warn_if_faded_out(template, origin, width: int, height: int, what: str, draw
          "(black on black, the source unchanged otherwise); move the light into the frame or set detect_borders to 0")
 
 
+def check_size(width: int, height: int) -> None:
+    """UsageError when an image of ``width`` x ``height`` to make is over the pixel limit
+    (before anything is estimated or written)."""
+    from lfw.io.limits import OutputTooLarge, check_output_size
+    try:
+        check_output_size(width, height, "the image size (-rx x -ry)")
+    except OutputTooLarge as exc:
+        raise UsageError(str(exc)) from None
+
+
 def check_budget(template, width: int, height: int) -> None:
     """SpecError (exit 2, with the estimate) when one render at ``width`` x ``height`` is over
     the per-spec budget (:mod:`lfw.spec.budget`)."""

@@ -12,6 +12,7 @@ from lfw.cli.common import (
     add_size_options,
     add_spec_option,
     check_budget,
+    check_size,
     info,
     load_template,
     positive_int,
@@ -200,7 +201,7 @@ def parse_options(args, output: Path, folder: Path | None, seed: int):
     except OptionError as exc:
         raise usage_error(exc) from None
     if folder is None and not args.ref_image:
-        _check_size(options.res_x, options.res_y)
+        check_size(options.res_x, options.res_y)
     return options
 
 
@@ -306,15 +307,6 @@ def _warn_renamed(images, samples) -> None:
 def plan_count(count: int, options) -> list:
     from lfw.dataset.plan import plan_black
     return plan_black(count, options)
-
-
-def _check_size(width: int, height: int) -> None:
-    """UsageError when -rx x -ry is over the pixel limit (before anything is written)."""
-    from lfw.io.limits import OutputTooLarge, check_output_size
-    try:
-        check_output_size(width, height, "the image size (-rx x -ry)")
-    except OutputTooLarge as exc:
-        raise UsageError(str(exc)) from None
 
 
 def progress_bar(total: int, initial: int):

@@ -132,10 +132,13 @@ def _legacy_value(value, key, path):
     return to_json(value)
 
 
-def dumps_spec(template: FlareTemplate, *, legacy: bool = False) -> str:
-    """The spec file's text; numbers stored as float32 (the add-on's files) in their
-    shortest spelling: ``0.4``, not ``0.4000000059604645`` (:func:`short_floats`)."""
-    return json.dumps(short_floats(template_to_json(template, legacy=legacy)), indent=2) + "\n"
+def dumps_spec(template: FlareTemplate, *, legacy: bool = False, short: bool = False) -> str:
+    """The spec file's text, every number exactly as loaded (a reload renders the same
+    bytes); ``short``: numbers stored as float32 (the add-on's files) in their shortest
+    spelling, ``0.4`` for ``0.4000000059604645`` (:func:`short_floats`; the values then
+    differ from the loaded ones below float32's precision, and so may the pixels)."""
+    data = template_to_json(template, legacy=legacy)
+    return json.dumps(short_floats(data) if short else data, indent=2) + "\n"
 
 
 def short_floats(data):
@@ -157,7 +160,8 @@ def short_floats(data):
     return data
 
 
-def save_spec(template: FlareTemplate, path: str | os.PathLike, *, legacy: bool = False) -> None:
+def save_spec(template: FlareTemplate, path: str | os.PathLike, *, legacy: bool = False,
+              short: bool = False) -> None:
     """Write a spec atomically (temporary file, then rename)."""
     from lfw.io.images import atomic_write_bytes
-    atomic_write_bytes(Path(path), dumps_spec(template, legacy=legacy).encode("utf-8"))
+    atomic_write_bytes(Path(path), dumps_spec(template, legacy=legacy, short=short).encode("utf-8"))

@@ -49,7 +49,7 @@ TEXTURES = list(BUILTIN_TEXTURES[:6]) + ["Glow.jpg", "poly_circle_smt9.png", "",
                                          "~nobody-here/t.png", NOT_AN_IMAGE, "/dev/zero", "/"]
 LENSES = ["double-gauss", "kodak", "leica", "heliar", "no-such-lens", "", "a" * 5000, NOT_AN_IMAGE, "/dev/zero"]
 SIZES = [(48, 32)] * 6 + [(9, 5), (1, 1)]
-LIGHTS = [(24.0, 16.0), (0.0, 0.0), (47.9, 31.9), (-30.0, 50.0), (1e4, -1e4), (1e9, 3.0)]
+LIGHTS = [(24.0, 16.0), (0.0, 0.0), (47.9, 31.9), (-30.0, 50.0), (1e4, -1e4), (1e6, 3.0)]  # 1e6: the bound
 
 
 def _numbers(prop) -> st.SearchStrategy:

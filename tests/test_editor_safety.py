@@ -149,14 +149,15 @@ def test_a_full_render_queue_answers_busy_at_once_and_state_still_answers(editor
     service = app.state.service
     release = _stuck_renderer(service)  # a runaway render on the render thread
     try:
-        for _ in range(service.slots):
-            service.submit(lambda: None)  # the queue full behind it
+        queued = [service.submit(lambda: None) for _ in range(service.slots)]  # the queue full behind it
         r = client.post("/api/preview", json={"spec": SMALL, "width": 64})
         assert r.status_code == 503 and "busy" in r.json()["problems"][0]["message"]
         assert client.get("/api/state").status_code == 200  # answered while the renderer is stuck
         assert client.get("/api/schema").status_code == 200
     finally:
         release.set()
+    for job in queued:  # the queue drains once the runaway render ends
+        job.result(timeout=30)
     assert client.post("/api/preview", json={"spec": SMALL, "width": 64}).status_code == 200
 
 

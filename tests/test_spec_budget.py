@@ -105,8 +105,17 @@ from lfw.spec.budget import check
 from lfw.spec import parse_spec
 template = parse_spec(json.loads(sys.argv[1]))
 print(check(template, 1920, 1080).peak_bytes)
+render_flare(sample_spec(template, 0), 64, 48, (30.0, 20.0))  # load (or compile) the kernels first
+try:  # then reset the peak (Linux): a cold cache's compiler memory is not the render's
+    with open("/proc/self/clear_refs", "w") as f:
+        f.write("5")
+    def peak_kb():
+        return int(open("/proc/self/status").read().split("VmHWM:")[1].split()[0])
+except OSError:
+    def peak_kb():
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 render_flare(sample_spec(template, 0), 1920, 1080, (700.0, 400.0))
-print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print(peak_kb())
 """
 
 

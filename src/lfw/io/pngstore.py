@@ -29,7 +29,7 @@ from lfw.workspace import Workspace, empty
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
 MAX_BLOCK = 65535  # bytes of data in one stored deflate block
 _IEND = struct.pack(">I", 0) + b"IEND" + struct.pack(">I", zlib.crc32(b"IEND"))
-_COLOUR_TYPE = {1: 0, 3: 2}  # channels -> PNG colour type (grey, truecolour)
+_COLOR_TYPE = {1: 0, 3: 2}  # channels -> PNG colour type (grey, truecolour)
 
 
 @dataclass
@@ -61,7 +61,7 @@ def layout(height: int, width: int, channels: int, dtype, workspace: Workspace |
     buffer is ``workspace``'s array ``name`` (a fresh one without a workspace).
     """
     dtype = np.dtype(dtype)
-    if channels not in _COLOUR_TYPE or dtype not in (np.uint8, np.uint16) or height < 1 or width < 1:
+    if channels not in _COLOR_TYPE or dtype not in (np.uint8, np.uint16) or height < 1 or width < 1:
         raise ValueError(f"cannot lay out a PNG of {height}x{width}x{channels} {dtype}")
     row = 1 + width * channels * dtype.itemsize  # filter byte + pixels
     if row > MAX_BLOCK:
@@ -71,7 +71,7 @@ def layout(height: int, width: int, channels: int, dtype, workspace: Workspace |
     head_size = len(SIGNATURE) + 25 + 8 + 2
     pad = dtype.itemsize == 2 and (head_size + 5 + 1) % 2 == 1  # an empty stored block aligns the rows
     data = 2 + 5 * (n_blocks + pad) + row * height + 4  # zlib header, block headers, rows, Adler-32
-    ihdr = struct.pack(">IIBBBBB", width, height, 8 * dtype.itemsize, _COLOUR_TYPE[channels], 0, 0, 0)
+    ihdr = struct.pack(">IIBBBBB", width, height, 8 * dtype.itemsize, _COLOR_TYPE[channels], 0, 0, 0)
     head = SIGNATURE + chunk(b"IHDR", ihdr) + struct.pack(">I", data) + b"IDAT" + b"\x78\x01"
     if pad:
         head += struct.pack("<BHH", 0, 0, 0xFFFF)

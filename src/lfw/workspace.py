@@ -1,7 +1,7 @@
 """Reusable work arrays, owned by whoever renders many samples and passed down.
 
 A fresh 1080p array costs a page fault every 4 kB the first time it is
-written (several ms for the 12 MB ``--pairs`` flare file); a dataset worker
+written (3,000 faults for the 12 MB ``--pairs`` flare file); a dataset worker
 renders the same sizes again and again. So the worker owns a
 :class:`Workspace` and passes it down (render, passes, file writers); each
 asks it for arrays by name. An array handed out is valid until the same

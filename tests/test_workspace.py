@@ -68,3 +68,16 @@ def test_render_sample_with_a_workspace_writes_the_stored_flare_file_into_it():
 def _sample():
     from lfw.pipeline import draw_sample, load_template
     return draw_sample(load_template("lf_spark"), 3, 96, 64)
+
+
+def test_render_flare_with_a_workspace_gives_the_same_layer_and_a_fresh_array_each_call():
+    from lfw import render_flare
+    spec = sample_spec(load_spec("lf_spark"), 4)
+    ws = Workspace()
+    plain = render_flare(spec, 96, 64, (70.0, 20.0))
+    first = render_flare(spec, 96, 64, (70.0, 20.0), workspace=ws)
+    second = render_flare(spec, 96, 64, (30.0, 40.0), workspace=ws)
+    assert first.tobytes() == plain.tobytes()
+    assert not np.shares_memory(first, second)  # the result is never a work array
+    assert first.tobytes() == plain.tobytes()  # rendering again did not touch the first result
+    assert ws.names()  # the pass's work arrays were taken from the workspace

@@ -16,7 +16,8 @@ from lfw.render.protocol import ConcreteSpec
 from lfw.workspace import Workspace
 
 
-def render_flare(spec: ConcreteSpec, width: int, height: int, light_px: tuple[float, float]) -> np.ndarray:
+def render_flare(spec: ConcreteSpec, width: int, height: int, light_px: tuple[float, float], *,
+                 workspace: Workspace | None = None) -> np.ndarray:
     """Render one flare.
 
     Parameters
@@ -25,17 +26,22 @@ def render_flare(spec: ConcreteSpec, width: int, height: int, light_px: tuple[fl
     width, height : image size in pixels.
     light_px : light position, continuous pixels (column, row); may lie
         outside the frame.
+    workspace : optional :class:`lfw.workspace.Workspace` for the work arrays
+        of the last pass (a caller rendering many flares of one size keeps one
+        and saves their page faults); the returned layer is always a fresh array.
 
     Returns
     -------
     float32 array (height, width, 3): linear-light HDR flare layer, >= 0.
     """
-    return render_flares([(spec, light_px)], width, height)
+    return render_flares([(spec, light_px)], width, height, workspace=workspace)
 
 
-def render_flares(flares: Sequence[tuple[ConcreteSpec, tuple[float, float]]], width: int, height: int) -> np.ndarray:
-    """Several flares (each a concrete spec and its light position) added together."""
-    out = render_canvas(flares, width, height).result()
+def render_flares(flares: Sequence[tuple[ConcreteSpec, tuple[float, float]]], width: int, height: int, *,
+                  workspace: Workspace | None = None) -> np.ndarray:
+    """Several flares (each a concrete spec and its light position) added together
+    (``workspace``: as for :func:`render_flare`)."""
+    out = render_canvas(flares, width, height, workspace).result()
     if not np.isfinite(out).all():  # finite levels can still overflow when added
         raise SpecError([_non_finite_culprit(flares, Frame(int(width), int(height)))])
     return out

@@ -256,10 +256,11 @@ def test_malformed_spec_files_are_rejected_or_render_finite(text, spec_dir):
     _count(spec_dir / ("malformed_" + outcome))
 
 
+@pytest.mark.slow  # reads what the slow fuzz test above counted
 def test_the_fuzz_both_renders_and_rejects(spec_dir):
     """The generator is not vacuous: many specs render, many are rejected (needs the tests above first)."""
     counts = {p.name: int(p.read_text()) for p in spec_dir.iterdir() if p.name != "spec.json"}
-    if not counts:
+    if "rendered" not in counts and "rejected" not in counts:
         pytest.skip("run with the fuzz tests above")
     assert counts.get("rendered", 0) >= 300 and counts.get("rejected", 0) >= 300, counts
     assert sum(counts.values()) >= 2000, counts

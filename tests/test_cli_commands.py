@@ -231,3 +231,12 @@ def test_convert_keeps_every_number_exactly_so_a_reload_renders_the_same_bytes(t
     out = tmp_path / "delta.json"
     assert main(["convert", "-lf", "lf_delta", "-o", str(out)]) == 0
     assert "0.4000000059604645" in out.read_text()  # the add-on's float32, as the paper's file has it
+
+
+def test_demo_into_an_unwritable_folder_is_one_line_naming_it(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    assert main(["demo", str(blocker / "tour")]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and err.count("\n") == 1
+    assert "cannot write the tour's files into" in err and str(blocker / "tour") in err and "Not a directory" in err

@@ -201,7 +201,11 @@ def run_convert(args) -> int:
 
 def run_demo(args) -> int:
     from lfw.demo import write_demo
-    written = write_demo(Path(args.folder))
+    try:
+        written = write_demo(Path(args.folder))
+    except OSError as exc:
+        raise UsageError(f"cannot write the tour's files into {args.folder}: "
+                         f"{exc.strerror or exc}{f' ({exc.filename})' if exc.filename else ''}") from None
     print(f"wrote {len(written)} file{'s' * (len(written) != 1)} to {args.folder}"
           + (": " + ", ".join(str(p.relative_to(args.folder)) for p in written) if written else " (all there already)"))
     return 0

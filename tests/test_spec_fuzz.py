@@ -259,11 +259,11 @@ def test_malformed_spec_files_are_rejected_or_render_finite(text, spec_dir):
 @pytest.mark.slow  # reads what the slow fuzz test above counted
 def test_the_fuzz_both_renders_and_rejects(spec_dir):
     """The generator is not vacuous: many specs render, many are rejected (needs the tests above first)."""
-    counts = {p.name: int(p.read_text()) for p in spec_dir.iterdir() if p.name != "spec.json"}
+    counts = {p.name: int(p.read_text()) for p in spec_dir.iterdir() if p.suffix != ".json"}
     if "rendered" not in counts and "rejected" not in counts:
         pytest.skip("run with the fuzz tests above")
     assert counts.get("rendered", 0) >= 300 and counts.get("rejected", 0) >= 300, counts
-    assert sum(counts.values()) >= 2000, counts
+    assert sum(counts.values()) >= 2000, counts  # every fuzz test in this module counts its cases
 
 
 def _lfw(*args, cwd) -> subprocess.CompletedProcess:
@@ -307,9 +307,18 @@ BUILTIN_LENS = json.loads((Path(__file__).resolve().parents[1] / "src/lfw/data/l
 
 @st.composite
 def lens_files(draw):
-    """Lens prescriptions: a real one with up to three fields made hostile (huge integers, tiny
-    radii, values at the bounds), or one made up from hostile numbers."""
-    if draw(st.booleans()):
+    """Lens prescriptions: a real one with one or two fields nudged by up to 20 % (these should
+    render), a real one with up to three fields made hostile (huge integers, tiny radii, values at
+    the bounds), or one made up from hostile numbers."""
+    kind = draw(st.sampled_from(["nudged", "hostile", "made-up"]))
+    if kind == "nudged":
+        data = json.loads(json.dumps(BUILTIN_LENS))
+        for _ in range(draw(st.integers(1, 2))):
+            surface = data["surfaces"][draw(st.integers(0, len(data["surfaces"]) - 1))]
+            field = draw(st.sampled_from(["radius", "thickness", "semi_aperture"]))
+            surface[field] = surface[field] * draw(st.floats(0.8, 1.2))
+        return data
+    if kind == "hostile":
         data = json.loads(json.dumps(BUILTIN_LENS))
         for _ in range(draw(st.integers(0, 3))):
             surface = data["surfaces"][draw(st.integers(0, len(data["surfaces"]) - 1))]

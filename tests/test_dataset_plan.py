@@ -64,3 +64,34 @@ def test_stems_are_unique_ignoring_case_and_never_hidden(parts):
     assert len({s.casefold() for s in stems}) == len(stems)
     assert not any(s.startswith(".") or not s for s in stems)
     assert unique_stems(images) == stems
+
+
+def test_black_jpgs_wider_than_jpeg_can_hold_are_refused_before_anything_is_written(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["gen", "-s", "2", "-rx", "70000", "-ry", "4", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "--format" in err and "65500" in err and "70000x4" in err and "png" in err, err
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_a_wide_frame_with_the_light_far_outside_renders_every_sample(tmp_path, capsys):
+    """-oi 1000 on a 300000 px frame draws lights up to 1.5 million px out: they are kept
+    within the renderer's bound (where they cast nothing) instead of stopping the run."""
+    out = tmp_path / "out"
+    assert main(["gen", "-s", "4", "-rx", "300000", "-ry", "2", "-oi", "1000", "--format", "png",
+                 "--seed", "1", "-o", str(out)]) == 0
+    assert sorted(p.name for p in out.glob("lf_*.png")) == [f"lf_000{i}.png" for i in range(4)]
+    lights = [json.loads(line)["lights"] for line in (out / "metadata.jsonl").read_text().splitlines()]
+    assert len(lights) == 4
+
+
+@given(width=st.integers(1, 10 ** 7), height=st.integers(1, 10 ** 7), outside=st.floats(0, 1000), seed=st.integers(0, 99))
+def test_random_origins_stay_within_the_renderers_bound(width, height, outside, seed):
+    import numpy as np
+
+    from lfw.origins import MAX_ORIGIN_PX, random_origin
+    x, y = random_origin(np.random.default_rng(seed), width, height, outside)
+    assert abs(x) <= MAX_ORIGIN_PX and abs(y) <= MAX_ORIGIN_PX
+    if width * (1 + outside / 100) < MAX_ORIGIN_PX and height * (1 + outside / 100) < MAX_ORIGIN_PX:
+        m = outside / 200
+        assert -m * width <= x <= width * (1 + m) and -m * height <= y <= height * (1 + m)

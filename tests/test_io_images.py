@@ -65,3 +65,9 @@ def test_element_props_are_built_once_but_handed_out_as_fresh_dicts():
     second = element_props("GLOW")
     assert second["intensity"] is not None and second is not first
     assert second["intensity"] is element_props("GLOW")["intensity"]  # the Prop objects are shared (frozen)
+
+
+def test_a_jpeg_wider_than_libjpeg_allows_is_an_error_naming_the_limit_and_size():
+    from lfw.io.images import encode_image
+    with pytest.raises(OSError, match=r"65500 px a side, the image is 65501x1: write it as PNG"):
+        encode_image(np.zeros((1, 65501, 3), np.uint8), ".jpg")

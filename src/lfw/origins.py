@@ -12,7 +12,9 @@ def random_origin(rng: np.random.Generator, width: int, height: int, outside_per
     """
     mx = width * outside_percent / 200.0
     my = height * outside_percent / 200.0
-    return float(rng.uniform(-mx, width + mx)), float(rng.uniform(-my, height + my))
+    x, y = float(rng.uniform(-mx, width + mx)), float(rng.uniform(-my, height + my))
+    # beyond MAX_ORIGIN_PX a light casts nothing into any frame; the renderer refuses such positions
+    return min(max(x, -MAX_ORIGIN_PX), MAX_ORIGIN_PX), min(max(y, -MAX_ORIGIN_PX), MAX_ORIGIN_PX)
 
 
 #: ``centre`` origins lie within this fraction of the frame size of its centre

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lfw.dataset.layouts import DEFAULT_LAYOUT, LAYOUTS, Layout, get_layout
-from lfw.io.images import IMAGE_SUFFIXES, PNG_LEVELS
+from lfw.io.images import IMAGE_SUFFIXES, JPEG_MAX_SIDE, PNG_LEVELS
 from lfw.options import FlareOptions, OptionError
 
 __all__ = ["GenOptions", "Sample", "gen_options", "list_source_images", "parse_png_level", "plan_black",
@@ -108,6 +108,9 @@ def gen_options(output, *, layout: str | None = None, pairs: bool = False, size=
                          gt_light=bool(gt_light), png_level=chosen.png_level if level is None else level,
                          max_pixels=max_pixels, transfer=transfer, shard_size=shard_size)
     chosen.check(options, source)
+    if source is None and options.fmt == "jpg" and max(options.res_x, options.res_y) > JPEG_MAX_SIDE:
+        raise OptionError("fmt", f"jpg holds at most {JPEG_MAX_SIDE} px a side and the images are "
+                                 f"{options.res_x}x{options.res_y} px: use png")
     return options
 
 

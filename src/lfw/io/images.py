@@ -59,6 +59,9 @@ def read_rgb8_and_bytes(path: str | os.PathLike) -> tuple[np.ndarray, bytes]:
 #: PNG compression levels (``lfw gen --png-level``): 0 stored, 1-9 zlib
 PNG_LEVELS = range(10)
 
+#: libjpeg's largest side (px): a JPEG cannot hold a wider or taller image
+JPEG_MAX_SIDE = 65500
+
 
 def png_params(dtype, level: int = 1) -> list[int]:
     """OpenCV PNG settings for ``level`` (0-9).
@@ -110,6 +113,9 @@ def encode_bgr(bgr: np.ndarray, suffix: str, quality: int = 95, png_level: int =
     suffix = suffix.lower()
     params = []
     if suffix in (".jpg", ".jpeg"):
+        if max(bgr.shape[:2]) > JPEG_MAX_SIDE:
+            raise OSError(f"a JPEG holds at most {JPEG_MAX_SIDE} px a side, the image is "
+                          f"{bgr.shape[1]}x{bgr.shape[0]}: write it as PNG")
         params = [cv2.IMWRITE_JPEG_QUALITY, int(quality)]
     elif suffix == ".png":
         params = png_params(bgr.dtype, png_level)

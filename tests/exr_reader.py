@@ -142,6 +142,8 @@ def read_with_openexr(path) -> np.ndarray | None:
     if hasattr(OpenEXR, "File"):  # OpenEXR >= 3.3
         with OpenEXR.File(str(path)) as f:
             channels = f.channels()
+            if "RGB" in channels:  # the library merges R, G, B into one (H, W, 3) channel
+                return np.asarray(channels["RGB"].pixels, np.float32)
             return np.dstack([np.asarray(channels[c].pixels, np.float32) for c in ("R", "G", "B")])
     import Imath
     f = OpenEXR.InputFile(str(path))

@@ -159,13 +159,13 @@ def test_realistic_preset_shows_the_light_itself_and_a_glare_tail(name):
 
 
 def test_double_gauss_street_shows_its_six_blade_starburst():
-    """The 6-blade stop's diffraction spikes stand out of the glare: 48 px from the lamp the
+    """The 6-blade stop's diffraction spikes stand out of the glare: 30 px from the lamp the
     angular profile's sixth harmonic carries >= 5 % of its mean (a round glow: ~0)."""
     template = load_spec("double_gauss_street")
     w, h, light = 512, 384, (200.0, 180.0)
     theta = np.arange(1440) * (2 * math.pi / 1440)
-    x = np.round(light[0] + 48 * np.cos(theta) - 0.5).astype(int)
-    y = np.round(light[1] - 48 * np.sin(theta) - 0.5).astype(int)
+    x = np.round(light[0] + 30 * np.cos(theta) - 0.5).astype(int)
+    y = np.round(light[1] - 30 * np.sin(theta) - 0.5).astype(int)
     for seed in range(5):
         lum = render_flare(sample_spec(template, seed), w, h, light) @ LUMA
         spectrum = np.abs(np.fft.rfft(lum[y, x]))

@@ -32,6 +32,10 @@ preset x photo (medians over the seeds). Columns:
   (lfw only: a photo has no separate layer);
 * ``flat%``: share of the glare annulus (24-200 px) lying on flat 8-bit plateaus (5x5
   windows of one code, code >= 3): what shows as contour rings after an 8x gain;
+* ``nVar`` / ``nAC1``: the noise's texture in the flattest lit 32 x 32 px windows (mean
+  luma 15-200): the variance (codes squared) of luma minus its 6 px Gaussian blur, and that
+  residual's correlation with its neighbour 1 px away (0: per-pixel noise; a phone's
+  denoise leaves soft blotches);
 * ``angles``: the streak's angle (degrees, 0-180) for a photo; for a preset, how many
   of the twelve 15-degree bins the streak angle hits over ``--angle-seeds`` seeds.
 
@@ -68,7 +72,7 @@ WIDTH_AT = (40, 80, 120, 160, 200)
 CLIP = 250
 GHOST_CODES, GHOST_PIXELS = 3, 20
 COLUMNS = (["source", "core", "coreAR"] + [f"L{r}" for r in RADII] + [f"W{r}" for r in WIDTH_AT]
-           + ["corner", "sHue", "rays", "ghost%", "gT", "gOff", "gHue", "blue", "flat%", "angles"])
+           + ["corner", "sHue", "rays", "ghost%", "gT", "gOff", "gHue", "blue", "flat%", "nVar", "nAC1", "angles"])
 
 
 # --- measurements on one 8-bit RGB image (lamp at (x, y) pixels) ---------------------------------
@@ -304,6 +308,29 @@ def flat_share(img8: np.ndarray, dist: np.ndarray) -> float:
     return float(flat[annulus].mean()) if annulus.any() else math.nan
 
 
+def noise_texture(img8: np.ndarray, windows: int = 12) -> tuple[float, float]:
+    """(variance in codes squared, lag-1 correlation) of the high-passed luma in the
+    ``windows`` flattest lit 32 x 32 px windows (medians; see ``nVar`` / ``nAC1``)."""
+    g = img8.astype(np.float32).mean(axis=2)
+    residual = g - cv2.GaussianBlur(g, (0, 0), 6)
+    found = []
+    for y in range(0, g.shape[0] - 31, 16):
+        for x in range(0, g.shape[1] - 31, 16):
+            if 15 < g[y:y + 32, x:x + 32].mean() < 200:
+                found.append((float(residual[y:y + 32, x:x + 32].var()), y, x))
+    if not found:
+        return math.nan, math.nan
+    found.sort()
+    variances, lags = [], []
+    for var, y, x in found[:windows]:
+        w = residual[y:y + 32, x:x + 32] - residual[y:y + 32, x:x + 32].mean()
+        if w.var() <= 0:
+            continue
+        lags.append(float(((w[:, :-1] * w[:, 1:]).mean() + (w[:-1] * w[1:]).mean()) / 2 / w.var()))
+        variances.append(var)
+    return (float(np.median(variances)), float(np.median(lags))) if lags else (math.nan, math.nan)
+
+
 def measure(img8: np.ndarray, lamp) -> dict:
     """Every column that one image gives (no ghost columns)."""
     lin = decode_srgb8(img8)
@@ -315,7 +342,8 @@ def measure(img8: np.ndarray, lamp) -> dict:
     return {"core": core, "coreAR": elongation, "L": ring_medians(lum, dist), "W": streak_widths(lum, lamp, angle),
             "corner": far_corner(lum, lamp),
             "sHue": hue_diff(streak_hue(lin, lamp, angle), lamp_hue), "rays": ray_count(lum, lamp, angle, core),
-            "flat": flat_share(img8, dist), "angle": angle, "lamp_rgb": lamp_colour(lin, img8, dist, core)}
+            "flat": flat_share(img8, dist), "noise": noise_texture(img8), "angle": angle,
+            "lamp_rgb": lamp_colour(lin, img8, dist, core)}
 
 
 def ghost(total: np.ndarray, reflective: np.ndarray, lamp, lamp_rgb) -> dict | None:
@@ -386,7 +414,7 @@ def fmt(v, digits=0) -> str:
 def photo_row(name: str, m: dict) -> list[str]:
     return ([f"real {name}", fmt(m["core"]), fmt(m["coreAR"], 2)] + [fmt(v) for v in m["L"]] + [fmt(v, 1) for v in m["W"]]
             + [fmt(m["corner"]), fmt(m["sHue"]), fmt(m["rays"]), "-", "-", "-", "-", "-",
-               fmt(100 * m["flat"], 1), fmt(m["angle"])])
+               fmt(100 * m["flat"], 1), fmt(m["noise"][0], 2), fmt(m["noise"][1], 2), fmt(m["angle"])])
 
 
 def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]]:
@@ -414,6 +442,7 @@ def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]
                        fmt(100 * len(seen) / len(ghosts)), fmt(_median(g["t"] for g in seen), 2),
                        fmt(_median(g["off"] for g in seen)), fmt(_median(g["hue"] for g in seen)),
                        str(sum(g["bluer"] for g in seen)), fmt(100 * _median(m["flat"] for m in ms), 1),
+                       fmt(_median(m["noise"][0] for m in ms), 2), fmt(_median(m["noise"][1] for m in ms), 2),
                        f"{len(bins)}/12"])
         sheets.append((img, shown))
     return rows

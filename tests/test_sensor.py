@@ -4,6 +4,8 @@ import json
 import cv2
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from lfw.cli.main import main
 from lfw.color.encode import decode_srgb8, encode_srgb8
@@ -100,6 +102,8 @@ def test_sensor_settings_round_trip_through_the_spec_file(tmp_path):
     ("sensor_read_noise", "lots", "sensor_read_noise: expected a number"),
     ("sensor_frames", 2.5, "sensor_frames"),
     ("sensor", 3, "sensor:"),
+    ("sensor_grain", 9, "sensor_grain: must be <= 8"),
+    ("sensor_grain_share", -0.5, "sensor_grain_share: must not be negative"),
 ])
 def test_bad_sensor_values_are_named_in_the_spec_message(key, value, words):
     with pytest.raises(SpecError) as info:
@@ -221,3 +225,40 @@ def test_float_backgrounds_get_the_same_noise_in_float():
     gtf, imf = expose_images(sensor, 7, bg8.astype(np.float32) / 255.0, flare)
     assert gtf.dtype == imf.dtype == np.float32
     assert np.abs(np.rint(gtf * 255) - gt8).max() <= 1 and np.abs(np.rint(imf * 255) - im8).max() <= 1
+
+
+def _lag_correlation(field, lag):
+    return float((field[:, :-lag] * field[:, lag:]).mean() / field.var())
+
+
+def test_grain_puts_the_noise_in_soft_blotches_of_the_same_strength():
+    """A phone's denoise texture: neighbours correlate, the per-pixel variance stays."""
+    _, white = noise_fields(5, 128, 512)
+    _, grained = noise_fields(5, 128, 512, grain=1.5, grain_share=0.5)
+    _, blotchy = noise_fields(5, 128, 512, grain=1.5, grain_share=1.0)
+    for field in (white, grained, blotchy):
+        assert field.dtype == np.float32 and field.var() == pytest.approx(1.0, abs=0.06)
+    assert abs(_lag_correlation(white, 1)) < 0.02
+    assert 0.45 <= _lag_correlation(grained, 1) <= 0.65 and 0.25 <= _lag_correlation(grained, 2) <= 0.45
+    assert _lag_correlation(blotchy, 1) > 0.85 and abs(_lag_correlation(grained, 8)) < 0.05
+
+
+@given(grain=st.floats(0.0, 8.0), share=st.floats(0.0, 1.0), seed=st.integers(0, 2 ** 32))
+@settings(max_examples=25, deadline=None)
+def test_any_grain_keeps_the_fields_finite_and_of_unit_variance(grain, share, seed):
+    z_scene, z_flare = noise_fields(seed, 96, 160, grain=grain, grain_share=share)
+    for field in (z_scene, z_flare):
+        assert field.shape == (96, 160, 3) and np.isfinite(field).all()
+        # a blotch of sigma 8 px leaves few independent values in 96 x 160 px: a loose bound
+        assert 0.4 <= field.var() <= 1.6
+
+
+def test_pairs_with_grain_stay_exact_and_the_grain_is_logged(tmp_path):
+    sensor = Sensor(full_well=3000.0, gain=4.0, read_noise=2.0, frames=1, grain=1.5, grain_share=0.5)
+    scene = np.full((32, 48, 3), 0.1, np.float32)
+    z_scene, z_flare = noise_fields(2, 32, 48, grain=1.5, grain_share=0.5)
+    gt, inp = expose(sensor, scene, np.zeros_like(scene), z_scene, z_flare)
+    assert np.array_equal(gt, inp)  # no flare: the flared picture is the clean one, noise and all
+    values = {"sensor": 1, "sensor_grain": 1.5, "sensor_grain_share": 0.5}
+    assert sensor_from_values(values).to_json()["grain"] == 1.5
+    assert Sensor.from_json(sensor.to_json()) == sensor

@@ -30,6 +30,7 @@ is a pure function.
 """
 from __future__ import annotations
 
+import math
 import numbers
 from dataclasses import asdict, dataclass
 from functools import lru_cache
@@ -51,6 +52,11 @@ PROPERTIES = {
     "sensor_read_noise": number(1.0, 0.0, 1000.0, "read noise, electrons rms (input-referred)", unit="e-",
                                 ui=(0.0, 20.0)),
     "sensor_frames": integer(10, 1, 1000, "frames a night mode averages (noise variance / frames)", ui=(1, 32)),
+    "sensor_grain": number(0.0, 0.0, 8.0, "the noise's grain size, px (Gaussian sigma of its spatial "
+                           "correlation; a phone's denoise leaves soft blotches); 0: independent pixels",
+                           unit="px", ui=(0.0, 3.0)),
+    "sensor_grain_share": number(0.5, 0.0, 1.0, "share of the noise's variance in the grain's blotches "
+                                 "(the rest per pixel)", ui=(0.0, 1.0), needs={"sensor": 1, "sensor_grain": 1.5}),
     "sensor_scene_noise": flag(1, "noise on the scene too (gt/ and input/ share it); 0: only the flare's "
                                "shot noise, gt/ stays the source"),
 }
@@ -61,7 +67,8 @@ class Sensor:
     """A sensor's noise parameters (see the module docstring; units: electrons).
 
     ``full_well`` e- at clipping (base ISO), ``gain`` ISO / base ISO,
-    ``read_noise`` e- rms, ``frames`` averaged frames, ``scene_noise``: noise on
+    ``read_noise`` e- rms, ``frames`` averaged frames, ``grain`` px and
+    ``grain_share`` (the noise's texture, see :func:`grained`), ``scene_noise``: noise on
     the scene as well as on the flare.
     """
 
@@ -70,9 +77,11 @@ class Sensor:
     read_noise: float = PROPERTIES["sensor_read_noise"].default
     frames: int = PROPERTIES["sensor_frames"].default
     scene_noise: bool = True
+    grain: float = PROPERTIES["sensor_grain"].default
+    grain_share: float = PROPERTIES["sensor_grain_share"].default
 
     def __post_init__(self):
-        for name in ("full_well", "gain", "read_noise", "frames"):
+        for name in ("full_well", "gain", "read_noise", "frames", "grain", "grain_share"):
             prop = PROPERTIES["sensor_" + name]
             value = getattr(self, name)
             if isinstance(value, bool) or not (isinstance(value, numbers.Real) and prop.lo <= value <= prop.hi):
@@ -105,7 +114,9 @@ class Sensor:
         """:meth:`to_json` back (missing keys: the defaults); ValueError/TypeError if not one."""
         return cls(full_well=float(data.get("full_well", cls.full_well)), gain=float(data.get("gain", cls.gain)),
                    read_noise=float(data.get("read_noise", cls.read_noise)),
-                   frames=int(data.get("frames", cls.frames)), scene_noise=bool(data.get("scene_noise", True)))
+                   frames=int(data.get("frames", cls.frames)), scene_noise=bool(data.get("scene_noise", True)),
+                   grain=float(data.get("grain", cls.grain)),
+                   grain_share=float(data.get("grain_share", cls.grain_share)))
 
 
 def sensor_from_values(values: dict) -> Sensor | None:
@@ -116,7 +127,8 @@ def sensor_from_values(values: dict) -> Sensor | None:
         return None
     return Sensor(full_well=float(get["sensor_full_well"]), gain=float(get["sensor_gain"]),
                   read_noise=float(get["sensor_read_noise"]), frames=int(get["sensor_frames"]),
-                  scene_noise=bool(get["sensor_scene_noise"]))
+                  scene_noise=bool(get["sensor_scene_noise"]), grain=float(get["sensor_grain"]),
+                  grain_share=float(get["sensor_grain_share"]))
 
 
 #: Resolution of the noise fields: a standard-normal value is the inverse normal CDF at
@@ -139,12 +151,35 @@ def _field(name: str, seed: int, shape: tuple[int, int, int]) -> np.ndarray:
     return _normal_table()[bits]
 
 
-def noise_fields(seed: int, height: int, width: int, scene: bool = True) -> tuple[np.ndarray | None, np.ndarray]:
+def grained(field: np.ndarray, grain: float, share: float = 1.0) -> np.ndarray:
+    """A standard-normal ``field`` (H, W, 3) made spatially correlated: ``share`` of its
+    variance in soft blotches (the field blurred by a Gaussian of sigma ``grain`` px), the
+    rest per pixel, scaled back to unit variance: noise of the same strength per pixel
+    with a phone denoiser's texture. ``grain`` 0 or ``share`` 0: ``field`` unchanged."""
+    if grain <= 0.0 or share <= 0.0:
+        return field
+    import cv2
+    kernel = cv2.getGaussianKernel(2 * int(np.ceil(3.0 * grain)) + 1, grain, cv2.CV_64F)[:, 0]
+    norm = float(kernel @ kernel)                      # ||k|| of the 2-D kernel (k k^T)
+    blotches = cv2.GaussianBlur(field, (kernel.size, kernel.size), grain, borderType=cv2.BORDER_REFLECT_101)
+    a, b = math.sqrt(1.0 - share), math.sqrt(share) / norm   # b: the blur back to unit variance
+    centre = float(kernel[kernel.size // 2]) ** 2      # the blur's weight on the pixel itself
+    scale = 1.0 / math.sqrt(a * a + share + 2.0 * a * b * centre)
+    out = blotches
+    out *= np.float32(b * scale)
+    if a:
+        out += np.float32(a * scale) * field
+    return out
+
+
+def noise_fields(seed: int, height: int, width: int, scene: bool = True, grain: float = 0.0,
+                 grain_share: float = 1.0) -> tuple[np.ndarray | None, np.ndarray]:
     """(scene field or None, flare field): standard-normal float32 (H, W, 3) fields of
-    sample ``seed`` (streams ``sensor.scene`` and ``sensor.flare``; see :data:`FIELD_LEVELS`)."""
+    sample ``seed`` (streams ``sensor.scene`` and ``sensor.flare``; see :data:`FIELD_LEVELS`),
+    of grain ``grain`` px holding ``grain_share`` of the variance (:func:`grained`)."""
     shape = (int(height), int(width), 3)
-    z_flare = _field("sensor.flare", seed, shape)
-    z_scene = _field("sensor.scene", seed, shape) if scene else None
+    z_flare = grained(_field("sensor.flare", seed, shape), grain, grain_share)
+    z_scene = grained(_field("sensor.scene", seed, shape), grain, grain_share) if scene else None
     return z_scene, z_flare
 
 
@@ -200,7 +235,8 @@ def expose_images(sensor: Sensor, seed: int, background: np.ndarray | None, flar
     if scene_light is not None:
         scene = scene + scene_light
         extra = flare - scene_light
-    z_scene, z_flare = noise_fields(seed, h, w, scene=sensor.scene_noise)
+    z_scene, z_flare = noise_fields(seed, h, w, scene=sensor.scene_noise, grain=sensor.grain,
+                                    grain_share=sensor.grain_share)
     gt, image = expose(sensor, scene, extra, z_scene, z_flare)
     as_float = background is not None and background.dtype == np.float32
     encode = linear_to_srgb if as_float else encode_srgb8

@@ -190,8 +190,11 @@ def parse_options(args, output: Path, folder: Path | None, seed: int):
     from lfw.dataset.plan import gen_options
     from lfw.io.limits import max_pixels
 
+    size = run_size(args, folder)
+    if folder is None and not args.ref_image and size and None not in size:
+        check_size(*size)  # the pixel limit first: it is what stops any format
     try:
-        options = gen_options(output, layout=args.layout, pairs=args.pairs, size=run_size(args, folder),
+        options = gen_options(output, layout=args.layout, pairs=args.pairs, size=size,
                               fmt=args.format, quality=args.quality, png_level=args.png_level, hdr=args.hdr,
                               components=args.components, gt_light=args.gt_light, origin=args.origin,
                               lights=FlareOptions.lights if args.lights is None else args.lights,

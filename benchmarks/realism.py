@@ -35,7 +35,8 @@ preset x photo (medians over the seeds). Columns:
 * ``nVar`` / ``nAC1``: the noise's texture in the flattest lit 32 x 32 px windows (mean
   luma 15-200): the variance (codes squared) of luma minus its 6 px Gaussian blur, and that
   residual's correlation with its neighbour 1 px away (0: per-pixel noise; a phone's
-  denoise leaves soft blotches);
+  denoise leaves soft blotches); ``nRGB``: the mean correlation of the R, G, B residuals
+  (0: coloured confetti; demosaicing and chroma denoise make them move together);
 * ``angles``: the streak's angle (degrees, 0-180) for a photo; for a preset, how many
   of the twelve 15-degree bins the streak angle hits over ``--angle-seeds`` seeds.
 
@@ -72,7 +73,7 @@ WIDTH_AT = (40, 80, 120, 160, 200)
 CLIP = 250
 GHOST_CODES, GHOST_PIXELS = 3, 20
 COLUMNS = (["source", "core", "coreAR"] + [f"L{r}" for r in RADII] + [f"W{r}" for r in WIDTH_AT]
-           + ["corner", "sHue", "rays", "ghost%", "gT", "gOff", "gHue", "blue", "flat%", "nVar", "nAC1", "angles"])
+           + ["corner", "sHue", "rays", "ghost%", "gT", "gOff", "gHue", "blue", "flat%", "nVar", "nAC1", "nRGB", "angles"])
 
 
 # --- measurements on one 8-bit RGB image (lamp at (x, y) pixels) ---------------------------------
@@ -308,27 +309,32 @@ def flat_share(img8: np.ndarray, dist: np.ndarray) -> float:
     return float(flat[annulus].mean()) if annulus.any() else math.nan
 
 
-def noise_texture(img8: np.ndarray, windows: int = 12) -> tuple[float, float]:
-    """(variance in codes squared, lag-1 correlation) of the high-passed luma in the
-    ``windows`` flattest lit 32 x 32 px windows (medians; see ``nVar`` / ``nAC1``)."""
-    g = img8.astype(np.float32).mean(axis=2)
+def noise_texture(img8: np.ndarray, windows: int = 12) -> tuple[float, float, float]:
+    """(variance in codes squared, lag-1 correlation, R-G-B correlation) of the high-passed
+    image in the ``windows`` flattest lit 32 x 32 px windows (medians; see ``nVar``)."""
+    rgb = img8.astype(np.float32)
+    g = rgb.mean(axis=2)
     residual = g - cv2.GaussianBlur(g, (0, 0), 6)
+    channels = rgb - cv2.GaussianBlur(rgb, (0, 0), 6)
     found = []
     for y in range(0, g.shape[0] - 31, 16):
         for x in range(0, g.shape[1] - 31, 16):
             if 15 < g[y:y + 32, x:x + 32].mean() < 200:
                 found.append((float(residual[y:y + 32, x:x + 32].var()), y, x))
-    if not found:
-        return math.nan, math.nan
     found.sort()
-    variances, lags = [], []
+    variances, lags, rgbs = [], [], []
     for var, y, x in found[:windows]:
         w = residual[y:y + 32, x:x + 32] - residual[y:y + 32, x:x + 32].mean()
-        if w.var() <= 0:
+        per = channels[y:y + 32, x:x + 32].reshape(-1, 3)
+        if w.var() <= 0 or (per.std(axis=0) <= 0).any():
             continue
         lags.append(float(((w[:, :-1] * w[:, 1:]).mean() + (w[:-1] * w[1:]).mean()) / 2 / w.var()))
+        c = np.corrcoef(per.T)
+        rgbs.append(float((c[0, 1] + c[0, 2] + c[1, 2]) / 3))
         variances.append(var)
-    return (float(np.median(variances)), float(np.median(lags))) if lags else (math.nan, math.nan)
+    if not lags:
+        return math.nan, math.nan, math.nan
+    return float(np.median(variances)), float(np.median(lags)), float(np.median(rgbs))
 
 
 def measure(img8: np.ndarray, lamp) -> dict:
@@ -414,7 +420,8 @@ def fmt(v, digits=0) -> str:
 def photo_row(name: str, m: dict) -> list[str]:
     return ([f"real {name}", fmt(m["core"]), fmt(m["coreAR"], 2)] + [fmt(v) for v in m["L"]] + [fmt(v, 1) for v in m["W"]]
             + [fmt(m["corner"]), fmt(m["sHue"]), fmt(m["rays"]), "-", "-", "-", "-", "-",
-               fmt(100 * m["flat"], 1), fmt(m["noise"][0], 2), fmt(m["noise"][1], 2), fmt(m["angle"])])
+               fmt(100 * m["flat"], 1), fmt(m["noise"][0], 2), fmt(m["noise"][1], 2),
+               fmt(m["noise"][2], 2), fmt(m["angle"])])
 
 
 def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]]:
@@ -443,6 +450,7 @@ def preset_rows(preset: str, photos: dict, args, sheets: list) -> list[list[str]
                        fmt(_median(g["off"] for g in seen)), fmt(_median(g["hue"] for g in seen)),
                        str(sum(g["bluer"] for g in seen)), fmt(100 * _median(m["flat"] for m in ms), 1),
                        fmt(_median(m["noise"][0] for m in ms), 2), fmt(_median(m["noise"][1] for m in ms), 2),
+                       fmt(_median(m["noise"][2] for m in ms), 2),
                        f"{len(bins)}/12"])
         sheets.append((img, shown))
     return rows

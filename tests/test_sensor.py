@@ -104,6 +104,7 @@ def test_sensor_settings_round_trip_through_the_spec_file(tmp_path):
     ("sensor", 3, "sensor:"),
     ("sensor_grain", 9, "sensor_grain: must be <= 8"),
     ("sensor_grain_share", -0.5, "sensor_grain_share: must not be negative"),
+    ("sensor_channel_correlation", 1.0, "sensor_channel_correlation: must be <= 0.95"),
 ])
 def test_bad_sensor_values_are_named_in_the_spec_message(key, value, words):
     with pytest.raises(SpecError) as info:
@@ -199,22 +200,25 @@ def test_no_contour_rings_after_an_eight_times_gain_on_smooth_glare():
 
 
 def test_smartphone_night_glare_shows_no_contour_rings_after_an_eight_times_gain():
+    """Contour rings are flat 8-bit plateaus: after an 8x gain, the share of 5 x 5 windows of
+    one code in the glare annulus (the benchmark's ``flat%``; a run length along a line would
+    also count the denoise texture's soft blotches)."""
     from lfw.options import FlareOptions
     from lfw.spec import load_spec
     template = load_spec("smartphone_night")
     bg = np.full((256, 256, 3), 6, np.uint8)
-    runs = {}
+    yy, xx = np.mgrid[0:256, 0:256]
+    radius = np.hypot(xx + 0.5 - 128, yy + 0.5 - 128)
+    window = np.ones((5, 5), np.uint8)
+    shares = {}
     for sensor in (0, 1):
         template.globals["sensor"] = sensor
         sample = draw_sample(template, 4, 256, 256, FlareOptions(origin=(128.0, 128.0)), clean=bg)
-        image = render_sample(sample, bg).image
-        gained = np.clip(image[:, :, 1].astype(np.int64) * 8, 0, 255)
-        lengths = []
-        for line in (gained[128, :], gained[:, 128], gained[128, ::-1], gained[::-1, 128]):
-            unclipped = line[line < 255]                      # the glare's tail, beyond the clipped part
-            lengths.append(_longest_run(unclipped[len(unclipped) // 2:]))
-        runs[sensor] = max(lengths)
-    assert runs[0] >= 8 and runs[1] <= 5, runs
+        gained = np.clip(render_sample(sample, bg).image[:, :, 1].astype(np.int64) * 8, 0, 255).astype(np.uint8)
+        flat = cv2.erode(gained, window) == cv2.dilate(gained, window)
+        annulus = (radius > 24) & (radius < 120) & (gained < 255)   # the glare's unclipped tail
+        shares[sensor] = float(flat[annulus].mean())
+    assert shares[0] >= 0.05 and shares[1] <= 0.01, shares
 
 
 def test_float_backgrounds_get_the_same_noise_in_float():
@@ -243,10 +247,10 @@ def test_grain_puts_the_noise_in_soft_blotches_of_the_same_strength():
     assert _lag_correlation(blotchy, 1) > 0.85 and abs(_lag_correlation(grained, 8)) < 0.05
 
 
-@given(grain=st.floats(0.0, 8.0), share=st.floats(0.0, 1.0), seed=st.integers(0, 2 ** 32))
+@given(grain=st.floats(0.0, 8.0), share=st.floats(0.0, 1.0), rho=st.floats(0.0, 0.95), seed=st.integers(0, 2 ** 32))
 @settings(max_examples=25, deadline=None)
-def test_any_grain_keeps_the_fields_finite_and_of_unit_variance(grain, share, seed):
-    z_scene, z_flare = noise_fields(seed, 96, 160, grain=grain, grain_share=share)
+def test_any_grain_keeps_the_fields_finite_and_of_unit_variance(grain, share, rho, seed):
+    z_scene, z_flare = noise_fields(seed, 96, 160, grain=grain, grain_share=share, channel_correlation=rho)
     for field in (z_scene, z_flare):
         assert field.shape == (96, 160, 3) and np.isfinite(field).all()
         # a blotch of sigma 8 px leaves few independent values in 96 x 160 px: a loose bound
@@ -262,3 +266,14 @@ def test_pairs_with_grain_stay_exact_and_the_grain_is_logged(tmp_path):
     values = {"sensor": 1, "sensor_grain": 1.5, "sensor_grain_share": 0.5}
     assert sensor_from_values(values).to_json()["grain"] == 1.5
     assert Sensor.from_json(sensor.to_json()) == sensor
+
+
+@pytest.mark.parametrize("rho", [0.0, 0.3, 0.8])
+def test_channel_correlation_makes_r_g_b_noise_move_together(rho):
+    """Demosaicing and chroma denoise: no coloured confetti, the same variance per channel."""
+    _, field = noise_fields(8, 128, 256, channel_correlation=rho)
+    pixels = field.reshape(-1, 3)
+    corr = np.corrcoef(pixels.T)
+    for a, b in ((0, 1), (0, 2), (1, 2)):
+        assert corr[a, b] == pytest.approx(rho, abs=0.03)
+    assert pixels.var(axis=0) == pytest.approx([1.0, 1.0, 1.0], abs=0.03)

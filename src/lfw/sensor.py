@@ -57,6 +57,9 @@ PROPERTIES = {
                            unit="px", ui=(0.0, 3.0)),
     "sensor_grain_share": number(0.5, 0.0, 1.0, "share of the noise's variance in the grain's blotches "
                                  "(the rest per pixel)", ui=(0.0, 1.0), needs={"sensor": 1, "sensor_grain": 1.5}),
+    "sensor_channel_correlation": number(0.0, 0.0, 0.95, "correlation of the noise between R, G and B "
+                                         "(demosaicing and a denoiser's chroma smoothing); 0: independent",
+                                         ui=(0.0, 0.9), needs={"sensor": 1}),
     "sensor_scene_noise": flag(1, "noise on the scene too (gt/ and input/ share it); 0: only the flare's "
                                "shot noise, gt/ stays the source"),
 }
@@ -68,7 +71,8 @@ class Sensor:
 
     ``full_well`` e- at clipping (base ISO), ``gain`` ISO / base ISO,
     ``read_noise`` e- rms, ``frames`` averaged frames, ``grain`` px and
-    ``grain_share`` (the noise's texture, see :func:`grained`), ``scene_noise``: noise on
+    ``grain_share`` (the noise's texture, see :func:`grained`), ``channel_correlation``
+    (:func:`correlated`), ``scene_noise``: noise on
     the scene as well as on the flare.
     """
 
@@ -79,9 +83,10 @@ class Sensor:
     scene_noise: bool = True
     grain: float = PROPERTIES["sensor_grain"].default
     grain_share: float = PROPERTIES["sensor_grain_share"].default
+    channel_correlation: float = PROPERTIES["sensor_channel_correlation"].default
 
     def __post_init__(self):
-        for name in ("full_well", "gain", "read_noise", "frames", "grain", "grain_share"):
+        for name in ("full_well", "gain", "read_noise", "frames", "grain", "grain_share", "channel_correlation"):
             prop = PROPERTIES["sensor_" + name]
             value = getattr(self, name)
             if isinstance(value, bool) or not (isinstance(value, numbers.Real) and prop.lo <= value <= prop.hi):
@@ -116,7 +121,8 @@ class Sensor:
                    read_noise=float(data.get("read_noise", cls.read_noise)),
                    frames=int(data.get("frames", cls.frames)), scene_noise=bool(data.get("scene_noise", True)),
                    grain=float(data.get("grain", cls.grain)),
-                   grain_share=float(data.get("grain_share", cls.grain_share)))
+                   grain_share=float(data.get("grain_share", cls.grain_share)),
+                   channel_correlation=float(data.get("channel_correlation", cls.channel_correlation)))
 
 
 def sensor_from_values(values: dict) -> Sensor | None:
@@ -128,7 +134,8 @@ def sensor_from_values(values: dict) -> Sensor | None:
     return Sensor(full_well=float(get["sensor_full_well"]), gain=float(get["sensor_gain"]),
                   read_noise=float(get["sensor_read_noise"]), frames=int(get["sensor_frames"]),
                   scene_noise=bool(get["sensor_scene_noise"]), grain=float(get["sensor_grain"]),
-                  grain_share=float(get["sensor_grain_share"]))
+                  grain_share=float(get["sensor_grain_share"]),
+                  channel_correlation=float(get["sensor_channel_correlation"]))
 
 
 #: Resolution of the noise fields: a standard-normal value is the inverse normal CDF at
@@ -172,14 +179,34 @@ def grained(field: np.ndarray, grain: float, share: float = 1.0) -> np.ndarray:
     return out
 
 
+def correlated(field: np.ndarray, correlation: float) -> np.ndarray:
+    """A standard-normal ``field`` (H, W, 3) with independent channels made to correlate
+    ``correlation`` between any two of R, G, B, in place: each channel moves towards the
+    three's mean, ``z + t (mean - z)``, and is scaled back to unit variance. 0: unchanged."""
+    if correlation <= 0.0:
+        return field
+    rho = float(correlation)
+    keep = math.sqrt((1.0 - rho) / (1.0 + 2.0 * rho))   # 1 - t; then cov / var = rho
+    common = 1.0 - keep * keep                           # t (2 - t): the mean's share of the variance
+    scale = np.float32(1.0 / math.sqrt(keep * keep + common / 3.0))
+    mean = field.mean(axis=2, keepdims=True)
+    field *= np.float32(keep) * scale
+    field += np.float32(1.0 - keep) * scale * mean
+    return field
+
+
 def noise_fields(seed: int, height: int, width: int, scene: bool = True, grain: float = 0.0,
-                 grain_share: float = 1.0) -> tuple[np.ndarray | None, np.ndarray]:
+                 grain_share: float = 1.0, channel_correlation: float = 0.0) -> tuple[np.ndarray | None, np.ndarray]:
     """(scene field or None, flare field): standard-normal float32 (H, W, 3) fields of
     sample ``seed`` (streams ``sensor.scene`` and ``sensor.flare``; see :data:`FIELD_LEVELS`),
-    of grain ``grain`` px holding ``grain_share`` of the variance (:func:`grained`)."""
+    of grain ``grain`` px holding ``grain_share`` of the variance (:func:`grained`) and
+    channels correlating ``channel_correlation`` (:func:`correlated`)."""
     shape = (int(height), int(width), 3)
-    z_flare = grained(_field("sensor.flare", seed, shape), grain, grain_share)
-    z_scene = grained(_field("sensor.scene", seed, shape), grain, grain_share) if scene else None
+
+    def make(name: str) -> np.ndarray:
+        return correlated(grained(_field(name, seed, shape), grain, grain_share), channel_correlation)
+    z_flare = make("sensor.flare")
+    z_scene = make("sensor.scene") if scene else None
     return z_scene, z_flare
 
 
@@ -236,7 +263,8 @@ def expose_images(sensor: Sensor, seed: int, background: np.ndarray | None, flar
         scene = scene + scene_light
         extra = flare - scene_light
     z_scene, z_flare = noise_fields(seed, h, w, scene=sensor.scene_noise, grain=sensor.grain,
-                                    grain_share=sensor.grain_share)
+                                    grain_share=sensor.grain_share,
+                                    channel_correlation=sensor.channel_correlation)
     gt, image = expose(sensor, scene, extra, z_scene, z_flare)
     as_float = background is not None and background.dtype == np.float32
     encode = linear_to_srgb if as_float else encode_srgb8

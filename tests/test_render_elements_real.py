@@ -244,6 +244,33 @@ def test_scatter_streak_irregularity_varies_it_along_its_length_by_seed():
     assert not np.allclose(rough[0], rough[1], rtol=0.02), "another seed, another pattern"
 
 
+
+def test_scatter_streak_striation_is_fine_rays_that_fan_out_from_the_light():
+    """Across the streak: several fine lines instead of one smooth bump, at the same place
+    in half widths at 80 and 240 px from the light (the lines fan out with the wedge)."""
+    light = (40.0, 192.0)
+    base = {"type": "SCATTER_STREAK", "rotation": 0.0, "scale_y": 0.01, "streak_widening": 0.0,
+            "streak_wedge": 0.12, "streak_seed": 3}
+    lined = luminance(render([{**base, "streak_striation": 0.8}], light=light))
+    smooth = luminance(render([base], light=light))
+
+    def peaks(column):
+        c = column[150:235]
+        return int(((c[1:-1] > c[:-2]) & (c[1:-1] >= c[2:]) & (c[1:-1] > 0.05 * c.max())).sum())
+
+    assert peaks(smooth[:, 40 + 240]) == 1
+    assert peaks(lined[:, 40 + 240]) >= 3
+    # the pattern in half widths is the same near and far: resample both onto z = v / width
+    z = np.linspace(-1.5, 1.5, 61)
+    rows = np.arange(H) + 0.5 - light[1]
+    shapes = []
+    for a in (80, 240):
+        half = 0.01 * W / 10 + 0.12 * a  # the half width there, px
+        ratio = lined[:, int(light[0]) + a] / np.maximum(smooth[:, int(light[0]) + a], 1e-9)
+        shapes.append(np.interp(z * half, rows, ratio))
+    assert np.corrcoef(shapes[0], shapes[1])[0, 1] > 0.9
+
+
 def _ghost_centroid(img):
     lum = luminance(img)
     ys, xs = np.mgrid[0:img.shape[0], 0:img.shape[1]]

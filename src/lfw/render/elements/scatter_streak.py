@@ -14,7 +14,11 @@ light, ``streak_wedge`` (the tangent of a wedge's half angle, in Gaussian
 half widths) wider away from it, as a real smudge streak is (the peak keeps
 following A(a)).
 ``streak_irregularity`` varies each streak's brightness (and, by half as
-much, its width) along its length with smooth noise from ``streak_seed``. ``streak_haze`` adds a profile
+much, its width) along its length with smooth noise from ``streak_seed``;
+``streak_striation`` s modulates it across its width by 1 + s x n(v / width),
+n smooth noise of a few fine lines per width: since the width grows with the
+wedge, the lines fan out from the light, as the many fine rays of a real
+wipe mark do. ``streak_haze`` adds a profile
 HAZE_WIDTH times the far width with that fraction of the brightness (the
 soft glow around a real streak); ``spectral_spread`` shifts the red and blue
 images to either side (in streak widths); ``streak_balance`` b brightens the
@@ -57,6 +61,8 @@ PROPERTIES = {
                                           "(a wedge)", ui=(0.0, 0.2)),
     "streak_irregularity": number(0.0, 0.0, 1.0, "random brightness variation along each streak (fraction; the "
                                                  "width varies half as much)"),
+    "streak_striation": number(0.0, 0.0, 1.0, "fine rays across each streak's width that fan out from the light "
+                                              "(brightness variation, fraction)"),
 }
 HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + ("light_falloff",)
 DEFAULTS = {"scale_x": 6.0, "scale_y": 0.015, "intensity": 1.0, "light_falloff": 1.0}
@@ -92,6 +98,7 @@ def along(a: np.ndarray, length: float, falloff: float, knee: float = 0.05) -> n
 
 
 IRREGULAR_WAVES = (0.11, 0.23, 0.47)  # wavelengths of the irregularity, fractions of the half length
+STRIATION_WAVES = (0.29, 0.41, 0.67, 1.13)  # wavelengths of the striation, in streak half widths
 
 
 def irregular(a: np.ndarray, length: float, seed: int) -> np.ndarray:
@@ -103,10 +110,19 @@ def irregular(a: np.ndarray, length: float, seed: int) -> np.ndarray:
     return out / np.float32(len(IRREGULAR_WAVES))
 
 
+def striation(z: np.ndarray, seed: int) -> np.ndarray:
+    """Smooth noise in -1..1 across a streak at ``z`` (distance from its axis in half widths), from ``seed``."""
+    out = np.zeros_like(z)
+    for k, wave in enumerate(STRIATION_WAVES):
+        phase = math.pi * cell_noise((seed * 11 + k + 5) % 2 ** 32)
+        out += np.sin(z * np.float32(2 * math.pi / wave) + np.float32(phase))
+    return out / np.float32(len(STRIATION_WAVES))
+
+
 def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,
           step_u: float, step_v: float, haze: float = 0.0, knee: float = 0.05,
           balance: float = 0.0, max_half: float = math.inf, wedge: float = 0.0,
-          irregularity: float = 0.0, seed: int = 0) -> tuple[np.ndarray, float, float]:
+          irregularity: float = 0.0, seed: int = 0, striated: float = 0.0) -> tuple[np.ndarray, float, float]:
     """One streak in its own frame: (rows across, cols along, 3) float32, and its half extents (px).
 
     ``max_half`` (px) cuts both extents to what can reach the frame, so a huge streak costs
@@ -129,12 +145,17 @@ def strip(length_px: float, width_px: float, widening: float, falloff: float, sp
         width = width * (1.0 + np.float32(0.5 * irregularity) * irregular(a, length_px, seed + 1))
     out = np.empty((nv, nu, 3), np.float32)
     inv_width = (1.0 / width)[None, :]
+    lines = None
+    if striated > 0:  # constant along v / width: lines that fan out with the wedge
+        lines = np.maximum(1.0 + np.float32(striated) * striation(v[:, None] * inv_width, seed + 7919), 0.0)
     for ch, shift in enumerate((spread, 0.0, -spread)):
         if ch and spread == 0:
             out[..., ch] = out[..., 0]
             continue
         z = (v[:, None] - shift * width[None, :]) * inv_width
         out[..., ch] = amp[None, :] * np.exp(-0.5 * z * z)
+        if lines is not None:
+            out[..., ch] *= lines
     if haze > 0:
         z = v[:, None] / np.float32(HAZE_WIDTH * width_px)  # the haze does not widen near the light
         out += (np.float32(haze) * amp[None, :] * np.exp(-0.5 * z * z))[..., None]
@@ -193,6 +214,7 @@ class ScatterStreakLayout:
     balance: float               # one half x (1 + b), the other x (1 - b)
     wedge: float                 # the half width grows by this many px per px from the light
     irregularity: float          # brightness variation along each streak (fraction)
+    striation: float             # fine rays across each streak (fraction)
     seed: int                    # seed of the irregularity (streak i uses seed + 2 i)
     rgb: np.ndarray              # linear gain x colour x lamp, float32 (3,)
 
@@ -212,7 +234,8 @@ def layout(el: dict, ctx) -> ScatterStreakLayout | None:
         widening=float(el["streak_widening"]), falloff=float(el["light_falloff"]),
         spread=float(el["spectral_spread"]), haze=float(el["streak_haze"]), knee=float(el["streak_knee"]),
         balance=float(el["streak_balance"]), wedge=float(el["streak_wedge"]),
-        irregularity=float(el["streak_irregularity"]), seed=int(el["streak_seed"]) % 2 ** 31,
+        irregularity=float(el["streak_irregularity"]), striation=float(el["streak_striation"]),
+        seed=int(el["streak_seed"]) % 2 ** 31,
         rgb=(element_color(el, ctx) * lamp_rgb(el) * np.float32(gain)))
 
 
@@ -227,11 +250,12 @@ def draw(lay: ScatterStreakLayout, canvas: Surface) -> None:
     step_v = min(f, lay.width_px / 3)
     image = None
     for i, angle in enumerate(lay.angles):
-        if image is None or lay.irregularity > 0:  # an irregular streak is each its own
+        if image is None or lay.irregularity > 0 or lay.striation > 0:  # an irregular streak is each its own
             image, half_u, half_v = strip(lay.length_px, lay.width_px, lay.widening, lay.falloff, lay.spread,
                                           step_u=f, step_v=step_v, haze=lay.haze, knee=lay.knee,
                                           balance=lay.balance, max_half=lay.max_half_px, wedge=lay.wedge,
-                                          irregularity=lay.irregularity, seed=lay.seed + 2 * i)
+                                          irregularity=lay.irregularity, seed=lay.seed + 2 * i,
+                                          striated=lay.striation)
             nv, nu = image.shape[:2]
         c, s = math.cos(angle), math.sin(angle)
         for box in bands(cx, cy, angle, half_u, half_v, factor):

@@ -40,8 +40,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=7)
     args = ap.parse_args()
-    from lfw.color.encode import encode_srgb8, encode_srgb16
     from lfw.color.composite import composite
+    from lfw.color.encode import encode_srgb8, encode_srgb16
     from lfw.io.exr import ZIP_COMPRESSION, encode_exr
     from lfw.render import render_flare
     from lfw.spec import load_spec, sample_spec
@@ -60,9 +60,9 @@ def main() -> None:
 
     from lfw.color.codes import srgb16_formula
     from lfw.io.images import encode_rgb, png_params
-    from lfw.lights import light_mask
     from lfw.io.pngstore import finish, layout
     from lfw.jit import warm
+    from lfw.lights import light_mask
     from lfw.pairs_pass import flare16_mask
 
     warm()

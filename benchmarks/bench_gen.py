@@ -91,8 +91,8 @@ def warm_kernels(load: bool = True) -> bool:
     """True when the tree under test uses compiled kernels; with ``load``, warm them
     (``lfw.jit``, or ``lfw.render.kernels`` in a tree from before it)."""
     try:
-        from lfw import jit
         import lfw.dataset.runner  # noqa: F401 - registers every kernel module
+        from lfw import jit
         return jit.warm() if load else jit.available()
     except ImportError:
         pass

@@ -49,9 +49,9 @@ def pipeline(src: Path, out: Path, workers: int) -> float:
 def stages(files: list[Path], repeats: int = 6) -> dict[str, float]:
     """Median ms per stage of one sample, in this process, one OpenCV thread."""
     from lfw.color.encode import decode_srgb8, encode_srgb8
+    from lfw.io.images import encode_image, read_rgb8
     from lfw.options import FlareOptions
     from lfw.pipeline import plan_light_sources
-    from lfw.io.images import encode_image, read_rgb8
     from lfw.render import render_flares
     from lfw.spec import load_spec, sample_seed, sample_spec
     cv2.setNumThreads(1)

@@ -59,8 +59,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 sys.path.insert(0, str(ROOT / "docs"))
 
-from lfw.color.encode import decode_srgb8, encode_srgb8  # noqa: E402
 from lfw.color.composite import composite  # noqa: E402
+from lfw.color.encode import decode_srgb8, encode_srgb8  # noqa: E402
 from lfw.io.images import read_rgb8, write_image  # noqa: E402
 from lfw.render.renderer import render_flare_layers  # noqa: E402
 from lfw.sensor import expose_images, sensor_from_values  # noqa: E402

@@ -22,8 +22,8 @@ ROOT = Path(__file__).resolve().parents[1]
 IMAGES = ROOT / "docs" / "images"
 sys.path.insert(0, str(ROOT / "src"))  # this checkout's lfw, installed or not
 
-from lfw.color.encode import encode_srgb8  # noqa: E402
 from lfw.color.composite import composite  # noqa: E402
+from lfw.color.encode import encode_srgb8  # noqa: E402
 from lfw.io.images import read_rgb8, write_image  # noqa: E402
 from lfw.render import render_flare  # noqa: E402
 from lfw.spec import load_spec, sample_spec  # noqa: E402

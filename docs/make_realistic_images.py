@@ -19,8 +19,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # this checkout's lfw, installed or not
 
-from lfw.color.encode import encode_srgb8  # noqa: E402
 from lfw.color.composite import composite  # noqa: E402
+from lfw.color.encode import encode_srgb8  # noqa: E402
 from lfw.io.images import write_image  # noqa: E402
 from lfw.render import render_flares  # noqa: E402
 from lfw.spec import load_spec, sample_spec  # noqa: E402

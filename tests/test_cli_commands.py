@@ -205,6 +205,7 @@ def test_convert_short_writes_the_shortest_decimal_of_each_float32_value(tmp_pat
     import re
 
     import numpy as np
+
     from lfw.spec import load_spec, template_to_json
     out = tmp_path / "delta.json"
     assert main(["convert", "-lf", "lf_delta", "-o", str(out), "--short"]) == 0

@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
+from lfw.color.composite import MODES, composite, composite_srgb
 from lfw.color.encode import encode_srgb8
 from lfw.color.srgb import linear_to_srgb, srgb_to_linear
 from lfw.compare import color_ssim, gray_ssim, psnr
-from lfw.color.composite import MODES, composite, composite_srgb
 
 
 def test_linear_mode_adds_light_in_linear_space():

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from lfw.cli.main import main
+from lfw.color.composite import NO_VISIBLE_CHANGE
 from lfw.color.encode import decode_srgb8, encode_srgb8, encode_srgb16
 from lfw.color.srgb import srgb_to_linear
-from lfw.color.composite import NO_VISIBLE_CHANGE
 from tests.exr_reader import decode_exr
 
 SPEC = {"elements": [{"type": "LIGHT_SOURCE"}, {"type": "STREAKS", "intensity": 0.6},

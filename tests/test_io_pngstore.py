@@ -5,18 +5,18 @@ import json
 import cv2
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 from PIL import Image
 
+from lfw import jit, pairs_pass
 from lfw.cli.main import main
 from lfw.color.codes import srgb16_code_tables, srgb16_codes, srgb16_formula
-from lfw.color.encode import encode_srgb16
-from lfw.lights import light_mask
-from lfw.io.pngstore import adler32, encode_stored_png, finish, layout
-from lfw import jit, pairs_pass
 from lfw.color.composite import composite_linear
-from lfw.io.pngstore import adler32_blocks
+from lfw.color.encode import encode_srgb16
+from lfw.io.pngstore import adler32, adler32_blocks, encode_stored_png, finish, layout
+from lfw.lights import light_mask
 from tests.conftest import random_canvas
 
 

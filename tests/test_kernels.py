@@ -6,17 +6,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
+from lfw import jit
 from lfw.color.codes import srgb8_code_tables
+from lfw.color.composite import composite
 from lfw.color.encode import encode_srgb8
 from lfw.color.srgb import srgb8_reference_codes, srgb8_reference_decode
-from lfw.color.composite import composite
-from lfw import jit
 from lfw.render import pixel_kernels, render_canvas
-from lfw.render.canvas_pass import trim_level
 from lfw.render.canvas import Canvas
+from lfw.render.canvas_pass import trim_level
 from lfw.render.frame import Frame
 from lfw.spec import load_spec, sample_spec
 from tests.conftest import random_canvas
@@ -251,8 +252,8 @@ def test_the_pass_leaves_out_faint_row_ends_with_the_same_bytes(monkeypatch):
 def test_compiled_tables_are_the_live_ones():
     if not jit.available():
         pytest.skip("numba not importable")
-    from lfw.color.codes import srgb8_bucket_tables
     from lfw.color import encode
+    from lfw.color.codes import srgb8_bucket_tables
     k = encode.compiled()
     baked = k.baked_tables()
     for a, b in zip(baked, (DECODE, *srgb8_bucket_tables())):

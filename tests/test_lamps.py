@@ -8,7 +8,8 @@ import json
 import cv2
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from lfw.cli.main import main
 from lfw.color.encode import encode_srgb8

@@ -4,8 +4,8 @@ import json
 import cv2
 import numpy as np
 
-from lfw.color.encode import decode_srgb8, encode_srgb8
 from lfw.cli.main import main
+from lfw.color.encode import decode_srgb8, encode_srgb8
 from lfw.lights import find_lights, light_mask
 
 W, H = 96, 64

@@ -6,11 +6,24 @@ import math
 import numpy as np
 import pytest
 
-from lfw.optics import (back_focal_distance, builtin_lenses, effective_focal_length,
-                        ghost_intensities, ghost_matrices, ghost_pairs, layout_ghosts, load_lens,
-                        load_lens_file, parse_lens, pixel_to_field_angle, reflecting_surfaces,
-                        refractive_index, sensor_mm_to_pixel, system_matrix,
-                        thin_film_reflectance)
+from lfw.optics import (
+    back_focal_distance,
+    builtin_lenses,
+    effective_focal_length,
+    ghost_intensities,
+    ghost_matrices,
+    ghost_pairs,
+    layout_ghosts,
+    load_lens,
+    load_lens_file,
+    parse_lens,
+    pixel_to_field_angle,
+    reflecting_surfaces,
+    refractive_index,
+    sensor_mm_to_pixel,
+    system_matrix,
+    thin_film_reflectance,
+)
 from lfw.optics.lens import indices
 
 LENSES = ["double-gauss", "leica-35", "heliar"]

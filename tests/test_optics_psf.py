@@ -5,10 +5,24 @@ import numpy as np
 import pytest
 from scipy.ndimage import map_coordinates, spline_filter
 
-from lfw.optics import (ApertureSpec, add_dust, add_scratches, airy_first_zero_px,
-                        aperture_mask, band_colors, blackbody, cie_xyz_cmf, lamp_spectrum,
-                        make_pupil, psf_mono, psf_spectral, psf_stack, pupil_diameter_px,
-                        pupil_radius_px, spectrum_to_linear_srgb)
+from lfw.optics import (
+    ApertureSpec,
+    add_dust,
+    add_scratches,
+    airy_first_zero_px,
+    aperture_mask,
+    band_colors,
+    blackbody,
+    cie_xyz_cmf,
+    lamp_spectrum,
+    make_pupil,
+    psf_mono,
+    psf_spectral,
+    psf_stack,
+    pupil_diameter_px,
+    pupil_radius_px,
+    spectrum_to_linear_srgb,
+)
 
 LUMA = np.array([0.2126, 0.7152, 0.0722])
 

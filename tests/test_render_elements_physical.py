@@ -69,6 +69,7 @@ def test_bad_lens_and_bad_aperture_are_reported():
 def test_user_lens_file(tmp_path):
     import json
     import shutil
+
     from lfw.optics import builtin_lenses
     src = builtin_lenses()["heliar-105mm-f3.5"]
     shutil.copy(src, tmp_path / "my_lens.json")

@@ -5,11 +5,14 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from lfw.color.encode import encode_srgb8
 from lfw.render import render_flare
 from lfw.render.elements._lamp import lamp_rgb
 from lfw.spec import parse_spec, sample_spec
+from lfw.spec.properties import element_props
 
 W, H = 512, 384
 LIGHT = (200.0, 150.0)
@@ -308,9 +311,6 @@ def test_ghost_coating_colour_is_the_lamps_through_the_coating(coating):
 
 # ---- any valid values: finite, non-negative light -------------------------------------------------
 
-from hypothesis import given, settings, strategies as st  # noqa: E402
-
-from lfw.spec.properties import element_props  # noqa: E402
 
 REAL_TYPES = ("LIGHT_SOURCE", "VEILING_GLARE", "SCATTER_STREAK")
 _SOFT_CAP = {"intensity": 200.0, "scale_x": 12.0, "scale_y": 2.0, "streak_seed": 10_000}

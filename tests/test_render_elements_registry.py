@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-
 from pathlib import Path
 
 import numpy as np
@@ -18,14 +17,20 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import lfw.render.elements as elements_package
-
 from lfw.color.srgb import linear_to_srgb
 from lfw.optics.lens import ALIASES, builtin_lenses
 from lfw.render import render_flare
 from lfw.render.elements import COMPONENTS, ELEMENT_MODULES
 from lfw.spec import load_spec, parse_spec, sample_spec, save_spec
 from lfw.spec.properties import (
-    COMMON, ELEMENT_TYPES, HONOURS, SPECIAL, TYPE_DEFAULTS, element_props, honoured_props, shown_props,
+    COMMON,
+    ELEMENT_TYPES,
+    HONOURS,
+    SPECIAL,
+    TYPE_DEFAULTS,
+    element_props,
+    honoured_props,
+    shown_props,
 )
 from lfw.textures import BUILTIN_TEXTURES
 

@@ -5,7 +5,13 @@ import numpy as np
 import pytest
 
 from lfw.spec import (
-    SpecError, dumps_spec, load_spec, loads_spec, parse_spec, sample_spec, template_to_json,
+    SpecError,
+    dumps_spec,
+    load_spec,
+    loads_spec,
+    parse_spec,
+    sample_spec,
+    template_to_json,
 )
 from lfw.spec.values import Choice, RandInt, Uniform
 
@@ -89,6 +95,7 @@ def test_object_form_with_globals_and_legacy_spelling_inside():
 
 def test_hsv_colours_stay_in_their_hue_interval():
     import colorsys
+
     from lfw.color.srgb import linear_to_srgb
     for hue, ok in (([100, 140], lambda h: 100 <= h <= 140), ([330, 30], lambda h: h >= 330 or h <= 30)):
         t = parse_spec({"elements": [{"type": "GLOW", "color": {"hsv": [hue, 1.0, [0.5, 1.0]]}}]})

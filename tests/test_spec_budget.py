@@ -9,9 +9,9 @@ import pytest
 from lfw import SpecError, sample_spec
 from lfw.cli.main import main
 from lfw.render import canvas as canvas_module
-from lfw.spec.budget import MEMORY_BUDGET_BYTES, TIME_BUDGET_S, estimate
 from lfw.render.renderer import render_canvas
 from lfw.spec import parse_spec
+from lfw.spec.budget import MEMORY_BUDGET_BYTES, TIME_BUDGET_S, estimate
 from tests.conftest import lfw_env
 from tests.test_reliability_io import png_claiming
 

@@ -12,12 +12,12 @@ import pytest
 
 from lfw import SpecError, load_spec, render_flare, sample_spec
 from lfw.cli.main import main
+from lfw.io.textfiles import MAX_SPEC_BYTES
 from lfw.optics.lens import LensError, load_lens_file
-from lfw.render.elements import streaks
 from lfw.render.backend import CPU
+from lfw.render.elements import streaks
 from lfw.render.elements.image import feathered_texture
 from lfw.spec import FlareSpec, loads_spec, parse_spec
-from lfw.io.textfiles import MAX_SPEC_BYTES
 from lfw.spec.properties import MAX_ELEMENTS, POSITION_LIMIT, SEED_MAX
 from lfw.textures import TextureError
 from lfw.textures.library import load_texture
@@ -73,6 +73,7 @@ def test_a_fixed_hsv_colour_generates_a_dataset(tmp_path):
 
 def test_a_fixed_hsv_colour_previews_in_the_editor(tmp_path):
     from fastapi.testclient import TestClient
+
     from lfw.editor.server import create_app
     spec = {"elements": [{"type": "GLOW", "color": ORANGE}]}
     client = TestClient(create_app(parse_spec(spec), save_path=tmp_path / "s.json", upload_dir=tmp_path / "u"),
@@ -358,6 +359,7 @@ def test_a_large_light_disc_on_a_tiny_diffraction_element_stays_small():
 ])
 def test_the_editor_open_answers_422_for_hostile_spec_text(tmp_path, text, expected):
     from fastapi.testclient import TestClient
+
     from lfw.editor.server import create_app
     client = TestClient(create_app(parse_spec([{"type": "GLOW"}]), save_path=tmp_path / "s.json",
                                    upload_dir=tmp_path / "u"), base_url="http://127.0.0.1:8765")

@@ -56,8 +56,8 @@ def write_demo(folder: Path) -> list[Path]:
     Files already there are left as they are."""
     from lfw.io.atomic import atomic_write_bytes
     from lfw.io.images import write_image
-    from lfw.pipeline import RenderRequest, draw_sample, render_sample, resolve_template
     from lfw.options import FlareOptions
+    from lfw.pipeline import RenderRequest, draw_sample, render_sample, resolve_template
     from lfw.spec import dumps_spec, load_spec
 
     folder = Path(folder)

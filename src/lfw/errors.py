@@ -1,7 +1,6 @@
 """The error a spec (or a lens file) raises, below everything that reads one."""
 from __future__ import annotations
 
-
 MAX_PROBLEMS_SHOWN = 20
 
 

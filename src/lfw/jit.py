@@ -72,6 +72,7 @@ def _announce_compile() -> None:
 def _cached() -> bool:
     """True when Numba's disk cache holds an index of some lfw kernel."""
     import glob
+
     import numba
     root = numba.config.CACHE_DIR
     if root:

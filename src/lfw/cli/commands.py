@@ -3,9 +3,17 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lfw.cli.common import (UsageError, add_pixel_limit_option, add_size_options, add_spec_option, check_budget,
-                            check_size,
-                            load_template, positive_int, warn_if_faded_out)
+from lfw.cli.common import (
+    UsageError,
+    add_pixel_limit_option,
+    add_size_options,
+    add_spec_option,
+    check_budget,
+    check_size,
+    load_template,
+    positive_int,
+    warn_if_faded_out,
+)
 from lfw.color.composite import MODES
 
 
@@ -74,8 +82,8 @@ def register(sub) -> None:
 
 def run_render(args) -> int:
     from lfw.io.images import read_rgb8, write_image
-    from lfw.origins import parse_origin
     from lfw.options import FlareOptions
+    from lfw.origins import parse_origin
     from lfw.pipeline import RenderRequest, draw_sample, render_sample, resolve_template
     from lfw.render.frame import Frame
 

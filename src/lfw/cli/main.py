@@ -4,10 +4,10 @@ from __future__ import annotations
 import argparse
 import sys
 
-from lfw.version import __version__
-from lfw.cli import commands, gen_cmd, setup_cmd, preview_cmd
+from lfw.cli import commands, gen_cmd, preview_cmd, setup_cmd
 from lfw.cli.common import UsageError
 from lfw.cli.typos import find_typo
+from lfw.version import __version__
 
 DESCRIPTION = """\
 lfw — Lens Flare Wizard: lens-flare training data without Blender.

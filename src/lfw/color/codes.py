@@ -10,7 +10,6 @@ import numpy as np
 
 from lfw.color.srgb import srgb8_reference_codes
 
-
 #: The exact encode looks the code up by the float64's sign, exponent and 7 top
 #: mantissa bits (a bucket 1/128 of an octave wide: never wider than the gap
 #: between two 8-bit thresholds), then compares once with the next threshold.

@@ -23,6 +23,7 @@ import stat
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
+
 class Streamed:
     """A payload written in pieces (a file too large to hold in memory):
     ``write(f)`` writes it into the open temporary file ``f``."""

@@ -17,6 +17,7 @@ import zlib
 import numpy as np
 
 from lfw.io.pngstore import SIGNATURE, chunk
+
 #: zlib level of the mask's stream (1: fastest; a mask is mostly 0 and compresses well at any level).
 LEVEL = 1
 

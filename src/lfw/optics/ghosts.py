@@ -32,10 +32,19 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .coating import MULTI_LAYER, stack_reflectance
-from .lens import (D_LINE_NM, Lens, LensError, back_focal_distance, beyond_float_range, effective_focal_length,
-                   load_lens, refractive_index)
 from lfw.streams import stream
+
+from .coating import MULTI_LAYER, stack_reflectance
+from .lens import (
+    D_LINE_NM,
+    Lens,
+    LensError,
+    back_focal_distance,
+    beyond_float_range,
+    effective_focal_length,
+    load_lens,
+    refractive_index,
+)
 
 RGB_WAVELENGTHS = (610.0, 550.0, 465.0)
 MGF2_INDEX = 1.38

@@ -5,8 +5,8 @@ element modules name these types freely.
 """
 from __future__ import annotations
 
-from typing import Any, Protocol, runtime_checkable
 from collections.abc import Iterable, Mapping
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 

@@ -7,8 +7,8 @@ from itertools import islice
 from pathlib import Path
 from typing import Any
 
-from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
 from lfw.io.textfiles import read_text_file
+from lfw.spec.model import ElementTemplate, FlareTemplate, SpecError
 from lfw.spec.parse import MAX_DEPTH, parse_spec
 from lfw.spec.values import HSV, RGB, Choice, RandInt, Uniform, to_json
 

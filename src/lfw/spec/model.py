@@ -1,10 +1,10 @@
 """Spec data: templates (may hold ranges) and concrete specs (no ranges)."""
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
-from collections.abc import Mapping
 
 from lfw.errors import MAX_PROBLEMS_SHOWN, SpecError  # noqa: F401 - the spec's error, re-exported
 

@@ -22,7 +22,18 @@ from typing import Any
 from lfw import sensor as _sensor
 from lfw.render.elements import COMPONENTS, ELEMENT_MODULES
 from lfw.render.elements._declare import (  # noqa: F401  (re-exported: the spec's limits)
-    CURVES, FLOAT_LIMIT, INT_MAX, INT_MIN, POSITION_LIMIT, SEED_MAX, Prop, choice, color, flag, number, offset,
+    CURVES,
+    FLOAT_LIMIT,
+    INT_MAX,
+    INT_MIN,
+    POSITION_LIMIT,
+    SEED_MAX,
+    Prop,
+    choice,
+    color,
+    flag,
+    number,
+    offset,
 )
 
 MAX_ELEMENTS = 256  # elements in one spec

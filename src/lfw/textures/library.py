@@ -9,9 +9,8 @@ import numpy as np
 
 from lfw.errors import SpecError
 from lfw.textures import dirt, procedural
-from lfw.textures.procedural import poly_parts
 from lfw.textures.cache import texture_cache
-
+from lfw.textures.procedural import poly_parts
 
 BUILTIN_TEXTURES = tuple(
     [f"Poly_{shape}_smt{k}.png" for shape in procedural.POLYGON_SIDES for k in range(3)]

@@ -6,10 +6,9 @@ from pathlib import PurePath
 from typing import ClassVar
 
 from lfw.io.images import encode_rgb
-from lfw.workspace import Workspace
 from lfw.options import OptionError
 from lfw.pipeline import RenderRequest
-
+from lfw.workspace import Workspace
 
 #: a file's whole contents: its bytes, or a function returning them (called when it is written)
 Payload = bytes | bytearray | memoryview | Callable[[], bytes | bytearray | memoryview]

@@ -25,8 +25,21 @@ against it), and ``layout`` receives the element's parameters
 (:class:`lfw.spec.params.ElementParams`: a read-only mapping).
 """
 from lfw.render.elements import (
-    caustic, diffraction, ghosts, glow, hoop, image, iris, lens_dirt, lens_ghosts, light_source, ring, scatter_streak,
-    shimmer, streaks, veiling_glare,
+    caustic,
+    diffraction,
+    ghosts,
+    glow,
+    hoop,
+    image,
+    iris,
+    lens_dirt,
+    lens_ghosts,
+    light_source,
+    ring,
+    scatter_streak,
+    shimmer,
+    streaks,
+    veiling_glare,
 )
 from lfw.render.protocol import ElementType
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lfw.render.context import placement, element_color, element_rotation, shape_curve
+from lfw.render.context import element_color, element_rotation, placement, shape_curve
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, PROFILE, SIZED, TURNED, number
 from lfw.render.elements._grid import Placed, box_fields, offsets_px, placed_region, rotate
 from lfw.render.elements._spectrum import SPECTRUM, Tinted, add_tinted, spectrum_tint

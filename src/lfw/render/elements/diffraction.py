@@ -23,7 +23,7 @@ from functools import lru_cache
 import numpy as np
 
 from lfw.color.srgb import luminance
-from lfw.render.context import placement, element_color, element_rotation
+from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._lamp import LAMP, LAMPS
 from lfw.render.protocol import Backend, Surface
@@ -60,7 +60,7 @@ def cached_psf(blades: int, roundness: float, rotation: float, dust: int, dust_s
                scratches: int, scratch_width: float, scratch_opacity: float, defocus: float, seed: int,
                lamp: str, temperature: float) -> np.ndarray:
     """Spectral PSF (PSF_SIZE, PSF_SIZE, 3), linear RGB, normalised so the peak luminance is 1."""
-    from lfw.optics import ApertureSpec, DEFAULT_WAVELENGTHS, blackbody, psf_spectral
+    from lfw.optics import DEFAULT_WAVELENGTHS, ApertureSpec, blackbody, psf_spectral
     spec = ApertureSpec(size=128, blades=blades, roundness=roundness, rotation=rotation,
                         dust_count=dust, dust_radius=(dust_size / 3, dust_size),
                         dust_opacity=(dust_opacity / 2, dust_opacity), scratch_count=scratches,

@@ -34,10 +34,26 @@ import numpy as np
 from lfw.noise import cell_noise
 from lfw.optics.coating import ghost_tint
 from lfw.render.context import (
-    axis_point, element_color, element_gain, element_rotation, element_scale, reduce_angle,
+    axis_point,
+    element_color,
+    element_gain,
+    element_rotation,
+    element_scale,
+    reduce_angle,
 )
 from lfw.render.elements._declare import (
-    COLORED, GAIN, PLACED, SIZED, TURNED, choice, color, integer, number, offset, seed, texture,
+    COLORED,
+    GAIN,
+    PLACED,
+    SIZED,
+    TURNED,
+    choice,
+    color,
+    integer,
+    number,
+    offset,
+    seed,
+    texture,
 )
 from lfw.render.elements._lamp import through_coating
 from lfw.render.sprite import SpriteLayout, draw_sprite, sprite_layout

@@ -75,8 +75,7 @@ def ghost_texture(blades: int, roundness: float) -> str:
 
 def lens_layout(el: dict, frame, light_px):
     """(layout, pixel centres (n, 3, 2), pixel radii (n, 3)) for the element's lens and the light."""
-    from lfw.optics import (effective_focal_length, layout_ghosts, checked_lens, pixel_to_field_angle,
-                            sensor_mm_to_pixel)
+    from lfw.optics import checked_lens, effective_focal_length, layout_ghosts, pixel_to_field_angle, sensor_mm_to_pixel
     lens = checked_lens(el["lens"])
     focal = el["focal_length_mm"] or effective_focal_length(lens)
     sensor = el["sensor_width_mm"]

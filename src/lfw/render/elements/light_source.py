@@ -27,8 +27,8 @@ import numpy as np
 
 from lfw import jit
 from lfw.render.context import element_color, element_rotation, placement
-from lfw.render.elements._grid import Placed, add_rgb, box_region, offsets_px, rotate
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number
+from lfw.render.elements._grid import Placed, add_rgb, box_region, offsets_px, rotate
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 
 _OVAL = {"scale_y": 0.015}  # a round disc does not show its rotation

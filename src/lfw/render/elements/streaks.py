@@ -21,7 +21,11 @@ import numpy as np
 
 from lfw.noise import cell_noise
 from lfw.render.context import (
-    gain_and_scale, element_center, element_color, element_rotation, shape_curve,
+    element_center,
+    element_color,
+    element_rotation,
+    gain_and_scale,
+    shape_curve,
 )
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._grid import add_rgb, box_region, offsets_px

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from lfw.render.context import element_color, element_rotation, placement
-from lfw.render.elements._grid import offsets_px, rotate
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number
+from lfw.render.elements._grid import offsets_px, rotate
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 
 _OVAL = {"scale_y": 0.1}  # a round glare does not show its rotation

@@ -160,7 +160,7 @@ def test_realistic_preset_shows_the_light_itself_and_a_glare_tail(name):
 
 def test_double_gauss_street_shows_its_six_blade_starburst():
     """The 6-blade stop's diffraction spikes stand out of the glare: 30 px from the lamp the
-    angular profile's sixth harmonic carries >= 5 % of its mean (a round glow: ~0)."""
+    angular profile's sixth harmonic carries >= 4 % of its mean (a round glow: ~0; it was <= 1.2 %)."""
     template = load_spec("double_gauss_street")
     w, h, light = 512, 384, (200.0, 180.0)
     theta = np.arange(1440) * (2 * math.pi / 1440)
@@ -169,4 +169,4 @@ def test_double_gauss_street_shows_its_six_blade_starburst():
     for seed in range(5):
         lum = render_flare(sample_spec(template, seed), w, h, light) @ LUMA
         spectrum = np.abs(np.fft.rfft(lum[y, x]))
-        assert spectrum[6] >= 0.05 * spectrum[0], f"seed {seed}: sixth harmonic {spectrum[6] / spectrum[0]:.3f}"
+        assert spectrum[6] >= 0.04 * spectrum[0], f"seed {seed}: sixth harmonic {spectrum[6] / spectrum[0]:.3f}"

@@ -146,6 +146,27 @@ def test_veiling_glare_chromatic_spread_widens_the_red_tail():
     np.testing.assert_allclose(flat[192, 256 + 240, 0], flat[192, 256 + 240, 2], rtol=1e-4)
 
 
+
+def _ring(lum, light, r, samples=720):
+    theta = np.arange(samples) * (2 * math.pi / samples)
+    x = np.round(light[0] + r * np.cos(theta) - 0.5).astype(int)
+    y = np.round(light[1] - r * np.sin(theta) - 0.5).astype(int)
+    return lum[y, x]
+
+
+def test_veiling_glare_irregularity_makes_uneven_lobes_and_keeps_the_level():
+    light = (256.0, 192.0)
+    base = {"type": "VEILING_GLARE", "chromatic_spread": 0.0}
+    smooth = luminance(render([base], light=light))
+    lobed = [luminance(render([{**base, "glare_irregularity": 0.2, "glare_seed": k}], light=light)) for k in (1, 2)]
+    for r in (40, 120):
+        ring, rings = _ring(smooth, light, r), [_ring(img, light, r) for img in lobed]
+        assert ring.std() / ring.mean() < 0.03
+        assert all(0.1 < v.std() / v.mean() < 0.4 for v in rings), [v.std() / v.mean() for v in rings]
+        assert np.median(rings[0]) == pytest.approx(np.median(ring), rel=0.1)
+        assert np.corrcoef(rings[0], rings[1])[0, 1] < 0.9, "another seed, other lobes"
+
+
 # ---- SCATTER_STREAK -----------------------------------------------------------------------------
 
 @pytest.mark.parametrize("angle", [0.0, 0.45, 1.3, 2.5])

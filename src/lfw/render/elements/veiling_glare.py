@@ -8,17 +8,22 @@ lenses about 2-3). ``chromatic_spread`` s widens the red tail and narrows the
 blue one (r0 x (1 + s), r0, r0 x (1 - s) for R, G, B). The field has no
 cut-off radius: it is drawn over the whole frame on a coarse canvas level
 (it is smooth), so it reaches the far corner at a low, non-zero level.
+``glare_irregularity`` g makes the knee depend on the direction,
+r0 x (1 + g x n(angle)) with n smooth angular noise of a few lobes from
+``glare_seed``: a real lens's glare is not a perfect radial gradient.
 """
 from __future__ import annotations
 
 COMPONENT = "scattering"  # light scattered around the source
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from lfw.noise import cell_noise
 from lfw.render.context import element_color, element_rotation, placement
-from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number
+from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number, seed
 from lfw.render.elements._grid import offsets_px, rotate
 from lfw.render.elements._lamp import LAMP, lamp_rgb
 
@@ -26,6 +31,9 @@ _OVAL = {"scale_y": 0.1}  # a round glare does not show its rotation
 PROPERTIES = {
     **LAMP,
     "chromatic_spread": number(0.1, 0.0, 0.9, "red tail wider, blue narrower: knee radius x (1 +/- spread)"),
+    "glare_irregularity": number(0.0, 0.0, 0.5, "the knee radius varies with direction by this fraction (a few "
+                                                "soft lobes instead of a perfect radial gradient)"),
+    "glare_seed": seed("seed of the irregularity's lobes", needs={"glare_irregularity": 0.3}),
 }
 HONOURS = GAIN + COLORED + PLACED + TURNED + SIZED + ("light_falloff",)
 DEFAULTS = {"scale_x": 0.2, "scale_y": 0.2, "intensity": 1.0, "light_falloff": 2.5}
@@ -34,6 +42,7 @@ NOTES = {"scale_x": {"doc": "knee radius r0 in x"}, "scale_y": {"doc": "knee rad
          "rotation": {"needs": _OVAL}, "track_target": {"needs": _OVAL}}
 
 MIN_KNEE_PX = 0.05  # smaller knees are drawn this size
+LOBES = (2, 3, 5)   # angular frequencies of the irregularity (lobes around the light)
 
 
 def glare_profile(r: np.ndarray, falloff: float) -> np.ndarray:
@@ -57,6 +66,8 @@ class VeilingGlareLayout:
     falloff: float               # power n of the tail
     spread: float                # chromatic spread: R, G, B knees x (1 + s, 1, 1 - s)
     rgb: np.ndarray              # linear gain x colour x lamp, float32 (3,)
+    irregularity: float = 0.0    # the knee varies with direction by this fraction
+    seed: int = 0                # seed of the lobes' phases
 
 
 def layout(el: dict, ctx) -> VeilingGlareLayout | None:
@@ -67,7 +78,8 @@ def layout(el: dict, ctx) -> VeilingGlareLayout | None:
     spread = el["chromatic_spread"]  # a float (sampling makes every float property one)
     return VeilingGlareLayout(center=center, feature_px=min(sx, sy) * unit * (1 - spread), unit=unit, knee=(sx, sy),
                               rotation=element_rotation(el, ctx), falloff=el["light_falloff"], spread=spread,
-                              rgb=element_color(el, ctx) * lamp_rgb(el) * np.float32(gain))
+                              rgb=element_color(el, ctx) * lamp_rgb(el) * np.float32(gain),
+                              irregularity=float(el["glare_irregularity"]), seed=int(el["glare_seed"]) % 2 ** 31)
 
 
 def profile(lay: VeilingGlareLayout, dx: np.ndarray, dy: np.ndarray, channel: int) -> np.ndarray:
@@ -78,7 +90,20 @@ def profile(lay: VeilingGlareLayout, dx: np.ndarray, dy: np.ndarray, channel: in
 
 def _knee_radii(lay: VeilingGlareLayout, dx, dy) -> np.ndarray:
     u, v = rotate(dx / lay.unit, dy / lay.unit, lay.rotation)
-    return np.sqrt((u / np.float32(lay.knee[0])) ** 2 + (v / np.float32(lay.knee[1])) ** 2)
+    u, v = u / np.float32(lay.knee[0]), v / np.float32(lay.knee[1])
+    r = np.sqrt(u * u + v * v)
+    if lay.irregularity > 0:
+        r /= 1.0 + np.float32(lay.irregularity) * lobes(np.arctan2(v, u), lay.seed)
+    return r
+
+
+def lobes(angle: np.ndarray, seed: int) -> np.ndarray:
+    """Smooth angular noise in -1..1 (a few soft lobes around the light) at ``angle`` (radians), from ``seed``."""
+    out = np.zeros_like(angle)
+    for k, n in enumerate(LOBES):
+        phase = np.float32(math.pi * cell_noise((seed * 13 + k + 1) % 2 ** 32))
+        out += np.cos(np.float32(n) * angle + phase)
+    return out / np.float32(len(LOBES))
 
 
 def _stretch(lay: VeilingGlareLayout) -> tuple[float, float, float]:

@@ -172,27 +172,22 @@ def grained(field: np.ndarray, grain: float, share: float = 1.0) -> np.ndarray:
     a, b = math.sqrt(1.0 - share), math.sqrt(share) / norm   # b: the blur back to unit variance
     centre = float(kernel[kernel.size // 2]) ** 2      # the blur's weight on the pixel itself
     scale = 1.0 / math.sqrt(a * a + share + 2.0 * a * b * centre)
-    out = blotches
-    out *= np.float32(b * scale)
-    if a:
-        out += np.float32(a * scale) * field
-    return out
+    return cv2.addWeighted(blotches, b * scale, field, a * scale, 0.0, dst=blotches)
 
 
 def correlated(field: np.ndarray, correlation: float) -> np.ndarray:
     """A standard-normal ``field`` (H, W, 3) with independent channels made to correlate
-    ``correlation`` between any two of R, G, B, in place: each channel moves towards the
+    ``correlation`` between any two of R, G, B: each channel moves towards the
     three's mean, ``z + t (mean - z)``, and is scaled back to unit variance. 0: unchanged."""
     if correlation <= 0.0:
         return field
+    import cv2
     rho = float(correlation)
     keep = math.sqrt((1.0 - rho) / (1.0 + 2.0 * rho))   # 1 - t; then cov / var = rho
     common = 1.0 - keep * keep                           # t (2 - t): the mean's share of the variance
-    scale = np.float32(1.0 / math.sqrt(keep * keep + common / 3.0))
-    mean = field.mean(axis=2, keepdims=True)
-    field *= np.float32(keep) * scale
-    field += np.float32(1.0 - keep) * scale * mean
-    return field
+    scale = 1.0 / math.sqrt(keep * keep + common / 3.0)
+    mix = np.full((3, 3), (1.0 - keep) * scale / 3.0) + np.eye(3) * keep * scale  # per pixel: mix @ rgb
+    return cv2.transform(field, mix.astype(np.float32))
 
 
 def noise_fields(seed: int, height: int, width: int, scene: bool = True, grain: float = 0.0,

@@ -1,4 +1,4 @@
-"""Blender-style integer cell noise, so a seed gives the add-on's layout."""
+"""Blender-style integer cell noise, so a seed gives the add-on's layout, and smooth wave noise built on it."""
 from __future__ import annotations
 
 import numpy as np
@@ -19,6 +19,17 @@ def cell_noise(n) -> np.ndarray | float:
     if np.ndim(n) == 0:
         return float(out)
     return out
+
+
+def wave_noise(x: np.ndarray, periods, seed: int, salt: tuple[int, int]) -> np.ndarray:
+    """Smooth noise in -1..1 at ``x``: the mean of sines of the given ``periods`` (units of
+    ``x``), each with a phase from ``cell_noise(seed * salt[0] + k + salt[1])`` (k: the sine's
+    index; the salt keeps one seed's noises apart)."""
+    out = np.zeros_like(x)
+    for k, period in enumerate(periods):
+        phase = np.pi * cell_noise((seed * salt[0] + k + salt[1]) % 2 ** 32)
+        out += np.sin(x * np.float32(2 * np.pi / period) + np.float32(phase)).astype(out.dtype)
+    return out / np.float32(len(periods))
 
 
 def _as_uint32(n) -> np.ndarray:

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lfw.noise import cell_noise
+from lfw.noise import cell_noise, wave_noise
 from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._lamp import LAMP, lamp_rgb
@@ -103,20 +103,12 @@ STRIATION_WAVES = (0.29, 0.41, 0.67, 1.13)  # wavelengths of the striation, in s
 
 def irregular(a: np.ndarray, length: float, seed: int) -> np.ndarray:
     """Smooth noise in -1..1 along a streak at distances ``a`` (same unit as ``length``), from ``seed``."""
-    out = np.zeros_like(a)
-    for k, wave in enumerate(IRREGULAR_WAVES):
-        phase = math.pi * cell_noise((seed * 7 + k + 3) % 2 ** 32)
-        out += np.sin(a * np.float32(2 * math.pi / (wave * length)) + np.float32(phase)).astype(np.float32)
-    return out / np.float32(len(IRREGULAR_WAVES))
+    return wave_noise(a, [wave * length for wave in IRREGULAR_WAVES], seed, (7, 3))
 
 
 def striation(z: np.ndarray, seed: int) -> np.ndarray:
     """Smooth noise in -1..1 across a streak at ``z`` (distance from its axis in half widths), from ``seed``."""
-    out = np.zeros_like(z)
-    for k, wave in enumerate(STRIATION_WAVES):
-        phase = math.pi * cell_noise((seed * 11 + k + 5) % 2 ** 32)
-        out += np.sin(z * np.float32(2 * math.pi / wave) + np.float32(phase))
-    return out / np.float32(len(STRIATION_WAVES))
+    return wave_noise(z, STRIATION_WAVES, seed, (11, 5))
 
 
 def strip(length_px: float, width_px: float, widening: float, falloff: float, spread: float,

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lfw.noise import cell_noise
+from lfw.noise import wave_noise
 from lfw.render.context import element_color, element_rotation, placement
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number, seed
 from lfw.render.elements._grid import offsets_px, rotate
@@ -99,11 +99,7 @@ def _knee_radii(lay: VeilingGlareLayout, dx, dy) -> np.ndarray:
 
 def lobes(angle: np.ndarray, seed: int) -> np.ndarray:
     """Smooth angular noise in -1..1 (a few soft lobes around the light) at ``angle`` (radians), from ``seed``."""
-    out = np.zeros_like(angle)
-    for k, n in enumerate(LOBES):
-        phase = np.float32(math.pi * cell_noise((seed * 13 + k + 1) % 2 ** 32))
-        out += np.cos(np.float32(n) * angle + phase)
-    return out / np.float32(len(LOBES))
+    return wave_noise(angle, [2 * math.pi / n for n in LOBES], seed, (13, 1))
 
 
 def _stretch(lay: VeilingGlareLayout) -> tuple[float, float, float]:

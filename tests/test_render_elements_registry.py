@@ -22,16 +22,7 @@ from lfw.optics.lens import ALIASES, builtin_lenses
 from lfw.render import render_flare
 from lfw.render.elements import COMPONENTS, ELEMENT_MODULES
 from lfw.spec import load_spec, parse_spec, sample_spec, save_spec
-from lfw.spec.properties import (
-    COMMON,
-    ELEMENT_TYPES,
-    HONOURS,
-    SPECIAL,
-    TYPE_DEFAULTS,
-    element_props,
-    honoured_props,
-    shown_props,
-)
+from lfw.spec.properties import COMMON, ELEMENT_TYPES, HONOURS, SPECIAL, TYPE_DEFAULTS, element_props, honoured_props, shown_props
 from lfw.textures import BUILTIN_TEXTURES
 
 W, H = 96, 64

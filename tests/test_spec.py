@@ -4,15 +4,7 @@ import json
 import numpy as np
 import pytest
 
-from lfw.spec import (
-    SpecError,
-    dumps_spec,
-    load_spec,
-    loads_spec,
-    parse_spec,
-    sample_spec,
-    template_to_json,
-)
+from lfw.spec import SpecError, dumps_spec, load_spec, loads_spec, parse_spec, sample_spec, template_to_json
 from lfw.spec.values import Choice, RandInt, Uniform
 
 

@@ -42,12 +42,7 @@ def generate(source, output, spec=None, *, seed: int = 0, size=None, pairs: bool
     ``shard_size`` (webdataset) as ``--visible``, ``--transfer``, ``--shard-size``.
     Bad values raise :class:`lfw.options.OptionError` (a ValueError).
     """
-    from lfw.dataset.plan import (
-        gen_options,
-        list_source_images,
-        plan_black,
-        plan_folder,
-    )
+    from lfw.dataset.plan import gen_options, list_source_images, plan_black, plan_folder
     from lfw.presets import DEFAULT_PRESET
     from lfw.spec import FlareTemplate, load_spec
 

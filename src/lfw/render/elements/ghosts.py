@@ -33,14 +33,7 @@ import numpy as np
 
 from lfw.noise import cell_noise
 from lfw.optics.coating import ghost_tint
-from lfw.render.context import (
-    axis_point,
-    element_color,
-    element_gain,
-    element_rotation,
-    element_scale,
-    reduce_angle,
-)
+from lfw.render.context import axis_point, element_color, element_gain, element_rotation, element_scale, reduce_angle
 from lfw.render.elements._declare import (
     COLORED,
     GAIN,

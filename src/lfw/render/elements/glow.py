@@ -12,12 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lfw.render.context import (
-    element_color,
-    element_rotation,
-    placement,
-    shape_curve,
-)
+from lfw.render.context import element_color, element_rotation, placement, shape_curve
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, PROFILE, SIZED, TURNED
 from lfw.render.elements._grid import Placed, add_rgb, offsets_px, placed_region, rotate
 

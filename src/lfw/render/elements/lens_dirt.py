@@ -18,14 +18,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from lfw.render.context import (
-    element_center,
-    element_color,
-    element_gain,
-    element_rotation,
-    element_scale,
-    shape_curve,
-)
+from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale, shape_curve
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, SIZED, TURNED, number, texture
 from lfw.render.elements._grid import rotate
 from lfw.render.levels import LEVELS, Region

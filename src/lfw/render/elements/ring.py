@@ -17,14 +17,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from lfw.noise import cell_noise
-from lfw.render.context import (
-    element_center,
-    element_color,
-    element_gain,
-    element_rotation,
-    element_scale,
-    shape_curve,
-)
+from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale, shape_curve
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._grid import COMPLETION, Placed, arc_mask, box_fields, offsets_px, placed_region, rotate
 from lfw.render.elements._spectrum import SPECTRUM, Tinted, add_tinted, spectrum_tint

@@ -17,14 +17,7 @@ import numpy as np
 
 from lfw import jit
 from lfw.noise import cell_noise
-from lfw.render.context import (
-    element_center,
-    element_color,
-    element_gain,
-    element_rotation,
-    element_scale,
-    shape_curve,
-)
+from lfw.render.context import element_center, element_color, element_gain, element_rotation, element_scale, shape_curve
 from lfw.render.elements._declare import COLORED, CURVES, GAIN, PLACED, PROFILE, TURNED, choice, integer, number, seed
 from lfw.render.elements._grid import COMPLETION, add_rgb, arc_mask, box_region, offsets_px
 

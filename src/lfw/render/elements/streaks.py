@@ -20,13 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lfw.noise import cell_noise
-from lfw.render.context import (
-    element_center,
-    element_color,
-    element_rotation,
-    gain_and_scale,
-    shape_curve,
-)
+from lfw.render.context import element_center, element_color, element_rotation, gain_and_scale, shape_curve
 from lfw.render.elements._declare import COLORED, GAIN, PLACED, PROFILE, SIZED, TURNED, integer, number, seed
 from lfw.render.elements._grid import add_rgb, box_region, offsets_px
 from lfw.render.protocol import Backend

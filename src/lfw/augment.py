@@ -182,11 +182,9 @@ def compose(background: np.ndarray, flare: np.ndarray, light: np.ndarray | None,
     if sensor is None:
         target, flared = scene, scene + extra
     else:
-        from lfw.sensor import expose, noise_fields
+        from lfw.sensor import expose
         h, w = background.shape[:2]
-        z_scene, z_flare = noise_fields(seed, h, w, scene=sensor.scene_noise, grain=sensor.grain,
-                                        grain_share=sensor.grain_share,
-                                        channel_correlation=sensor.channel_correlation)
+        z_scene, z_flare = sensor.fields(seed, h, w)
         target, flared = expose(sensor, scene, extra, z_scene, z_flare)
     flare_out = flare if flare_light else flare - light
     return tuple(np.clip(x, 0.0, 1.0).astype(np.float32) for x in (flared, target, flare_out))

@@ -108,6 +108,12 @@ class Sensor:
         x = np.maximum(np.asarray(linear, np.float32), np.float32(0.0))
         return np.sqrt(x / np.float32(self.electrons * self.frames))
 
+    def fields(self, seed: int, height: int, width: int) -> tuple[np.ndarray | None, np.ndarray]:
+        """:func:`noise_fields` of sample ``seed`` with this sensor's texture (and no scene field
+        with ``scene_noise`` off)."""
+        return noise_fields(seed, height, width, scene=self.scene_noise, grain=self.grain,
+                            grain_share=self.grain_share, channel_correlation=self.channel_correlation)
+
     def to_json(self) -> dict:
         """The settings as logged (``sensor`` of a sample's record)."""
         out = asdict(self)
@@ -257,9 +263,7 @@ def expose_images(sensor: Sensor, seed: int, background: np.ndarray | None, flar
     if scene_light is not None:
         scene = scene + scene_light
         extra = flare - scene_light
-    z_scene, z_flare = noise_fields(seed, h, w, scene=sensor.scene_noise, grain=sensor.grain,
-                                    grain_share=sensor.grain_share,
-                                    channel_correlation=sensor.channel_correlation)
+    z_scene, z_flare = sensor.fields(seed, h, w)
     gt, image = expose(sensor, scene, extra, z_scene, z_flare)
     as_float = background is not None and background.dtype == np.float32
     encode = linear_to_srgb if as_float else encode_srgb8
